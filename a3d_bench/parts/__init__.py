@@ -1,0 +1,1 @@
+"""The procedural part catalog: geometry specs, furniture generators, catalog I/O, loading into ManiSkill."""
