@@ -30,7 +30,8 @@ class SupportGripper(FloatingPandaGripper):
             damping=self.root_damping, force_limit=self.root_force_limit, normalize_action=False)
         gripper = PDJointPosMimicControllerConfig(
             self.gripper_joint_names, -0.01, 0.04, self.gripper_stiffness, self.gripper_damping,
-            self.gripper_force_limit)
+            self.gripper_force_limit,
+            mimic={"panda_finger_joint2": {"joint": "panda_finger_joint1"}})
         return dict(pd_joint_pos=dict(root=root, gripper=gripper))
 
 

@@ -1,0 +1,113 @@
+"""The part catalog: counts, splits, determinism, hash verification and input validation."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from a3d_bench.cli import app
+from a3d_bench.parts.catalog import SPLITS, Catalog, build_catalog, sha256
+from a3d_bench.parts.furniture import furniture_types, get_furniture_type
+from a3d_bench.parts.spec import CatalogError
+
+
+def test_counts_and_roles(catalog):
+    assert len(catalog.parts) >= 50
+    assert len(catalog.furniture_types()) >= 8
+    for need in ("desk", "square_table", "round_table", "stool", "chair", "lamp", "drawer", "cabinet",
+                 "basket", "bucket", "box", "cask"):
+        assert need in catalog.furniture_types()
+    roles = {p.role for p in catalog.parts.values()}
+    assert roles == {"base", "operated"}
+    for a in catalog.assemblies.values():
+        assert catalog.part(a.base_part).role == "base"
+        if a.operated_part is not None:
+            assert catalog.part(a.operated_part).role == "operated"
+        assert catalog.part(a.base_part).mass > 0
+
+
+def test_every_task_has_train_and_test_and_splits_are_disjoint(catalog):
+    for task in SPLITS:
+        train = catalog.split_assemblies(task, "train")
+        test = catalog.split_assemblies(task, "test")
+        assert train and test, task
+        assert not {a.furniture_type for a in train} & {a.furniture_type for a in test}
+    assert {a.furniture_type for a in catalog.split_assemblies("screw", "train")} == {"desk"}
+    assert {a.furniture_type for a in catalog.split_assemblies("pickup", "train")} == {"basket"}
+
+
+def test_variants_really_differ_in_geometry(catalog):
+    """Not just scale: desk tops have different vertex counts, drawers different handle positions."""
+    tops = [p for p in catalog.parts.values() if p.furniture_type == "desk" and p.role == "base"]
+    assert len({len(p.primitives[0].polygon) for p in tops}) >= 3
+    handles = {tuple(np.round(catalog.part(a.operated_part).primitives[-1].pos[1:], 3))
+               for a in catalog.assemblies.values() if a.furniture_type == "drawer"}
+    assert len(handles) >= 4
+    holes = {a.coupling.anchor[:2] for a in catalog.assemblies.values() if a.furniture_type == "desk"}
+    assert len(holes) >= 20
+
+
+def test_committed_catalog_matches_generators(catalog, built_catalog):
+    assert catalog.verify() == []
+    assert (catalog.root / "catalog.json").read_bytes() == (built_catalog.root / "catalog.json").read_bytes()
+
+
+def test_build_twice_identical_hashes(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    build_catalog(a)
+    build_catalog(b)
+    ja, jb = json.loads((a / "catalog.json").read_text()), json.loads((b / "catalog.json").read_text())
+    assert ja == jb
+    for f in (a / "meshes").iterdir():
+        assert sha256(f) == sha256(b / "meshes" / f.name)
+
+
+def test_verify_names_changed_file(built_catalog):
+    target = built_catalog.root / "meshes" / "desk-triangle-top.obj"
+    target.write_bytes(target.read_bytes() + b"# tampered\n")
+    problems = built_catalog.verify()
+    assert len(problems) == 1 and "meshes/desk-triangle-top.obj" in problems[0]
+    res = CliRunner().invoke(app, ["assets", "verify", "--root", str(built_catalog.root)])
+    assert res.exit_code == 1 and "desk-triangle-top.obj" in res.output
+
+
+def test_unknown_part_lists_valid(catalog):
+    with pytest.raises(CatalogError, match="unknown part id 'desk-nope'.*desk-hexagon-top"):
+        catalog.part("desk-nope")
+    res = CliRunner().invoke(app, ["assets", "show", "desk-nope"])
+    assert res.exit_code == 2 and "valid:" in res.output
+
+
+def test_unknown_furniture_type_lists_valid():
+    with pytest.raises(CatalogError, match="unknown furniture type 'sofa'.*desk"):
+        get_furniture_type("sofa")
+    res = CliRunner().invoke(app, ["assets", "list", "--type", "sofa"])
+    assert res.exit_code == 2 and "stool" in res.output
+
+
+@pytest.mark.parametrize("params, match", [
+    ({"width": -1.0}, r"width=-1.0 is outside the accepted range \[0.3, 1.0\]"),
+    ({"shape": "circle"}, r"shape='circle' is not one of \['rectangle', 'trapezoid', 'triangle', 'polygon'\]"),
+    ({"colour": "red"}, r"unknown parameter\(s\) \['colour'\]; valid: \["),
+    ({"depth": "wide"}, r"depth='wide' must be a number"),
+])
+def test_malformed_parameters(params, match):
+    with pytest.raises(CatalogError, match=match):
+        get_furniture_type("desk").generate("custom", params)
+
+
+def test_every_type_generates_with_defaults():
+    for name in furniture_types():
+        parts, assemblies = get_furniture_type(name).generate("defaults", {})
+        assert parts and assemblies
+
+
+def test_incompatible_catalog_schema(built_catalog):
+    path = built_catalog.root / "catalog.json"
+    doc = json.loads(path.read_text())
+    doc["schema_version"] = "9.0"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(CatalogError, match="schema '9.0' is incompatible"):
+        Catalog.load(built_catalog.root)
