@@ -1,0 +1,477 @@
+"""The shared dual-arm support scene and the attempt protocol, common to the four tasks.
+
+Scene: the work table (top at z = 0), a Panda tool arm, the floating Panda support gripper
+(root PD stiffness from the config) and every assembly of the chosen split, parked on a
+storage slab out of view. `reset` moves one assembly (chosen by the seed) to the work area
+with a random pose. One `step(action)` is one support attempt:
+
+  1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d;
+     reject a start pose in collision;
+  2. approach along -d until the contact force reaches `support_preload`, then hold
+     there with the stiff root PD (the support model: a stiff, blocking hand with a small preload);
+  3. run the operation (task-specific: the operated part is driven as if held by the tool;
+     the base is a free body moved only by physics) while tracking the base's motion;
+     stop early when it passes `max_translation` / `max_rotation`;
+  4. back off (the support gripper retracts), measure m = the base's relative SE(3) over the
+     attempt, compute goal completion and the reward, take a new observation.
+
+Cameras render only in `observe()`, never during physics steps.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import sapien
+import torch
+from mani_skill.envs.sapien_env import BaseEnv
+from mani_skill.sensors.camera import CameraConfig
+from mani_skill.utils import sapien_utils
+from mani_skill.utils.structs.types import SimConfig
+
+from ..geometry import mat_to_quat, pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
+from ..parts.catalog import Catalog
+from ..parts.spec import AssemblySpec, CatalogError
+from ..sim.builders import build_part, build_table
+from ..sim.support_gripper import TCP_OFFSET, support_gripper_class
+from .config import TaskConfig
+from .observation import Observation, fuse_camera_points
+from .support import InvalidAction, SupportAction, validate_action
+
+PARK_Y = 4.0          # storage row for idle assemblies (out of every camera's view)
+PARK_SPACING = 1.6
+GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])
+TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
+
+
+@dataclass
+class AttemptResult:
+    """The outcome of one support attempt (what the protocol records)."""
+
+    valid: bool
+    reason: str                     # "ok", "displaced", "goal_missed", or the invalid-action code
+    success: bool = False
+    goal_completion: float = 0.0    # fraction of the operation achieved, cumulative over the episode
+    translation: float = 0.0        # m, base origin moved over the attempt
+    rotation: float = 0.0           # deg, base rotation angle over the attempt
+    yaw: float = 0.0                # deg, unwrapped yaw over the attempt (can exceed 180)
+    max_translation: float = 0.0    # largest values seen during the operation
+    max_rotation: float = 0.0
+    m: np.ndarray = field(default_factory=lambda: np.eye(4)[:3].copy())  # (3, 4) relative SE(3)
+    reward: float = 0.0
+    contact_force: float = 0.0      # N at the end of the approach
+    contact_with: str = ""          # what the gripper touched first
+    sim_time: float = 0.0
+
+    def summary(self) -> dict:
+        d = {k: v for k, v in self.__dict__.items() if k != "m"}
+        d["m"] = self.m.reshape(-1).tolist()
+        return d
+
+
+@dataclass
+class Assembly:
+    """One assembly's actors and coupling joint inside the scene."""
+
+    spec: AssemblySpec
+    base: object
+    operated: object | None
+    joint: object | None       # PhysxDriveComponent base <-> operated (or tool anchor <-> base for pick-up)
+    park: sapien.Pose
+
+
+class A3DSupportEnv(BaseEnv):
+    """Base class of the A3D tasks; subclasses implement the operation hooks."""
+
+    SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
+    task_category = ""
+    default_config = TaskConfig()
+    default_op_speed = 1.0
+
+    def __init__(self, *args, split: str = "train", config: TaskConfig | None = None,
+                 catalog: Catalog | None = None, assemblies: list[str] | None = None, **kwargs):
+        self.cfg = config or self.default_config
+        if not isinstance(self.cfg, TaskConfig):
+            raise TypeError(f"config must be a TaskConfig, got {type(self.cfg).__name__}")
+        self.catalog = catalog or Catalog.load()
+        self.split = split
+        specs = self.catalog.split_assemblies(self.task_category, split)
+        if assemblies is not None:
+            by_id = {a.id: a for a in specs}
+            unknown = [a for a in assemblies if a not in by_id]
+            if unknown:
+                raise CatalogError(f"assembly {unknown[0]!r} is not in the {self.task_category}/{split} split; "
+                                   f"valid: {', '.join(sorted(by_id))}")
+            specs = [by_id[a] for a in assemblies]
+        self.specs = specs
+        self.op_speed = self.cfg.op_speed or self.default_op_speed
+        self._rng = np.random.default_rng(0)
+        self.active: Assembly | None = None
+        self.attempt_index = 0
+        self.progress = 0.0
+        support = support_gripper_class(self.cfg.support_stiffness, self.cfg.support_damping,
+                                        self.cfg.support_force_limit)
+        kwargs.setdefault("obs_mode", "none")
+        kwargs.setdefault("sim_backend", "physx_cpu")
+        self._constructed = False  # BaseEnv.__init__ calls reset() and wants its own obs format
+        super().__init__(*args, robot_uids=("panda", support), **kwargs)
+        self._constructed = True
+
+    # ------------------------------------------------------------------ scene
+    @property
+    def _default_sim_config(self):
+        return SimConfig(sim_freq=self.cfg.sim_freq, control_freq=self.cfg.control_freq)
+
+    @property
+    def _default_sensor_configs(self):
+        cams = []
+        target = [0.0, 0.0, 0.08]
+        for name, (x, y) in {"front": (0.8, 0), "back": (-0.8, 0), "left": (0, 0.8), "right": (0, -0.8)}.items():
+            pose = sapien_utils.look_at([x, y, 0.67], target)
+            cams.append(CameraConfig(name, pose, self.cfg.camera_width, self.cfg.camera_height,
+                                     np.deg2rad(69.4) * self.cfg.camera_height / self.cfg.camera_width * 1.35,
+                                     0.05, 3.0, shader_pack="default"))
+        return cams
+
+    @property
+    def _default_human_render_camera_configs(self):
+        return CameraConfig("render", sapien_utils.look_at([1.0, -1.0, 0.9], [0, 0, 0.1]), 512, 512, 1.0, 0.01, 10)
+
+    def _load_agent(self, options: dict):
+        super()._load_agent(options, [TOOL_BASE, GRIPPER_PARK])
+
+    def _load_scene(self, options: dict):
+        build_table(self.scene)
+        n = len(self.specs)
+        # the storage slab under the parked assemblies
+        b = self.scene.create_actor_builder()
+        b.add_box_collision(sapien.Pose(p=[n * PARK_SPACING / 2, PARK_Y, -0.05]),
+                            half_size=(n * PARK_SPACING / 2 + 1, 1.0, 0.05))
+        b.initial_pose = sapien.Pose()
+        b.build_static("storage")
+        self.assemblies: list[Assembly] = []
+        for i, spec in enumerate(self.specs):
+            park = sapien.Pose(p=[(i + 0.5) * PARK_SPACING, PARK_Y, 0.0])
+            base = build_part(self.scene, self.catalog, spec.base_part, f"a{i}-base", park)
+            operated = None
+            if spec.operated_part is not None:
+                operated = build_part(self.scene, self.catalog, spec.operated_part, f"a{i}-op",
+                                      park * sapien.Pose(p=list(spec.operated_pos)), kinematic=True)
+            self.assemblies.append(Assembly(spec, base, operated, None, park))
+        self._load_task_objects()
+        self._gripper_links = None
+
+    def _load_task_objects(self):
+        """Hook for task-specific actors (e.g. the pick-up tool anchor)."""
+
+    def _after_reconfigure(self, options):
+        super()._after_reconfigure(options)
+        for a in self.assemblies:
+            a.joint = self._make_coupling(a)
+        self.tool = self.agent.agents[0]
+        self.support = self.agent.agents[1]
+        self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
+        self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
+        self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
+        self._gripper_bodies = {link._objs[0] for link in self.support.robot.get_links()}
+
+    def _make_coupling(self, a: Assembly):
+        """Create the task's joint for assembly `a` (subclasses)."""
+        return None
+
+    # ------------------------------------------------------------------ episodes
+    def reset(self, seed=None, options=None):
+        if isinstance(seed, (list, tuple)):  # ManiSkill passes a list (one per parallel env)
+            seed = seed[0]
+        if seed is None:
+            seed = int(np.random.SeedSequence().entropy % (2**31))
+        self._a3d_seed = int(seed)
+        self._rng = np.random.default_rng(self._a3d_seed)
+        out = super().reset(seed=seed, options=options)
+        if not self._constructed:
+            return out
+        return self.observe(), self._info()
+
+    def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
+        options = options or {}
+        if self.active is not None:
+            self._place(self.active, self.active.park)
+        if "assembly" in options:
+            ids = [a.spec.id for a in self.assemblies]
+            if options["assembly"] not in ids:
+                raise CatalogError(f"assembly {options['assembly']!r} not loaded; valid: {', '.join(ids)}")
+            self.active = self.assemblies[ids.index(options["assembly"])]
+        else:
+            self.active = self.assemblies[int(self._rng.integers(len(self.assemblies)))]
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        centre = (lo + hi) / 2
+        yaw = np.deg2rad(self._rng.uniform(-self.cfg.yaw_range, self.cfg.yaw_range))
+        xy = self._rng.uniform(-self.cfg.pos_noise, self.cfg.pos_noise, 2)
+        q = [np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+        rot = quat_to_mat(q)
+        origin = np.r_[xy, 0.0] - rot @ np.r_[centre[:2], 0.0]
+        self.base_start = sapien.Pose(p=origin.tolist(), q=q)
+        self._place(self.active, self.base_start)
+        self._park_gripper()
+        self.attempt_index = 0
+        self.progress = 0.0
+        self.episode_done = False
+        self._init_operation()
+        for _ in range(int(0.2 * self.cfg.sim_freq)):  # let contacts settle
+            self.scene.step()
+
+    def _place(self, a: Assembly, base_pose: sapien.Pose):
+        a.base.set_pose(base_pose)
+        a.base.set_linear_velocity(torch.zeros(3))
+        a.base.set_angular_velocity(torch.zeros(3))
+        if a.operated is not None:
+            a.operated.set_pose(base_pose * sapien.Pose(p=list(a.spec.operated_pos)))
+
+    def _park_gripper(self):
+        self.support.robot.set_root_pose(GRIPPER_PARK)
+        self.support.robot.set_qpos(torch.zeros(1, len(self._root_joints) + len(self._finger_joints)))
+        self.support.robot.set_qvel(torch.zeros(1, len(self._root_joints) + len(self._finger_joints)))
+        self._set_gripper_targets(np.zeros(6), 0.0)
+
+    def _set_gripper_targets(self, root6: np.ndarray, finger: float):
+        self.support.robot.set_joint_drive_targets(torch.as_tensor(np.r_[root6, finger, finger][None]),
+                                                   self._root_joints + self._finger_joints)
+
+    # ------------------------------------------------------------------ observation
+    def observe(self) -> Observation:
+        """Render the 4 cameras once and fuse them into the per-part point cloud."""
+        self.scene.update_render()
+        frames = []
+        for cam in self._sensors.values():
+            cam.capture()
+            # raw textures: float positions (m, camera GL frame), not the int16 millimetres
+            o = cam.get_obs(rgb=False, depth=False, position=True, segmentation=True, normal=True,
+                            apply_texture_transforms=False)
+            frames.append({
+                "position": o["Position"][0, ..., :3].float(),
+                "normal": o["Normal"][0, ..., :3].float(),
+                "segmentation": o["Segmentation"][0, ..., 1].long(),  # actor/link level id
+                "cam2world": torch.as_tensor(cam.camera.get_model_matrix()[0], dtype=torch.float32),
+            })
+        parts = [self.active.base] + ([self.active.operated] if self.active.operated is not None else [])
+        ids = [int(p.per_scene_id[0]) for p in parts]
+        seed = self._a3d_seed * 31 + self.attempt_index
+        points = fuse_camera_points(frames, ids, self.cfg.points_per_part, seed)
+        names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
+        return Observation(points, self.operation_point(), self.tool_state(), names)
+
+    def get_rgb_views(self) -> dict[str, np.ndarray]:
+        """uint8 RGB image of each camera (for the LLM-guided method and visualisation)."""
+        self.scene.update_render()
+        out = {}
+        for name, cam in self._sensors.items():
+            cam.capture()
+            out[name] = cam.get_obs(rgb=True, depth=False, position=False, segmentation=False)["rgb"][0].numpy()
+        return out
+
+    def tool_state(self) -> np.ndarray:
+        body = self.active.operated if self.active.operated is not None else self.active.base
+        return body.pose.raw_pose[0].numpy().astype(np.float64)
+
+    def base_pose(self) -> np.ndarray:
+        return self.active.base.pose.raw_pose[0].numpy().astype(np.float64)
+
+    def world_from_base(self, local) -> np.ndarray:
+        T = pose_to_mat(self.base_pose())
+        return T[:3, :3] @ np.asarray(local, dtype=np.float64) + T[:3, 3]
+
+    def operation_point(self) -> np.ndarray:
+        """p_op in the world: the coupling anchor (screw: top of the part; rail: handle; lift: grasp)."""
+        return self.world_from_base(self.active.spec.coupling.anchor)
+
+    # ------------------------------------------------------------------ the attempt
+    def step(self, action):
+        if self.active is None:
+            raise RuntimeError("call reset() before step()")
+        if self.episode_done:
+            raise RuntimeError("episode finished (success or attempts exhausted): call reset()")
+        result = self.run_attempt(action)
+        self.attempt_index += 1
+        self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
+        obs = self.observe()
+        return obs, result.reward, self.episode_done, False, self._info(result)
+
+    def _info(self, result: AttemptResult | None = None) -> dict:
+        return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
+                "attempt": self.attempt_index, "seed": self._a3d_seed, "result": result,
+                "base_pose": self.base_pose()}
+
+    def run_attempt(self, action) -> AttemptResult:
+        start = self.base_pose()
+        base_cloud = self._last_base_cloud()
+        try:
+            act = validate_action(action, base_cloud, self.cfg.point_tolerance)
+            force, touched = self._execute_support(act)
+        except InvalidAction as e:
+            self._park_gripper()
+            return self._score(AttemptResult(False, e.reason), start)
+        res = AttemptResult(True, "ok", contact_force=force, contact_with=touched)
+        self._run_operation(res, start)
+        self._back_off()
+        self._park_gripper()
+        for _ in range(int(0.1 * self.cfg.sim_freq)):
+            self.scene.step()
+        return self._score(res, start)
+
+    def _last_base_cloud(self) -> np.ndarray:
+        obs = getattr(self, "_cached_obs", None)
+        if obs is None or obs[0] != (self._a3d_seed, self.attempt_index):
+            self._cached_obs = ((self._a3d_seed, self.attempt_index), self.observe().base_points)
+        return self._cached_obs[1]
+
+    def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
+        end = self.base_pose()
+        res.m = relative_transform(start, end)
+        res.translation = float(np.linalg.norm(end[:3] - start[:3]))
+        res.rotation = rotation_angle_deg(res.m[:, :3])
+        res.goal_completion = float(np.clip(self.progress / self.goal_amount(), 0.0, 1.0))
+        within = res.max_translation <= self.cfg.max_translation and res.max_rotation <= self.cfg.max_rotation
+        goal = res.goal_completion >= 1.0 - self.cfg.goal_tolerance
+        res.success = bool(res.valid and within and goal)
+        if res.valid and res.reason == "ok" and not res.success:
+            res.reason = "goal_missed"
+        g_d = max(res.max_translation / self.cfg.max_translation, res.max_rotation / self.cfg.max_rotation)
+        g_c = 1.0 - res.goal_completion
+        res.reward = float(np.clip(1.0 - (self.cfg.reward_alpha * g_d + self.cfg.reward_beta * g_c), 0.0, 1.0))
+        if not res.valid:
+            res.reward = 0.0
+        return res
+
+    # support execution
+    def _contact(self, others: set) -> tuple[float, str]:
+        """Total contact force (N) between the gripper and `others` (components), and the first name."""
+        total, name = 0.0, ""
+        dt = 1.0 / self.cfg.sim_freq
+        for c in self.scene.get_contacts():
+            b0, b1 = c.bodies
+            if b0 in self._gripper_bodies and b1 in others:
+                other = b1
+            elif b1 in self._gripper_bodies and b0 in others:
+                other = b0
+            else:
+                continue
+            f = float(np.linalg.norm(np.sum([p.impulse for p in c.points], axis=0))) / dt if c.points else 0.0
+            if f > 0 and not name:
+                name = other.entity.name
+            total += f
+        return total, name
+
+    def _scene_bodies(self) -> set:
+        bodies = {self.active.base._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)}
+        if self.active.operated is not None:
+            bodies.add(self.active.operated._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent))
+        table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
+        bodies.add(table)
+        return bodies
+
+    def _gripper_finger_target(self) -> float:
+        return 0.0  # closed fingers press; pick-up opens them
+
+    def _execute_support(self, act: SupportAction) -> tuple[float, str]:
+        cfg = self.cfg
+        R = act.rotation
+        z = R[:, 2]
+        tcp_start = act.point - cfg.support_clearance * z
+        hand = tcp_start - TCP_OFFSET * z
+        if hand[2] < 0.02 or tcp_start[2] < 0.0:
+            raise InvalidAction("unreachable", "the gripper would start below the table (approach from below)")
+        self.support.robot.set_root_pose(sapien.Pose(p=hand.tolist(), q=mat_to_quat(R).tolist()))
+        finger = self._gripper_finger_target()
+        n = len(self._root_joints) + len(self._finger_joints)
+        self.support.robot.set_qpos(torch.as_tensor(np.r_[np.zeros(6), finger, finger][None], dtype=torch.float32))
+        self.support.robot.set_qvel(torch.zeros(1, n))
+        self._set_gripper_targets(np.zeros(6), finger)
+        self.scene.step()
+        bodies = self._scene_bodies()
+        f0, who = self._contact(bodies)
+        if f0 > 1e-3:
+            raise InvalidAction("collision", f"the gripper's start pose collides with {who}")
+        per_step = cfg.support_speed / cfg.sim_freq
+        s_max = cfg.support_clearance + cfg.support_max_overshoot
+        s, force, touched = 0.0, 0.0, ""
+        substeps = cfg.sim_freq // cfg.control_freq
+        while s < s_max:
+            for _ in range(substeps):
+                s = min(s + per_step, s_max)
+                self._set_gripper_targets(np.array([0, 0, s, 0, 0, 0]), finger)
+                self.scene.step()
+            force, who = self._contact(bodies)
+            if who and not touched:
+                touched = who
+            if force >= cfg.support_preload:
+                break
+        # hold where the hand is now plus the preload's spring compression
+        q = self.support.robot.get_qpos()[0].numpy()
+        hold = q[2] + cfg.support_preload / cfg.support_stiffness
+        self._hold_s = hold
+        self._set_gripper_targets(np.array([0, 0, hold, 0, 0, 0]), finger)
+        for _ in range(int(cfg.settle_time * cfg.sim_freq)):
+            self.scene.step()
+        force, _ = self._contact(bodies)
+        return force, touched
+
+    # operation
+    def goal_amount(self) -> float:
+        return self.active.spec.coupling.amount
+
+    def _run_operation(self, res: AttemptResult, start: np.ndarray):
+        cfg = self.cfg
+        dt = 1.0 / cfg.sim_freq
+        substeps = cfg.sim_freq // cfg.control_freq
+        start_T = pose_to_mat(start)
+        prev_yaw, yaw_acc = 0.0, 0.0
+        t, t_max = 0.0, 2.0 * self.goal_amount() / self.op_speed + 1.0
+        self._begin_operation()
+        while self.progress < self.goal_amount() * (1 - 1e-6) and t < t_max:
+            for _ in range(substeps):
+                self._operation_step(dt)
+                self.scene.step()
+                t += dt
+            self.progress = self._measure_progress()
+            cur = self.base_pose()
+            rel = np.linalg.inv(start_T) @ pose_to_mat(cur)
+            y = float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
+            yaw_acc += (y - prev_yaw + 180.0) % 360.0 - 180.0
+            prev_yaw = y
+            res.yaw = yaw_acc
+            res.max_translation = max(res.max_translation, float(np.linalg.norm(cur[:3] - start[:3])))
+            res.max_rotation = max(res.max_rotation, rotation_angle_deg(rel[:3, :3]), abs(yaw_acc))
+            if res.max_translation > cfg.max_translation or res.max_rotation > cfg.max_rotation:
+                res.reason = "displaced"
+                break
+        self._end_operation()
+        res.sim_time = t
+
+    # hooks for the tasks
+    def _init_operation(self):
+        """Put the operated part at its episode start (e.g. the drawer open for push)."""
+
+    def _begin_operation(self):
+        pass
+
+    def _operation_step(self, dt: float):
+        raise NotImplementedError
+
+    def _measure_progress(self) -> float:
+        raise NotImplementedError
+
+    def _end_operation(self):
+        pass
+
+    def _back_off(self):
+        pass
+
+    # ManiSkill hooks we do not use (the protocol scores attempts itself)
+    def evaluate(self):
+        return {}
+
+    def compute_dense_reward(self, obs, action, info):
+        return torch.zeros(self.num_envs)
+
+    def compute_normalized_dense_reward(self, obs, action, info):
+        return torch.zeros(self.num_envs)

@@ -1,0 +1,73 @@
+"""Typed, frozen task configuration, validated at construction (documented defaults per task)."""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, replace
+
+
+class ConfigError(ValueError):
+    """A configuration value outside what the tasks accept."""
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """Everything that sets a task's physics and scoring. Units: m, s, N, deg.
+
+    The difficulty knob is `strength_scale`: it multiplies each assembly's coupling strength
+    (thread torque / rail friction in the catalog, itself 3x the base's table friction).
+    """
+
+    max_attempts: int = 3
+    sim_freq: int = 200
+    control_freq: int = 20
+    # the support gripper (floating Panda hand) and its support model
+    support_stiffness: float = 1e4      # N/m root PD stiffness
+    support_damping: float = 200.0
+    support_force_limit: float = 300.0  # N per root joint
+    support_preload: float = 2.0        # N of contact force at which the approach stops and holds
+    support_clearance: float = 0.08     # m: TCP start distance from p_sp along d
+    support_speed: float = 0.15         # m/s approach speed
+    support_max_overshoot: float = 0.03  # m past p_sp before the approach gives up (no contact)
+    point_tolerance: float = 0.015      # m: p_sp must be this close to the base part's cloud
+    # the operation
+    strength_scale: float = 1.0
+    op_speed: float = 0.0               # deg/s (screw) or m/s (rail, lift); 0 = the task's default
+    settle_time: float = 0.3            # s of simulation after the support closes, before the operation
+    # thresholds on the base's motion during one attempt
+    max_translation: float = 0.02       # m
+    max_rotation: float = 5.0           # deg
+    goal_tolerance: float = 0.05        # fraction of the operation that may be missing at success
+    # observation
+    camera_width: int = 128
+    camera_height: int = 128
+    points_per_part: int = 2048
+    # randomisation of the furniture pose per episode
+    pos_noise: float = 0.02             # m, uniform in x and y
+    yaw_range: float = 180.0            # deg, uniform in [-yaw_range, yaw_range]
+    reward_alpha: float = 1.0
+    reward_beta: float = 1.0
+    extra: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        positive = ("max_attempts", "sim_freq", "control_freq", "support_stiffness", "support_force_limit",
+                    "support_clearance", "support_speed", "strength_scale", "max_translation", "max_rotation",
+                    "camera_width", "camera_height", "points_per_part")
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ConfigError(f"TaskConfig.{name} must be > 0, got {getattr(self, name)!r}")
+        if self.sim_freq % self.control_freq:
+            raise ConfigError(f"sim_freq ({self.sim_freq}) must be a multiple of control_freq ({self.control_freq})")
+        if not 64 <= self.camera_width <= 1280 or not 64 <= self.camera_height <= 720:
+            raise ConfigError(f"camera resolution {self.camera_width}x{self.camera_height} outside 64x64..1280x720")
+        if self.support_preload < 0 or self.op_speed < 0 or not 0 <= self.goal_tolerance < 1:
+            raise ConfigError("support_preload and op_speed must be >= 0 and goal_tolerance in [0, 1)")
+        if not 0 <= self.yaw_range <= 180:
+            raise ConfigError(f"yaw_range must be in [0, 180] deg, got {self.yaw_range}")
+
+    def with_(self, **changes) -> "TaskConfig":
+        unknown = sorted(set(changes) - set(asdict(self)))
+        if unknown:
+            raise ConfigError(f"unknown TaskConfig field(s) {unknown}; valid: {sorted(asdict(self))}")
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        return asdict(self)

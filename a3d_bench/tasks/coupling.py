@@ -1,0 +1,60 @@
+"""Physics couplings between base and operated parts: a D6 joint with one free axis whose
+velocity drive has a force limit, acting as a slip clutch (thread or rail friction).
+
+PhysX D6 drive force limits are impulses per physics step, hence the `* dt` below.
+"""
+from __future__ import annotations
+
+import numpy as np
+import sapien
+
+from ..geometry import mat_to_quat
+
+BIG = 1e10
+
+
+def frame_with_x_along(axis) -> list[float]:
+    """Quaternion (wxyz) of a frame whose x-axis is `axis` (D6 twist/slide axis is the joint x)."""
+    x = np.asarray(axis, dtype=float)
+    x /= np.linalg.norm(x)
+    ref = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    y = np.cross(ref, x)
+    y /= np.linalg.norm(y)
+    z = np.cross(x, y)
+    return mat_to_quat(np.stack([x, y, z], axis=1)).tolist()
+
+
+def make_d6(scene, base, base_local: sapien.Pose, other, other_local: sapien.Pose):
+    """A D6 joint with every axis locked (free axes are opened by the caller)."""
+    drive = scene.create_drive(base, base_local, other, other_local)
+    px = drive._objs[0]
+    for setter in (px.set_limit_x, px.set_limit_y, px.set_limit_z):
+        setter(0.0, 0.0)
+    px.set_limit_cone(0.0, 0.0)
+    px.set_limit_twist(0.0, 0.0)
+    return px
+
+
+def screw_joint(scene, base, operated, anchor, axis, operated_pos, torque: float, dt: float):
+    """Operated part pinned to the base on the screw axis; twist free with thread friction `torque`."""
+    q = frame_with_x_along(axis)
+    j = make_d6(scene, base, sapien.Pose(p=list(anchor), q=q), operated,
+                sapien.Pose(p=list(np.asarray(anchor) - np.asarray(operated_pos)), q=q))
+    j.set_limit_twist(-BIG, BIG)
+    j.set_drive_property_twist(0.0, BIG, torque * dt)
+    j.set_drive_velocity_target(np.zeros(3, dtype=np.float32), np.zeros(3, dtype=np.float32))
+    return j
+
+
+def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: float):
+    """Operated part on rails along `axis` (base frame) with rail friction `force`."""
+    q = frame_with_x_along(axis)
+    j = make_d6(scene, base, sapien.Pose(p=list(operated_pos), q=q), operated, sapien.Pose(q=q))
+    j.set_limit_x(-BIG, BIG)
+    j.set_drive_property_x(0.0, BIG, force * dt)
+    j.set_drive_velocity_target(np.zeros(3, dtype=np.float32), np.zeros(3, dtype=np.float32))
+    return j
+
+
+def set_kinematic_target(actor, pose: sapien.Pose) -> None:
+    actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).set_kinematic_target(pose)

@@ -1,0 +1,58 @@
+"""`A3D-Screw-v1`: the tool turns a leg (or bulb) in its hole; thread friction drags the base round.
+
+The operated part is kinematic (held by the tool) and turns about the screw axis at
+`op_speed` deg/s (tightening = clockwise seen from above). A D6 joint pins the base to the
+axis; the twist has a velocity drive with force limit = thread torque, a slip clutch. An
+unsupported base spins with the leg; a good support holds it so the leg turns in the hole.
+Progress = the leg's rotation relative to the base, goal = the coupling's full angle.
+"""
+from __future__ import annotations
+
+import numpy as np
+import sapien
+from mani_skill.utils.registration import register_env
+
+from ..geometry import quat_to_mat
+from .base_env import A3DSupportEnv, Assembly
+from .config import TaskConfig
+from .coupling import screw_joint, set_kinematic_target
+
+
+@register_env("A3D-Screw-v1", max_episode_steps=3)
+class ScrewEnv(A3DSupportEnv):
+    task_category = "screw"
+    default_config = TaskConfig()
+    default_op_speed = 180.0  # deg/s
+
+    def _make_coupling(self, a: Assembly):
+        c = a.spec.coupling
+        return screw_joint(self.scene, a.base, a.operated, c.anchor, c.axis, a.spec.operated_pos,
+                           c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq)
+
+    def _init_operation(self):
+        self._prev_rel = 0.0
+
+    def _relative_angle(self) -> float:
+        """Leg rotation about the base-frame screw axis (z), relative to the base, in deg."""
+        Rb = quat_to_mat(self.base_pose()[3:])
+        Rl = quat_to_mat(self.active.operated.pose.raw_pose[0].numpy()[3:])
+        rel = Rb.T @ Rl
+        return float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
+
+    def _begin_operation(self):
+        raw = self.active.operated.pose.raw_pose[0].numpy()
+        self._leg_pose = sapien.Pose(p=raw[:3], q=raw[3:])
+        self._axis_world = quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis)
+        self._prev_rel = self._relative_angle()
+
+    def _operation_step(self, dt: float):
+        ang = -np.deg2rad(self.op_speed) * dt  # tighten: clockwise about +axis
+        q = [np.cos(ang / 2), *(np.sin(ang / 2) * self._axis_world)]
+        self._leg_pose = sapien.Pose(p=self._leg_pose.p, q=(sapien.Pose(q=q) * sapien.Pose(q=self._leg_pose.q)).q)
+        set_kinematic_target(self.active.operated, self._leg_pose)
+
+    def _measure_progress(self) -> float:
+        cur = self._relative_angle()
+        delta = (cur - self._prev_rel + 180.0) % 360.0 - 180.0
+        self._prev_rel = cur
+        return self.progress - delta  # tightening turns the leg negatively about the axis
