@@ -128,8 +128,8 @@ class A3DSupportEnv(BaseEnv):
         target = [0.0, 0.0, 0.08]
         for name, (x, y) in {"front": (0.8, 0), "back": (-0.8, 0), "left": (0, 0.8), "right": (0, -0.8)}.items():
             pose = sapien_utils.look_at([x, y, 0.67], target)
-            cams.append(CameraConfig(name, pose, self.cfg.camera_width, self.cfg.camera_height,
-                                     np.deg2rad(69.4) * self.cfg.camera_height / self.cfg.camera_width * 1.35,
+            # 50 deg vertical field of view frames the ~0.8 m work area from ~1 m away
+            cams.append(CameraConfig(name, pose, self.cfg.camera_width, self.cfg.camera_height, np.deg2rad(50.0),
                                      0.05, 3.0, shader_pack="default"))
         return cams
 
@@ -258,7 +258,9 @@ class A3DSupportEnv(BaseEnv):
         seed = self._a3d_seed * 31 + self.attempt_index
         points = fuse_camera_points(frames, ids, self.cfg.points_per_part, seed)
         names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
-        return Observation(points, self.operation_point(), self.tool_state(), names)
+        self._cached_obs = ((self._a3d_seed, self.attempt_index), points[0])
+        return Observation(points, self.operation_point(), self.tool_state(), self.operation_direction(), names,
+                           self.task_category)
 
     def get_rgb_views(self) -> dict[str, np.ndarray]:
         """uint8 RGB image of each camera (for the LLM-guided method and visualisation)."""
@@ -284,6 +286,26 @@ class A3DSupportEnv(BaseEnv):
         """p_op in the world: the coupling anchor (screw: top of the part; rail: handle; lift: grasp)."""
         return self.world_from_base(self.active.spec.coupling.anchor)
 
+    def operation_direction(self) -> np.ndarray:
+        raise NotImplementedError
+
+    def snapshot(self) -> dict:
+        """Everything needed to re-run an attempt from here (the oracle's what-if)."""
+        return {"sim": self.get_state_dict(), "progress": self.progress, "attempt": self.attempt_index,
+                "done": self.episode_done, "cache": getattr(self, "_cached_obs", None), "task": self._task_state()}
+
+    def restore(self, snap: dict) -> None:
+        self.set_state_dict(snap["sim"])
+        self.progress, self.attempt_index, self.episode_done = snap["progress"], snap["attempt"], snap["done"]
+        self._cached_obs = snap["cache"]
+        self._restore_task_state(snap["task"])
+
+    def _task_state(self):
+        return None
+
+    def _restore_task_state(self, state) -> None:
+        pass
+
     # ------------------------------------------------------------------ the attempt
     def step(self, action):
         if self.active is None:
@@ -302,15 +324,21 @@ class A3DSupportEnv(BaseEnv):
                 "base_pose": self.base_pose()}
 
     def run_attempt(self, action) -> AttemptResult:
+        """One attempt. `action`: a SupportAction or 12-vector; None = no support (the sanity floor);
+        an InvalidAction instance records a failed attempt with its reason (e.g. a method that crashed)."""
         start = self.base_pose()
-        base_cloud = self._last_base_cloud()
-        try:
-            act = validate_action(action, base_cloud, self.cfg.point_tolerance)
-            force, touched = self._execute_support(act)
-        except InvalidAction as e:
-            self._park_gripper()
-            return self._score(AttemptResult(False, e.reason), start)
-        res = AttemptResult(True, "ok", contact_force=force, contact_with=touched)
+        if isinstance(action, InvalidAction):
+            return self._score(AttemptResult(False, action.reason), start)
+        if action is None:
+            res = AttemptResult(True, "ok", contact_with="none")
+        else:
+            try:
+                act = validate_action(action, self._last_base_cloud(), self.cfg.point_tolerance)
+                force, touched = self._execute_support(act)
+            except InvalidAction as e:
+                self._park_gripper()
+                return self._score(AttemptResult(False, e.reason), start)
+            res = AttemptResult(True, "ok", contact_force=force, contact_with=touched)
         self._run_operation(res, start)
         self._back_off()
         self._park_gripper()

@@ -13,13 +13,17 @@ class Observation:
 
     points: (P, N, 6) xyz + unit normal per part, part 0 = base, part 1 = operated (if any);
     p_op: (3,) operation point; tool_state: (7,) tool (operated part) pose [xyz, wxyz quaternion];
-    part_names: the catalog part ids in the order of `points`.
+    op_direction: (3,) unit vector of the tool's motion at p_op (rail: travel direction; lift: up;
+    screw: the angular velocity's direction, i.e. -axis when tightening clockwise about +axis);
+    part_names: the catalog part ids in the order of `points`; task: the task category.
     """
 
     points: np.ndarray
     p_op: np.ndarray
     tool_state: np.ndarray
+    op_direction: np.ndarray
     part_names: tuple[str, ...]
+    task: str
 
     @property
     def base_points(self) -> np.ndarray:

@@ -21,13 +21,23 @@ from .coupling import screw_joint, set_kinematic_target
 @register_env("A3D-Screw-v1", max_episode_steps=3)
 class ScrewEnv(A3DSupportEnv):
     task_category = "screw"
-    default_config = TaskConfig()
+    # tuned on desks (train): none 0 %, random ~35 %, heuristic ~70 % (docs/protocol.md)
+    default_config = TaskConfig(support_preload=8.0)
     default_op_speed = 180.0  # deg/s
 
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling
         return screw_joint(self.scene, a.base, a.operated, c.anchor, c.axis, a.spec.operated_pos,
                            c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq)
+
+    def operation_direction(self) -> np.ndarray:
+        return -(quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis))
+
+    def _task_state(self):
+        return self._prev_rel
+
+    def _restore_task_state(self, state) -> None:
+        self._prev_rel = state
 
     def _init_operation(self):
         self._prev_rel = 0.0

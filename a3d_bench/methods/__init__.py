@@ -1,0 +1,11 @@
+"""Support methods: one interface, a registry (`@register_method`), one file per method.
+
+    method = make_method("heuristic", seed=0)
+    decision = method.act(obs, context)      # -> Decision(action, scores)
+"""
+from __future__ import annotations
+
+from .base import ContextEntry, Decision, SupportMethod  # noqa: F401
+from .registry import list_methods, make_method, register_method  # noqa: F401
+
+from . import heuristic, none, oracle, random  # noqa: F401,E402  (register the built-in methods)

@@ -1,0 +1,46 @@
+"""The method interface: observation + interaction context -> support action (+ optional per-point scores)."""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..tasks.observation import Observation
+from ..tasks.support import SupportAction
+
+
+@dataclass(frozen=True)
+class ContextEntry:
+    """One earlier failed attempt of this episode: (O, u, m) plus its scalar outcome."""
+
+    observation: Observation
+    action: SupportAction | None
+    m: np.ndarray            # (3, 4) relative SE(3) of the base over the attempt
+    translation: float
+    rotation: float
+    reason: str
+
+
+@dataclass(frozen=True)
+class Decision:
+    action: SupportAction | None          # None = do not support
+    scores: np.ndarray | None = None      # (N,) per base point in [0, 1], for visualisation
+    candidates: np.ndarray | None = None  # (K, 3) points the method considered best
+
+
+class SupportMethod(ABC):
+    """Base class. `needs_env` methods (the oracle) also receive the env to simulate what-ifs."""
+
+    name = "method"
+    needs_env = False
+
+    def reset(self, episode_seed: int) -> None:
+        """Called at the start of every episode (re-seed internal randomness here)."""
+
+    @abstractmethod
+    def act(self, obs: Observation, context: list[ContextEntry], env=None) -> Decision:
+        ...
+
+    def config(self) -> dict:
+        return {}

@@ -1,0 +1,86 @@
+"""`heuristic`: hand-written geometric rules per task category (geometry only, never part ids).
+
+screw  : press straight down on the top surface at the point farthest from the screw axis
+         (largest lever arm against the thread torque);
+push/pull: block the base on the face it is dragged toward (outward normal along the tool's
+         motion), the point nearest the line of force, approached from 30 deg above;
+pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp.
+Points within `avoid_radius` of an earlier failed support are skipped (simple use of context).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..tasks.support import make_action
+from .base import Decision, SupportMethod
+from .registry import register_method
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+def tilt_up(n: np.ndarray, elevation_deg: float) -> np.ndarray:
+    """(N, 3) normals -> their horizontal part raised to `elevation_deg` (vertical ones -> up)."""
+    h = n.copy()
+    h[:, 2] = 0.0
+    norm = np.linalg.norm(h, axis=1, keepdims=True)
+    e = np.deg2rad(elevation_deg)
+    out = np.cos(e) * h / np.maximum(norm, 1e-9) + np.sin(e) * UP
+    out[norm[:, 0] < 1e-6] = UP
+    return out
+
+
+def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
+    """Per-point score (higher = better, -inf = not allowed) and per-point direction, for obs.task."""
+    pts = obs.base_points.astype(np.float64)
+    xyz, nrm = pts[:, :3], pts[:, 3:6]
+    f = np.asarray(obs.op_direction, dtype=np.float64)
+    rel = xyz - obs.p_op
+    dirs = nrm.copy()
+    if obs.task == "screw":
+        axis = f / np.linalg.norm(f)
+        lever = np.linalg.norm(rel - (rel @ axis)[:, None] * axis, axis=1)
+        score = np.where(nrm @ UP > 0.8, lever, -np.inf)
+        dirs[:] = UP
+    elif obs.task in ("push", "pull"):
+        facing = nrm @ f
+        lateral = np.linalg.norm(rel - (rel @ f)[:, None] * f, axis=1)
+        score = np.where(facing > 0.8, -lateral + 0.2 * xyz[:, 2], -np.inf)
+        dirs = tilt_up(nrm, 30.0)
+    elif obs.task == "pickup":
+        z = xyz[:, 2]
+        top = z >= z.min() + 0.9 * (z.max() - z.min())
+        far = np.linalg.norm(rel[:, :2], axis=1)
+        score = np.where(top, far, -np.inf)
+        dirs[:] = UP
+    else:
+        raise ValueError(f"no heuristic for task {obs.task!r}; valid: screw, push, pull, pickup")
+    return score, dirs
+
+
+@register_method("heuristic")
+class HeuristicSupport(SupportMethod):
+    name = "heuristic"
+
+    def __init__(self, seed: int = 0, avoid_radius: float = 0.05):
+        self.avoid_radius = avoid_radius
+
+    def act(self, obs, context, env=None) -> Decision:
+        score, dirs = heuristic_scores(obs)
+        xyz = obs.base_points[:, :3]
+        for c in context:
+            if c.action is not None:
+                score = np.where(np.linalg.norm(xyz - c.action.point, axis=1) < self.avoid_radius, -np.inf, score)
+        if not np.isfinite(score).any():
+            score, dirs = heuristic_scores(obs)  # everything excluded: fall back to the plain rule
+        if not np.isfinite(score).any():
+            return Decision(None)
+        i = int(np.argmax(score))
+        finite = np.isfinite(score)
+        vis = np.zeros(len(score))
+        if finite.any():
+            s = score[finite]
+            vis[finite] = (s - s.min()) / max(s.max() - s.min(), 1e-9)
+        return Decision(make_action(xyz[i], dirs[i]), scores=vis, candidates=xyz[np.argsort(-score)[:10]])
+
+    def config(self) -> dict:
+        return {"avoid_radius": self.avoid_radius}

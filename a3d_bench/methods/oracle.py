@@ -1,0 +1,58 @@
+"""`oracle`: tries many candidate supports from the saved simulator state and executes the best.
+
+Candidates: `n_random` random supports plus the heuristic's top points with jittered
+directions. Each is simulated from a snapshot of the env and scored by its reward (ties:
+smaller base motion). The headroom ceiling of the benchmark, and later a data source.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..tasks.support import make_action
+from .base import Decision, SupportMethod
+from .heuristic import heuristic_scores
+from .random import perturb_direction
+from .registry import register_method
+
+
+@register_method("oracle")
+class OracleSupport(SupportMethod):
+    name = "oracle"
+    needs_env = True
+
+    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8):
+        self.seed, self.n_random, self.n_heuristic = seed, n_random, n_heuristic
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self, episode_seed: int) -> None:
+        self.rng = np.random.default_rng([self.seed, episode_seed, 7])
+
+    def candidates(self, obs) -> list:
+        pts = obs.base_points.astype(np.float64)
+        out = []
+        for i in self.rng.integers(len(pts), size=self.n_random):
+            out.append(make_action(pts[i, :3], perturb_direction(pts[i, 3:6], 30.0, self.rng)))
+        score, dirs = heuristic_scores(obs)
+        order = np.argsort(-score)
+        top = [i for i in order[: max(1, 4 * self.n_heuristic)] if np.isfinite(score[i])]
+        for k, i in enumerate(top[:: max(1, len(top) // max(1, self.n_heuristic))][: self.n_heuristic]):
+            d = dirs[i] if k == 0 else perturb_direction(dirs[i], 20.0, self.rng)
+            out.append(make_action(pts[i, :3], d))
+        return out
+
+    def act(self, obs, context, env=None) -> Decision:
+        if env is None:
+            raise ValueError("the oracle needs the env (it simulates candidates from saved state)")
+        snap = env.snapshot()
+        best, best_key, pts = None, None, []
+        for cand in self.candidates(obs):
+            res = env.run_attempt(cand)
+            env.restore(snap)
+            key = (res.reward, res.success, -res.max_translation - res.max_rotation / 100.0)
+            pts.append(cand.point)
+            if best_key is None or key > best_key:
+                best, best_key = cand, key
+        return Decision(best, candidates=np.asarray(pts))
+
+    def config(self) -> dict:
+        return {"seed": self.seed, "n_random": self.n_random, "n_heuristic": self.n_heuristic}

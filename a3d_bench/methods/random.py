@@ -1,0 +1,44 @@
+"""`random`: a uniform base point; direction = its normal tilted by up to `max_tilt` deg, kept upward."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..tasks.support import make_action
+from .base import Decision, SupportMethod
+from .registry import register_method
+
+
+def perturb_direction(n: np.ndarray, max_tilt_deg: float, rng: np.random.Generator) -> np.ndarray:
+    """Rotate unit n by a uniform angle in [0, max_tilt] about a random axis perpendicular to n.
+    Works for vertical normals too (no atan2 of a zero horizontal component); the result is
+    reflected to point upward (z >= 0) since the gripper cannot come from below the table."""
+    n = n / np.linalg.norm(n)
+    a = rng.normal(size=3)
+    a -= a.dot(n) * n
+    a /= np.linalg.norm(a)
+    t = np.deg2rad(rng.uniform(0, max_tilt_deg))
+    d = np.cos(t) * n + np.sin(t) * np.cross(a, n)
+    if d[2] < 0:
+        d[2] = -d[2]
+    return d / np.linalg.norm(d)
+
+
+@register_method("random")
+class RandomSupport(SupportMethod):
+    name = "random"
+
+    def __init__(self, seed: int = 0, max_tilt: float = 30.0):
+        self.seed, self.max_tilt = seed, max_tilt
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self, episode_seed: int) -> None:
+        self.rng = np.random.default_rng([self.seed, episode_seed])
+
+    def act(self, obs, context, env=None) -> Decision:
+        pts = obs.base_points
+        i = int(self.rng.integers(len(pts)))
+        d = perturb_direction(pts[i, 3:6].astype(np.float64), self.max_tilt, self.rng)
+        return Decision(make_action(pts[i, :3], d, roll=float(self.rng.uniform(-np.pi, np.pi))))
+
+    def config(self) -> dict:
+        return {"seed": self.seed, "max_tilt": self.max_tilt}
