@@ -3,7 +3,7 @@
 screw  : press straight down on the top surface at the point farthest from the screw axis
          (largest lever arm against the thread torque);
 push/pull: block the base on the face it is dragged toward (outward normal along the tool's
-         motion), the point nearest the line of force, approached from 30 deg above;
+         motion), high on that face and near the line of force, approached from 45 deg above;
 pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp.
 Points within `avoid_radius` of an earlier failed support are skipped (simple use of context).
 """
@@ -44,8 +44,9 @@ def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
     elif obs.task in ("push", "pull"):
         facing = nrm @ f
         lateral = np.linalg.norm(rel - (rel @ f)[:, None] * f, axis=1)
-        score = np.where(facing > 0.8, -lateral + 0.2 * xyz[:, 2], -np.inf)
-        dirs = tilt_up(nrm, 30.0)
+        # prefer the top of the blocking face: the gripper stays clear of the moving part below
+        score = np.where(facing > 0.8, xyz[:, 2] - 0.5 * lateral, -np.inf)
+        dirs = tilt_up(nrm, 45.0)
     elif obs.task == "pickup":
         z = xyz[:, 2]
         top = z >= z.min() + 0.9 * (z.max() - z.min())

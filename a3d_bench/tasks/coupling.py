@@ -24,14 +24,23 @@ def frame_with_x_along(axis) -> list[float]:
     return mat_to_quat(np.stack([x, y, z], axis=1)).tolist()
 
 
+ANGULAR_LOCK = (1e5, 1e3)  # N m / rad, N m s / rad
+
+
 def make_d6(scene, base, base_local: sapien.Pose, other, other_local: sapien.Pose):
-    """A D6 joint with every axis locked (free axes are opened by the caller)."""
+    """A D6 joint with every axis locked (free axes are opened by the caller).
+
+    Translations are locked with zero-width limits. SAPIEN 3.0's cone/pyramid limits left the
+    swing free in our measurements (and a zero twist limit was soft: 2.3 deg under 20 N m), so
+    rotations are held by stiff angular drives to the identity instead (0.01 deg under 20 N m).
+    """
     drive = scene.create_drive(base, base_local, other, other_local)
     px = drive._objs[0]
     for setter in (px.set_limit_x, px.set_limit_y, px.set_limit_z):
         setter(0.0, 0.0)
-    px.set_limit_cone(0.0, 0.0)
-    px.set_limit_twist(0.0, 0.0)
+    px.set_drive_property_swing(*ANGULAR_LOCK)
+    px.set_drive_property_twist(*ANGULAR_LOCK)
+    px.set_drive_target(sapien.Pose())
     return px
 
 
@@ -40,7 +49,6 @@ def screw_joint(scene, base, operated, anchor, axis, operated_pos, torque: float
     q = frame_with_x_along(axis)
     j = make_d6(scene, base, sapien.Pose(p=list(anchor), q=q), operated,
                 sapien.Pose(p=list(np.asarray(anchor) - np.asarray(operated_pos)), q=q))
-    j.set_limit_twist(-BIG, BIG)
     j.set_drive_property_twist(0.0, BIG, torque * dt)
     j.set_drive_velocity_target(np.zeros(3, dtype=np.float32), np.zeros(3, dtype=np.float32))
     return j
