@@ -107,6 +107,88 @@ def assets_render(out: Path = typer.Option(Path("docs/catalog-contact-sheet.png"
     typer.echo(f"wrote {contact_sheet(_catalog(root), out, size=size)}")
 
 
+def _parse_pairs(pairs: list[str], what: str) -> dict:
+    out = {}
+    for p in pairs:
+        if "=" not in p:
+            _fail(f"{what} {p!r} must look like key=value")
+        k, v = p.split("=", 1)
+        try:
+            out[k] = json.loads(v)
+        except json.JSONDecodeError:
+            out[k] = v
+    return out
+
+
+@app.command()
+def evaluate(
+    method: str = typer.Option(..., "--method", "-m", help="registered method (see `a3d-bench methods`)"),
+    task: str = typer.Option("screw", "--task", "-t", help="screw | push | pull | pickup"),
+    split: str = typer.Option("train", "--split", "-s", help="train | test (unseen furniture types)"),
+    episodes: int = typer.Option(100, help="episodes per round"),
+    rounds: int = typer.Option(3, help="rounds (success is reported as mean +- std over rounds)"),
+    seed: int = typer.Option(0, help="base seed; episode seeds are derived from it and stored"),
+    out: Optional[Path] = typer.Option(None, help="results folder (default runs/eval/TASK-SPLIT-METHOD)"),
+    rerun: Optional[Path] = typer.Option(None, "--rerun", help="write a Rerun recording (.rrd) here"),
+    set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
+    method_arg: list[str] = typer.Option([], "--method-arg", help="method option key=value (repeatable)"),
+    quiet: bool = typer.Option(False, help="no progress bar"),
+) -> None:
+    """Run the protocol for one method on one task and split; store results; print the summary."""
+    from .eval.runner import EvalConfig, evaluate as run_eval, format_summary
+    from .methods.registry import UnknownMethod
+    from .tasks.config import ConfigError
+
+    try:
+        cfg = EvalConfig(task, method, split, episodes, rounds, seed, _parse_pairs(method_arg, "--method-arg"),
+                         _parse_pairs(set_, "--set"))
+        out = out or Path("runs/eval") / f"{task}-{split}-{method}"
+        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet)
+    except (ConfigError, CatalogError, UnknownMethod, TypeError) as e:
+        _fail(str(e))
+    typer.echo(format_summary(res["summary"]))
+    typer.echo(f"results: {out}")
+    if rerun is not None:
+        typer.echo(f"rerun recording: {rerun}  (open with `rerun {rerun}`)")
+
+
+@app.command()
+def methods() -> None:
+    """List the registered support methods."""
+    from .methods import list_methods
+
+    for m in list_methods():
+        typer.echo(m)
+
+
+@app.command()
+def tasks() -> None:
+    """List the tasks, their env ids and their train/test furniture types."""
+    from .tasks import TASKS
+
+    cat = _catalog(None)
+    for name, env_id in TASKS.items():
+        sp = cat.splits[name]
+        typer.echo(f"{name:7s} {env_id:15s} train: {', '.join(sp['train'])}; test: {', '.join(sp['test'])}")
+
+
+@app.command()
+def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding evaluation result folders"),
+           out: Optional[Path] = typer.Option(None, help="write the table as Markdown here")) -> None:
+    """Fill the paper-style results table (method x task x split success) from stored results."""
+    from .report import results_table, to_markdown
+
+    table = results_table(runs)
+    if table.empty:
+        _fail(f"no summary.json found under {runs}; run `a3d-bench evaluate` first")
+    md = to_markdown(table)
+    typer.echo(md)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(md + "\n")
+        typer.echo(f"wrote {out}")
+
+
 def main() -> None:
     app()
 

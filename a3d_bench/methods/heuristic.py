@@ -4,14 +4,15 @@ screw  : press straight down on the top surface at the point farthest from the s
          (largest lever arm against the thread torque);
 push/pull: block the base on the face it is dragged toward (outward normal along the tool's
          motion), high on that face and near the line of force, approached from 45 deg above;
-pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp.
+pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp,
+         fingers opening along the radial direction (across the wall).
 Points within `avoid_radius` of an earlier failed support are skipped (simple use of context).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..tasks.support import make_action
+from ..tasks.support import SupportAction, make_action, rotation_from_axes
 from .base import Decision, SupportMethod
 from .registry import register_method
 
@@ -76,12 +77,17 @@ class HeuristicSupport(SupportMethod):
         if not np.isfinite(score).any():
             return Decision(None)
         i = int(np.argmax(score))
+        action = make_action(xyz[i], dirs[i])
+        if obs.task == "pickup":  # fingers across the wall: open along the radial direction
+            radial = xyz[i] - xyz.mean(axis=0)
+            radial[2] = 0.0
+            action = SupportAction(np.asarray(xyz[i], dtype=np.float64), rotation_from_axes(dirs[i], radial))
         finite = np.isfinite(score)
         vis = np.zeros(len(score))
         if finite.any():
             s = score[finite]
             vis[finite] = (s - s.min()) / max(s.max() - s.min(), 1e-9)
-        return Decision(make_action(xyz[i], dirs[i]), scores=vis, candidates=xyz[np.argsort(-score)[:10]])
+        return Decision(action, scores=vis, candidates=xyz[np.argsort(-score)[:10]])
 
     def config(self) -> dict:
         return {"avoid_radius": self.avoid_radius}

@@ -2,6 +2,10 @@
 from __future__ import annotations
 
 from .config import ConfigError, TaskConfig  # noqa: F401
-from . import pull, push, screw  # noqa: F401  (register the envs)
+from .pickup import PickUpEnv
+from .pull import PullEnv
+from .push import PushEnv
+from .screw import ScrewEnv
 
-TASKS = {"screw": "A3D-Screw-v1", "push": "A3D-Push-v1", "pull": "A3D-Pull-v1"}
+ENV_CLASSES = {"screw": ScrewEnv, "push": PushEnv, "pull": PullEnv, "pickup": PickUpEnv}
+TASKS = {name: cls.env_id for name, cls in ENV_CLASSES.items()}

@@ -408,6 +408,7 @@ class A3DSupportEnv(BaseEnv):
         hand = tcp_start - TCP_OFFSET * z
         if hand[2] < 0.02 or tcp_start[2] < 0.0:
             raise InvalidAction("unreachable", "the gripper would start below the table (approach from below)")
+        before = self.get_state_dict()  # a colliding start pose must not push the parts around
         self.support.robot.set_root_pose(sapien.Pose(p=hand.tolist(), q=mat_to_quat(R).tolist()))
         finger = self._gripper_finger_target()
         n = len(self._root_joints) + len(self._finger_joints)
@@ -418,6 +419,7 @@ class A3DSupportEnv(BaseEnv):
         bodies = self._scene_bodies()
         f0, who = self._contact(bodies)
         if f0 > 1e-3:
+            self.set_state_dict(before)
             raise InvalidAction("collision", f"the gripper's start pose collides with {who}")
         per_step = cfg.support_speed / cfg.sim_freq
         s_max = cfg.support_clearance + cfg.support_max_overshoot
@@ -451,7 +453,6 @@ class A3DSupportEnv(BaseEnv):
         cfg = self.cfg
         dt = 1.0 / cfg.sim_freq
         substeps = cfg.sim_freq // cfg.control_freq
-        start_T = pose_to_mat(start)
         prev_yaw, yaw_acc = 0.0, 0.0
         t, t_max = 0.0, 2.0 * self.goal_amount() / self.op_speed + 1.0
         self._begin_operation()
@@ -461,14 +462,13 @@ class A3DSupportEnv(BaseEnv):
                 self.scene.step()
                 t += dt
             self.progress = self._measure_progress()
-            cur = self.base_pose()
-            rel = np.linalg.inv(start_T) @ pose_to_mat(cur)
+            dp, rel = self._deviation(start, self.base_pose())
             y = float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
             yaw_acc += (y - prev_yaw + 180.0) % 360.0 - 180.0
             prev_yaw = y
             res.yaw = yaw_acc
-            res.max_translation = max(res.max_translation, float(np.linalg.norm(cur[:3] - start[:3])))
-            res.max_rotation = max(res.max_rotation, rotation_angle_deg(rel[:3, :3]), abs(yaw_acc))
+            res.max_translation = max(res.max_translation, float(np.linalg.norm(dp)))
+            res.max_rotation = max(res.max_rotation, rotation_angle_deg(rel), abs(yaw_acc))
             if res.max_translation > cfg.max_translation or res.max_rotation > cfg.max_rotation:
                 res.reason = "displaced"
                 break
@@ -476,6 +476,11 @@ class A3DSupportEnv(BaseEnv):
         res.sim_time = t
 
     # hooks for the tasks
+    def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The base's unwanted motion since `start`: (3,) translation, (3, 3) rotation (start frame)."""
+        T0, T1 = pose_to_mat(start), pose_to_mat(cur)
+        return T1[:3, 3] - T0[:3, 3], T0[:3, :3].T @ T1[:3, :3]
+
     def _init_operation(self):
         """Put the operated part at its episode start (e.g. the drawer open for push)."""
 

@@ -66,3 +66,16 @@ def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: floa
 
 def set_kinematic_target(actor, pose: sapien.Pose) -> None:
     actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).set_kinematic_target(pose)
+
+
+def ball_joint(scene, holder, holder_local: sapien.Pose, body, body_local: sapien.Pose):
+    """A point-to-point grasp: translations locked, rotations free (a pinch the body can swing in)."""
+    drive = scene.create_drive(holder, holder_local, body, body_local)
+    px = drive._objs[0]
+    for setter in (px.set_limit_x, px.set_limit_y, px.set_limit_z):
+        setter(0.0, 0.0)
+    return px
+
+
+def remove_joint(px) -> None:
+    px.entity.remove_component(px)

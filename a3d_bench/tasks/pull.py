@@ -10,6 +10,7 @@ from .rail import RailEnv
 @register_env("A3D-Pull-v1", max_episode_steps=3)
 class PullEnv(RailEnv):
     task_category = "pull"
+    env_id = "A3D-Pull-v1"
     default_config = TaskConfig(support_preload=8.0, yaw_range=30.0, pos_noise=0.05)
     sign = 1.0
     start_open = False

@@ -21,6 +21,7 @@ from .coupling import screw_joint, set_kinematic_target
 @register_env("A3D-Screw-v1", max_episode_steps=3)
 class ScrewEnv(A3DSupportEnv):
     task_category = "screw"
+    env_id = "A3D-Screw-v1"
     # tuned on desks (train): none 0 %, random ~35 %, heuristic ~70 % (docs/protocol.md)
     default_config = TaskConfig(support_preload=8.0)
     default_op_speed = 180.0  # deg/s

@@ -57,6 +57,18 @@ def rotation_from_direction(d, roll: float = 0.0) -> np.ndarray:
     return np.stack([x, y, z], axis=1)
 
 
+def rotation_from_axes(d, finger_axis) -> np.ndarray:
+    """R with R[:, 2] = -d and the finger-opening axis R[:, 0] as close as possible to finger_axis."""
+    z = -np.asarray(d, dtype=np.float64)
+    z /= np.linalg.norm(z)
+    x = np.asarray(finger_axis, dtype=np.float64)
+    x = x - x.dot(z) * z
+    if np.linalg.norm(x) < 1e-6:
+        return rotation_from_direction(d)
+    x /= np.linalg.norm(x)
+    return np.stack([x, np.cross(z, x), z], axis=1)
+
+
 def make_action(point, direction, roll: float = 0.0) -> SupportAction:
     return SupportAction(np.asarray(point, dtype=np.float64), rotation_from_direction(direction, roll))
 

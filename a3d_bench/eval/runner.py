@@ -1,0 +1,131 @@
+"""`evaluate`: rounds x episodes of one method on one task and split; results, config and summary on disk.
+
+Output folder:
+    config.json     the full evaluation config, task config, method config, versions, seeds
+    episodes.csv    one row per episode (seed, assembly, success, attempts, ...)
+    attempts.csv    one row per attempt (outcome, m (12), reward, p_sp, direction, ...)
+    summary.json    success mean +- std over rounds, first-attempt success, attempts, displacement
+"""
+from __future__ import annotations
+
+import json
+import platform
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pandas as pd
+from tqdm.auto import tqdm
+
+from .. import __version__
+from ..methods import list_methods, make_method
+from ..parts.catalog import SPLIT_NAMES, Catalog
+from ..tasks import TASKS
+from ..tasks.config import ConfigError
+from .protocol import episode_seed, run_episode
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    task: str
+    method: str
+    split: str = "train"
+    episodes: int = 100
+    rounds: int = 3
+    seed: int = 0
+    method_kwargs: dict = field(default_factory=dict)
+    task_overrides: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.task not in TASKS:
+            raise ConfigError(f"unknown task {self.task!r}; valid: {', '.join(TASKS)}")
+        if self.method not in list_methods():
+            raise ConfigError(f"unknown method {self.method!r}; valid: {', '.join(list_methods())}")
+        if self.split not in SPLIT_NAMES:
+            raise ConfigError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
+        if self.episodes < 1 or self.rounds < 1:
+            raise ConfigError(f"episodes and rounds must be >= 1, got {self.episodes} and {self.rounds}")
+
+
+def make_env(task: str, split: str, overrides: dict | None = None, catalog: Catalog | None = None, **kwargs):
+    """gym.make of a task with its default config updated by `overrides` (validated)."""
+    if task not in TASKS:
+        raise ConfigError(f"unknown task {task!r}; valid: {', '.join(TASKS)}")
+    env_id = TASKS[task]
+    from ..tasks import ENV_CLASSES
+
+    cfg = ENV_CLASSES[task].default_config.with_(**(overrides or {}))
+    return gym.make(env_id, split=split, config=cfg, catalog=catalog, render_backend="cpu", **kwargs)
+
+
+def summarize(episodes: pd.DataFrame, attempts: pd.DataFrame) -> dict:
+    per_round = episodes.groupby("round")["success"].mean()
+    return {
+        "episodes": int(len(episodes)), "rounds": int(episodes["round"].nunique()),
+        "success_mean": float(per_round.mean()), "success_std": float(per_round.std(ddof=0)),
+        "first_attempt_success": float(episodes["first_attempt_success"].mean()),
+        "mean_attempts": float(episodes["attempts"].mean()),
+        "invalid_attempt_rate": float((~attempts["valid"]).mean()) if len(attempts) else 0.0,
+        "median_max_translation_cm": float(attempts["max_translation"].median() * 100) if len(attempts) else 0.0,
+        "median_max_rotation_deg": float(attempts["max_rotation"].median()) if len(attempts) else 0.0,
+        "success_by_furniture": {k: float(v) for k, v in episodes.groupby("furniture_type")["success"].mean().items()},
+    }
+
+
+def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
+             catalog: Catalog | None = None) -> dict:
+    env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
+    u = env.unwrapped
+    method = make_method(cfg.method, **cfg.method_kwargs)
+    recorder = None
+    if rerun is not None:
+        from ..viz.rerun_log import EpisodeRecorder
+
+        recorder = EpisodeRecorder(rerun)
+    ep_rows, at_rows = [], []
+    total = cfg.rounds * cfg.episodes
+    bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
+    successes = 0
+    try:
+        for r in range(cfg.rounds):
+            for i in range(cfg.episodes):
+                seed = episode_seed(cfg.seed, r, i)
+                rec = run_episode(env, method, seed)
+                ep_rows.append({"round": r, "episode": i, **rec.row()})
+                for a in rec.attempts:
+                    row = {"round": r, "episode": i, "assembly": rec.assembly,
+                           "furniture_type": rec.furniture_type, **a.row()}
+                    at_rows.append(row)
+                    if recorder is not None:
+                        recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
+                successes += rec.success
+                bar.update(1)
+                bar.set_postfix(success=f"{successes / bar.n:.2f}")
+    finally:
+        bar.close()
+        if recorder is not None:
+            recorder.close()
+        env.close()
+    episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
+    summary = summarize(episodes, attempts)
+    summary.update(task=cfg.task, method=cfg.method, split=cfg.split)
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        full = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
+                "catalog_version": u.catalog.catalog_version, "a3d_bench_version": __version__,
+                "python": platform.python_version(),
+                "seeds": [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]}
+        (out / "config.json").write_text(json.dumps(full, indent=1, default=str))
+        episodes.to_csv(out / "episodes.csv", index=False)
+        attempts.to_csv(out / "attempts.csv", index=False)
+        (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    return {"summary": summary, "episodes": episodes, "attempts": attempts}
+
+
+def format_summary(s: dict) -> str:
+    return (f"{s['method']} on {s['task']}/{s['split']}: success {100 * s['success_mean']:.1f} % "
+            f"+- {100 * s['success_std']:.1f} over {s['rounds']} round(s) x {s['episodes'] // s['rounds']} episodes; "
+            f"first attempt {100 * s['first_attempt_success']:.1f} %; mean attempts {s['mean_attempts']:.2f}; "
+            f"median base motion {s['median_max_translation_cm']:.2f} cm / {s['median_max_rotation_deg']:.2f} deg")

@@ -1,0 +1,117 @@
+"""`A3D-PickUp-v1`: the tool grasps one side of an object and lifts; the support gripper must grasp
+another point and lift with it so the object rises level.
+
+The tool's grasp is idealised as a ball joint (translations locked, rotations free) at the
+coupling anchor, driven up at `op_speed` m/s by `amount` m. The support gripper approaches with
+open fingers, closes them on the object (real finger contact and friction) and follows the
+same lift. Alone, the object swings about the tool's grasp and tilts past the threshold.
+Motion is judged relative to the lift: horizontal drift of the object's centre and its tilt.
+"""
+from __future__ import annotations
+
+import numpy as np
+import sapien
+from mani_skill.utils.registration import register_env
+
+from ..geometry import pose_to_mat, quat_to_mat
+from .base_env import A3DSupportEnv
+from .config import TaskConfig
+from .coupling import ball_joint, remove_joint, set_kinematic_target
+
+OPEN, CLOSED = 0.04, -0.01
+
+
+@register_env("A3D-PickUp-v1", max_episode_steps=3)
+class PickUpEnv(A3DSupportEnv):
+    task_category = "pickup"
+    env_id = "A3D-PickUp-v1"
+    default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
+    default_op_speed = 0.1  # m/s
+
+    def _load_task_objects(self):
+        b = self.scene.create_actor_builder()
+        b.add_sphere_collision(radius=0.005, is_trigger=True)  # a handle for the grasp joint, touches nothing
+        b.initial_pose = sapien.Pose(p=[0, -3.0, 1.0])
+        self.anchor = b.build_kinematic("tool_anchor")
+        self._tool_joint = None
+        self._lifting = False
+
+    def operation_direction(self) -> np.ndarray:
+        return np.array([0.0, 0.0, 1.0])
+
+    def tool_state(self) -> np.ndarray:
+        return self.anchor.pose.raw_pose[0].numpy().astype(np.float64)
+
+    def _gripper_finger_target(self) -> float:
+        return OPEN
+
+    def _centre_local(self) -> np.ndarray:
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        return (lo + hi) / 2
+
+    def _init_operation(self):
+        self._release_tool()
+        self.anchor.set_pose(sapien.Pose(p=[0, -3.0, 1.0]))
+
+    def _release_tool(self):
+        if self._tool_joint is not None:
+            remove_joint(self._tool_joint)
+            self._tool_joint = None
+
+    def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The base's motion net of the commanded lift: (3,) translation and (3, 3) rotation."""
+        c = self._centre_local()
+        T0, T1 = pose_to_mat(start), pose_to_mat(cur)
+        d = (T1[:3, :3] @ c + T1[:3, 3]) - (T0[:3, :3] @ c + T0[:3, 3])
+        d[2] -= self.progress
+        return d, T0[:3, :3].T @ T1[:3, :3]
+
+    def _begin_operation(self):
+        p = self.operation_point()
+        self._anchor_pose = sapien.Pose(p=p.tolist())
+        self.anchor.set_pose(self._anchor_pose)
+        b = self.base_pose()
+        local = quat_to_mat(b[3:]).T @ (p - b[:3])
+        self._tool_joint = ball_joint(self.scene, self.anchor, sapien.Pose(), self.active.base,
+                                      sapien.Pose(p=local.tolist()))
+        self._start_centre_z = self._centre_z()
+        # close the support's fingers on the object before lifting
+        hold = getattr(self, "_hold_s", None)
+        self._support_active = hold is not None and self.support.robot.pose.raw_pose[0, 2] < 2.0
+        if self._support_active:
+            self._R = quat_to_mat(self.support.robot.pose.raw_pose[0].numpy()[3:])
+            for k in range(int(0.3 * self.cfg.sim_freq)):
+                f = OPEN + (CLOSED - OPEN) * min(1.0, (k + 1) / (0.2 * self.cfg.sim_freq))
+                self._set_gripper_targets(np.array([0, 0, hold, 0, 0, 0]), f)
+                self.scene.step()
+        self._lift = 0.0
+
+    def _centre_z(self) -> float:
+        return float(self.world_from_base(self._centre_local())[2])
+
+    def _support_targets(self, lift: float) -> np.ndarray:
+        up_root = self._R.T @ np.array([0.0, 0.0, 1.0])
+        return np.r_[np.array([0.0, 0.0, self._hold_s]) + lift * up_root, np.zeros(3)]
+
+    def _operation_step(self, dt: float):
+        self._lift = min(self._lift + self.op_speed * dt, self.goal_amount() * 1.02)
+        self._anchor_pose = sapien.Pose(p=self._anchor_pose.p + np.array([0, 0, self.op_speed * dt]))
+        set_kinematic_target(self.anchor, self._anchor_pose)
+        if self._support_active:
+            self._set_gripper_targets(self._support_targets(self._lift)[:6], CLOSED)
+
+    def _measure_progress(self) -> float:
+        return max(0.0, self._centre_z() - self._start_centre_z)
+
+    def _back_off(self):
+        """Lower the object back onto the table, then let go with both hands."""
+        steps = int(self._lift / self.op_speed * self.cfg.sim_freq) + 1
+        for _ in range(steps):
+            self._lift = max(0.0, self._lift - self.op_speed / self.cfg.sim_freq)
+            self._anchor_pose = sapien.Pose(p=self._anchor_pose.p - np.array([0, 0, self.op_speed / self.cfg.sim_freq]))
+            set_kinematic_target(self.anchor, self._anchor_pose)
+            if self._support_active:
+                self._set_gripper_targets(self._support_targets(self._lift)[:6], CLOSED)
+            self.scene.step()
+        self._release_tool()
+        self._support_active = False

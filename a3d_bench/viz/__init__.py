@@ -1,0 +1,1 @@
+"""Visualisation: Rerun recordings of episodes (point clouds, affordance, supports, displacement)."""
