@@ -86,7 +86,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     ep_rows, at_rows = [], []
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
-    successes = 0
+    successes, done = 0, 0
     try:
         for r in range(cfg.rounds):
             for i in range(cfg.episodes):
@@ -100,8 +100,9 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                     if recorder is not None:
                         recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
                 successes += rec.success
+                done += 1
                 bar.update(1)
-                bar.set_postfix(success=f"{successes / bar.n:.2f}")
+                bar.set_postfix(success=f"{successes / done:.2f}")
     finally:
         bar.close()
         if recorder is not None:

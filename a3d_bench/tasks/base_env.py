@@ -1,9 +1,9 @@
 """The shared dual-arm support scene and the attempt protocol, common to the four tasks.
 
 Scene: the work table (top at z = 0), a Panda tool arm, the floating Panda support gripper
-(root PD stiffness from the config) and every assembly of the chosen split, parked on a
-storage slab out of view. `reset` moves one assembly (chosen by the seed) to the work area
-with a random pose. One `step(action)` is one support attempt:
+(root PD stiffness from the config) and one assembly of the chosen split. The scene is rebuilt
+at every reset (the seed picks the assembly, then its random pose): only a fresh PhysX scene
+makes an episode bit-identical given its seed. One `step(action)` is one support attempt:
 
   1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d;
      reject a start pose in collision;
@@ -12,7 +12,8 @@ with a random pose. One `step(action)` is one support attempt:
   3. run the operation (task-specific: the operated part is driven as if held by the tool;
      the base is a free body moved only by physics) while tracking the base's motion;
      stop early when it passes `max_translation` / `max_rotation`;
-  4. back off (the support gripper retracts), measure m = the base's relative SE(3) over the
+  4. back off (the support gripper retracts, the tool returns the part to its start: every
+     attempt performs the whole operation), measure m = the base's relative SE(3) over the
      attempt, compute goal completion and the reward, take a new observation.
 
 Cameras render only in `observe()`, never during physics steps.
@@ -38,8 +39,7 @@ from .config import TaskConfig
 from .observation import Observation, fuse_camera_points
 from .support import InvalidAction, SupportAction, validate_action
 
-PARK_Y = 4.0          # storage row for idle assemblies (out of every camera's view)
-PARK_SPACING = 1.6
+HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
 GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])
 TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
 
@@ -76,8 +76,7 @@ class Assembly:
     spec: AssemblySpec
     base: object
     operated: object | None
-    joint: object | None       # PhysxDriveComponent base <-> operated (or tool anchor <-> base for pick-up)
-    park: sapien.Pose
+    joint: object | None       # PhysxDriveComponent base <-> operated
 
 
 class A3DSupportEnv(BaseEnv):
@@ -111,6 +110,9 @@ class A3DSupportEnv(BaseEnv):
         self.progress = 0.0
         support = support_gripper_class(self.cfg.support_stiffness, self.cfg.support_damping,
                                         self.cfg.support_force_limit)
+        # rebuild the scene every episode: PhysX keeps contact caches across teleports, so only a
+        # fresh scene makes an episode bit-identical given its seed (+0.2 s per episode)
+        kwargs.setdefault("reconfiguration_freq", 1)
         kwargs.setdefault("obs_mode", "none")
         kwargs.setdefault("sim_backend", "physx_cpu")
         self._constructed = False  # BaseEnv.__init__ calls reset() and wants its own obs format
@@ -141,33 +143,30 @@ class A3DSupportEnv(BaseEnv):
         super()._load_agent(options, [TOOL_BASE, GRIPPER_PARK])
 
     def _load_scene(self, options: dict):
+        """Build the table and this episode's assembly (chosen by the episode seed or options)."""
         build_table(self.scene)
-        n = len(self.specs)
-        # the storage slab under the parked assemblies
-        b = self.scene.create_actor_builder()
-        b.add_box_collision(sapien.Pose(p=[n * PARK_SPACING / 2, PARK_Y, -0.05]),
-                            half_size=(n * PARK_SPACING / 2 + 1, 1.0, 0.05))
-        b.initial_pose = sapien.Pose()
-        b.build_static("storage")
-        self.assemblies: list[Assembly] = []
-        for i, spec in enumerate(self.specs):
-            park = sapien.Pose(p=[(i + 0.5) * PARK_SPACING, PARK_Y, 0.0])
-            base = build_part(self.scene, self.catalog, spec.base_part, f"a{i}-base", park)
-            operated = None
-            if spec.operated_part is not None:
-                operated = build_part(self.scene, self.catalog, spec.operated_part, f"a{i}-op",
-                                      park * sapien.Pose(p=list(spec.operated_pos)), kinematic=True)
-            self.assemblies.append(Assembly(spec, base, operated, None, park))
+        options = options or {}
+        if options.get("assembly") is not None:
+            ids = [a.id for a in self.specs]
+            if options["assembly"] not in ids:
+                raise CatalogError(f"assembly {options['assembly']!r} not in this env's split; valid: {', '.join(ids)}")
+            spec = self.specs[ids.index(options["assembly"])]
+        else:
+            spec = self.specs[int(self._rng.integers(len(self.specs)))]
+        base = build_part(self.scene, self.catalog, spec.base_part, "base", HOLD_POSE)
+        operated = None
+        if spec.operated_part is not None:
+            operated = build_part(self.scene, self.catalog, spec.operated_part, "operated",
+                                  HOLD_POSE * sapien.Pose(p=list(spec.operated_pos)), kinematic=True)
+        self.active = Assembly(spec, base, operated, None)
         self._load_task_objects()
-        self._gripper_links = None
 
     def _load_task_objects(self):
         """Hook for task-specific actors (e.g. the pick-up tool anchor)."""
 
     def _after_reconfigure(self, options):
         super()._after_reconfigure(options)
-        for a in self.assemblies:
-            a.joint = self._make_coupling(a)
+        self.active.joint = self._make_coupling(self.active)
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
@@ -193,16 +192,6 @@ class A3DSupportEnv(BaseEnv):
         return self.observe(), self._info()
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
-        options = options or {}
-        if self.active is not None:
-            self._place(self.active, self.active.park)
-        if "assembly" in options:
-            ids = [a.spec.id for a in self.assemblies]
-            if options["assembly"] not in ids:
-                raise CatalogError(f"assembly {options['assembly']!r} not loaded; valid: {', '.join(ids)}")
-            self.active = self.assemblies[ids.index(options["assembly"])]
-        else:
-            self.active = self.assemblies[int(self._rng.integers(len(self.assemblies)))]
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
         centre = (lo + hi) / 2
         yaw = np.deg2rad(self._rng.uniform(-self.cfg.yaw_range, self.cfg.yaw_range))
@@ -314,6 +303,8 @@ class A3DSupportEnv(BaseEnv):
             raise RuntimeError("episode finished (success or attempts exhausted): call reset()")
         result = self.run_attempt(action)
         self.attempt_index += 1
+        self.progress = 0.0
+        self._init_operation()  # the tool has returned the part: the next observation shows the start
         self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
         obs = self.observe()
         return obs, result.reward, self.episode_done, False, self._info(result)
@@ -326,6 +317,9 @@ class A3DSupportEnv(BaseEnv):
     def run_attempt(self, action) -> AttemptResult:
         """One attempt. `action`: a SupportAction or 12-vector; None = no support (the sanity floor);
         an InvalidAction instance records a failed attempt with its reason (e.g. a method that crashed)."""
+        # every attempt performs the whole operation: the tool has returned the part to its start
+        self.progress = 0.0
+        self._init_operation()
         start = self.base_pose()
         if isinstance(action, InvalidAction):
             return self._score(AttemptResult(False, action.reason), start)
@@ -482,7 +476,15 @@ class A3DSupportEnv(BaseEnv):
         return T1[:3, 3] - T0[:3, 3], T0[:3, :3].T @ T1[:3, :3]
 
     def _init_operation(self):
-        """Put the operated part at its episode start (e.g. the drawer open for push)."""
+        """Put the operated part at its start relative to the current base pose (e.g. the drawer
+        open for push); called at reset and before every attempt."""
+        a = self.active
+        if a.operated is not None:
+            b = self.base_pose()
+            a.operated.set_pose(sapien.Pose(p=b[:3], q=b[3:]) * sapien.Pose(p=list(self._operated_start_local())))
+
+    def _operated_start_local(self) -> np.ndarray:
+        return np.asarray(self.active.spec.operated_pos)
 
     def _begin_operation(self):
         pass

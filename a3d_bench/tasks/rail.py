@@ -38,11 +38,12 @@ class RailEnv(A3DSupportEnv):
         local = quat_to_mat(b[3:]).T @ (o[:3] - b[:3]) - np.asarray(self.active.spec.operated_pos)
         return float(local @ np.asarray(self.active.spec.coupling.axis))
 
-    def _init_operation(self):
+    def _operated_start_local(self) -> np.ndarray:
+        a = self.active
+        offset = np.asarray(a.spec.operated_pos)
         if self.start_open:
-            a = self.active
-            offset = np.asarray(a.spec.operated_pos) + a.spec.coupling.amount * np.asarray(a.spec.coupling.axis)
-            a.operated.set_pose(self.base_start * sapien.Pose(p=offset.tolist()))
+            offset = offset + a.spec.coupling.amount * np.asarray(a.spec.coupling.axis)
+        return offset
 
     def _begin_operation(self):
         raw = self.active.operated.pose.raw_pose[0].numpy()

@@ -22,8 +22,8 @@ from .coupling import screw_joint, set_kinematic_target
 class ScrewEnv(A3DSupportEnv):
     task_category = "screw"
     env_id = "A3D-Screw-v1"
-    # tuned on desks (train): none 0 %, random ~35 %, heuristic ~70 % (docs/protocol.md)
-    default_config = TaskConfig(support_preload=8.0)
+    # preload tuned on desks (train) so that support placement decides: see docs/results.md
+    default_config = TaskConfig(support_preload=10.0)
     default_op_speed = 180.0  # deg/s
 
     def _make_coupling(self, a: Assembly):
@@ -41,6 +41,7 @@ class ScrewEnv(A3DSupportEnv):
         self._prev_rel = state
 
     def _init_operation(self):
+        super()._init_operation()
         self._prev_rel = 0.0
 
     def _relative_angle(self) -> float:
