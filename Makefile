@@ -4,7 +4,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 DEMO_OUT ?= runs/demo
 
-.PHONY: setup demo test test-slow clean-venv
+.PHONY: setup demo test test-slow benchmark clean-venv
 
 setup:
 	@bash scripts/setup.sh
@@ -14,6 +14,15 @@ demo: setup
 	$(BIN)/a3d-bench assets verify
 	$(BIN)/a3d-bench doctor
 	$(BIN)/a3d-bench assets render --out $(DEMO_OUT)/catalog-contact-sheet.png
+	$(BIN)/a3d-bench evaluate --method random --task screw --split train --episodes 5 --rounds 1 \
+		--out $(DEMO_OUT)/eval/screw-train-random --rerun $(DEMO_OUT)/screw-random.rrd
+	$(BIN)/a3d-bench evaluate --method heuristic --task screw --split train --episodes 5 --rounds 1 \
+		--out $(DEMO_OUT)/eval/screw-train-heuristic --rerun $(DEMO_OUT)/screw-heuristic.rrd
+	$(BIN)/a3d-bench report --runs $(DEMO_OUT)/eval
+	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd (open with: $(BIN)/rerun FILE)"
+
+benchmark: setup
+	$(BIN)/python benchmarks/trials.py
 
 test: setup
 	$(BIN)/python -m pytest

@@ -115,6 +115,7 @@ class A3DSupportEnv(BaseEnv):
         kwargs.setdefault("reconfiguration_freq", 1)
         kwargs.setdefault("obs_mode", "none")
         kwargs.setdefault("sim_backend", "physx_cpu")
+        self.SUPPORTED_ROBOTS = [("panda", support)]  # this instance's support-gripper class
         self._constructed = False  # BaseEnv.__init__ calls reset() and wants its own obs format
         super().__init__(*args, robot_uids=("panda", support), **kwargs)
         self._constructed = True

@@ -1,0 +1,77 @@
+"""`evaluate` end to end at small size: results on disk, summary, the Rerun recording read back, report."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+from typer.testing import CliRunner
+
+from a3d_bench.cli import app
+from a3d_bench.eval.protocol import run_episode
+from a3d_bench.eval.runner import EvalConfig, evaluate, make_env
+from a3d_bench.methods import make_method
+from a3d_bench.report import results_table
+
+RERUN = Path(sys.executable).with_name("rerun")
+
+
+def test_evaluate_writes_results_and_rerun(tmp_path):
+    out, rrd = tmp_path / "res", tmp_path / "run.rrd"
+    res = runner_invoke(["evaluate", "--method", "heuristic", "--task", "push", "--split", "train", "--episodes", "2",
+                         "--rounds", "2", "--seed", "5", "--out", str(out), "--rerun", str(rrd), "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert "success" in res.output and str(rrd) in res.output
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["eval"]["method"] == "heuristic" and len(cfg["seeds"]) == 4
+    assert cfg["task_config"]["support_stiffness"] == 1e4
+    eps = pd.read_csv(out / "episodes.csv")
+    att = pd.read_csv(out / "attempts.csv")
+    assert len(eps) == 4 and set(eps["round"]) == {0, 1}
+    assert len(att) >= 4 and {"m", "reward", "max_translation", "p_sp", "episode_seed"} <= set(att.columns)
+    assert all(len(json.loads(m)) == 12 for m in att["m"])
+    summary = json.loads((out / "summary.json").read_text())
+    assert 0.0 <= summary["success_mean"] <= 1.0 and summary["episodes"] == 4
+
+    env = {"RERUN_ANALYTICS": "0", "PATH": str(RERUN.parent)}
+    verify = subprocess.run([str(RERUN), "rrd", "verify", str(rrd)], capture_output=True, text=True, env=env)
+    assert verify.returncode == 0, verify.stderr
+    printed = subprocess.run([str(RERUN), "rrd", "print", str(rrd)], capture_output=True, text=True, env=env).stdout
+    for entity in ("/world/parts/base", "/world/parts/operated", "/world/p_op", "/world/support/point",
+                   "/world/support/direction", "/world/displacement", "/status", "/metrics/success"):
+        assert f"- {entity} -" in printed, entity
+
+    # a stored episode re-runs exactly from its seed
+    row = att.iloc[0]
+    env_ = make_env("push", "train")
+    try:
+        again = run_episode(env_, make_method("heuristic"), int(row["episode_seed"]))
+    finally:
+        env_.close()
+    assert abs(again.attempts[0].result.max_translation - row["max_translation"]) < 1e-9
+    assert again.attempts[0].result.reason == row["reason"]
+
+    table = results_table(tmp_path)
+    assert ("train", "push") in table.columns and "heuristic" in table.index
+
+
+def test_evaluate_bad_input_is_a_clear_error():
+    res = runner_invoke(["evaluate", "--method", "nope", "--task", "screw", "--episodes", "1"])
+    assert res.exit_code == 2 and "unknown method 'nope'" in res.output and "heuristic" in res.output
+    res = runner_invoke(["evaluate", "--method", "random", "--task", "drill", "--episodes", "1"])
+    assert res.exit_code == 2 and "valid: screw, push, pull, pickup" in res.output
+    res = runner_invoke(["evaluate", "--method", "random", "--split", "val", "--episodes", "1"])
+    assert res.exit_code == 2 and "valid: train, test" in res.output
+    res = runner_invoke(["evaluate", "--method", "random", "--episodes", "1", "--set", "support_presload=3"])
+    assert res.exit_code == 2 and "support_preload" in res.output
+
+
+def test_library_api_matches_cli_summary():
+    r = evaluate(EvalConfig("screw", "none", "train", episodes=2, rounds=1, seed=3), progress=False)
+    assert r["summary"]["success_mean"] == 0.0 and len(r["episodes"]) == 2
+
+
+def runner_invoke(args):
+    return CliRunner().invoke(app, args)
