@@ -11,9 +11,11 @@ from .parts.spec import CatalogError
 
 app = typer.Typer(help="a3d-bench: dual-arm assembly with adaptive support (A3D) — tasks, data, methods, reports.",
                   no_args_is_help=True, add_completion=False)
+dataset_app = typer.Typer(help="List, inspect and validate generated HDF5 datasets.", no_args_is_help=True)
 assets_app = typer.Typer(help="Build, verify, list, show and render the procedural part catalog.",
                          no_args_is_help=True)
 app.add_typer(assets_app, name="assets")
+app.add_typer(dataset_app, name="dataset")
 
 ROOT_OPT = typer.Option(None, "--root", help="assets folder (default: the repository's assets/)")
 
@@ -187,6 +189,78 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(md + "\n")
         typer.echo(f"wrote {out}")
+
+
+@app.command()
+def generate(
+    task: str = typer.Option(..., "--task", "-t", help="screw | push | pull | pickup"),
+    split: str = typer.Option("train", "--split", "-s", help="train | test"),
+    samples: int = typer.Option(1000, help="support attempts (rows) in the dataset"),
+    sampler: str = typer.Option("hybrid", help="random | heuristic | hybrid | oracle | method:NAME"),
+    random_weight: float = typer.Option(0.5, help="hybrid: probability of the random sampler per attempt"),
+    workers: int = typer.Option(1, help="worker processes, each with its own env"),
+    seed: int = typer.Option(0, help="dataset seed (episode i uses env seed seed*1000003+i)"),
+    out: Path = typer.Option(Path("datasets"), help="datasets root: OUT/NAME/VERSION/"),
+    name: str = typer.Option("", help="dataset name (default a3d-TASK-SPLIT)"),
+    version: str = typer.Option("1.0.0", help="dataset version X.Y.Z"),
+    set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
+    quiet: bool = typer.Option(False, help="no progress bar"),
+) -> None:
+    """Generate (or resume) the versioned HDF5 interaction dataset with the multi-attempt protocol."""
+    from .data.generate import GenerateConfig, generate as run_generate
+    from .data.schema import DatasetError
+
+    try:
+        cfg = GenerateConfig(task, split, samples, sampler, random_weight, workers, seed, name, version, str(out),
+                             _parse_pairs(set_, "--set"))
+        d = run_generate(cfg, progress=not quiet)
+        man = json.loads((d / "manifest.json").read_text())
+    except DatasetError as e:
+        _fail(str(e))
+    typer.echo(f"{d}: {man['samples']} samples in {man['episodes']} episodes, success ratio "
+               f"{man['success_ratio']:.2f}, {man['bytes_per_sample'] / 1e3:.1f} kB/sample")
+
+
+@dataset_app.command("list")
+def dataset_list(root: Path = typer.Option(Path("datasets"), help="datasets root")) -> None:
+    """List datasets (name, version, task, split, samples) under ROOT."""
+    from .data.store import list_datasets
+
+    rows = list_datasets(root)
+    if not rows:
+        typer.echo(f"no datasets under {root}")
+    for r in rows:
+        typer.echo(f"{r['name']:28s} {r['version']:8s} {r['task']:7s} {r['split']:5s} {r['samples']:7d} samples  "
+                   f"success {r['success_ratio']:.2f}  schema {r['schema_version']}  {r['path']}")
+
+
+@dataset_app.command("info")
+def dataset_info(path: Path) -> None:
+    """Print a dataset's manifest."""
+    from .data.schema import DatasetError
+    from .data.store import read_manifest
+
+    try:
+        typer.echo(json.dumps(read_manifest(path), indent=1, sort_keys=True))
+    except DatasetError as e:
+        _fail(str(e))
+
+
+@dataset_app.command("validate")
+def dataset_validate(path: Path) -> None:
+    """Check schema, shapes, dtypes, NaNs, the file hash and the context references."""
+    from .data.schema import DatasetError
+    from .data.store import validate
+
+    try:
+        problems = validate(path)
+    except DatasetError as e:
+        _fail(str(e))
+    for p in problems:
+        typer.secho(f"INVALID {p}", fg="red", err=True)
+    if problems:
+        raise typer.Exit(1)
+    typer.echo(f"ok: {path} is a valid dataset")
 
 
 def main() -> None:

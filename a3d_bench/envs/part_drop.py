@@ -10,7 +10,6 @@ import math
 import numpy as np
 import sapien
 import torch
-from mani_skill.envs.sapien_env import BaseEnv
 from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.registration import register_env
@@ -20,10 +19,11 @@ from ..geometry import pose_delta
 from ..parts.catalog import Catalog
 from ..sim import support_gripper  # noqa: F401  (registers the agent)
 from ..sim.builders import build_part, build_table
+from ..sim.unscored_env import UnscoredEnv
 
 
 @register_env("A3D-PartDrop-v1", max_episode_steps=200)
-class PartDropEnv(BaseEnv):
+class PartDropEnv(UnscoredEnv):
     SUPPORTED_ROBOTS = ["a3d_support_gripper"]
 
     def __init__(self, *args, part_ids: list[str], catalog: Catalog | None = None, drop_height: float = 0.01,
@@ -78,15 +78,6 @@ class PartDropEnv(BaseEnv):
 
     def part_poses(self) -> np.ndarray:
         return np.stack([p.pose.raw_pose[0].numpy() for p in self.parts])
-
-    def evaluate(self):
-        return {}
-
-    def compute_dense_reward(self, obs, action, info):
-        return torch.zeros(self.num_envs)
-
-    def compute_normalized_dense_reward(self, obs, action, info):
-        return torch.zeros(self.num_envs)
 
 
 def settle(part_ids: list[str], catalog: Catalog | None = None, settle_s: float = 2.0, measure_s: float = 1.0,

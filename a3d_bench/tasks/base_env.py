@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import sapien
 import torch
-from mani_skill.envs.sapien_env import BaseEnv
 from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
@@ -34,6 +33,7 @@ from ..geometry import mat_to_quat, pose_to_mat, quat_to_mat, relative_transform
 from ..parts.catalog import Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import build_part, build_table
+from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import TCP_OFFSET, support_gripper_class
 from .config import TaskConfig
 from .observation import Observation, fuse_camera_points
@@ -79,7 +79,7 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
-class A3DSupportEnv(BaseEnv):
+class A3DSupportEnv(UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -320,6 +320,7 @@ class A3DSupportEnv(BaseEnv):
         an InvalidAction instance records a failed attempt with its reason (e.g. a method that crashed)."""
         # every attempt performs the whole operation: the tool has returned the part to its start
         self.progress = 0.0
+        self._hold_s = None  # set by the support's approach; None = no support this attempt
         self._init_operation()
         start = self.base_pose()
         if isinstance(action, InvalidAction):
@@ -501,13 +502,3 @@ class A3DSupportEnv(BaseEnv):
 
     def _back_off(self):
         pass
-
-    # ManiSkill hooks we do not use (the protocol scores attempts itself)
-    def evaluate(self):
-        return {}
-
-    def compute_dense_reward(self, obs, action, info):
-        return torch.zeros(self.num_envs)
-
-    def compute_normalized_dense_reward(self, obs, action, info):
-        return torch.zeros(self.num_envs)

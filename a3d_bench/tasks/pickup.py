@@ -76,8 +76,8 @@ class PickUpEnv(A3DSupportEnv):
                                       sapien.Pose(p=local.tolist()))
         self._start_centre_z = self._centre_z()
         # close the support's fingers on the object before lifting
-        hold = getattr(self, "_hold_s", None)
-        self._support_active = hold is not None and self.support.robot.pose.raw_pose[0, 2] < 2.0
+        hold = self._hold_s
+        self._support_active = hold is not None
         if self._support_active:
             self._R = quat_to_mat(self.support.robot.pose.raw_pose[0].numpy()[3:])
             for k in range(int(0.3 * self.cfg.sim_freq)):

@@ -1,0 +1,202 @@
+"""`a3d-bench generate`: the versioned HDF5 interaction dataset, sharded over workers, crash-safe.
+
+Episodes are numbered 0, 1, 2, ...; episode i uses env seed `seed * 1_000_003 + i` and runs the
+full multi-attempt protocol with the sampler, so later attempts carry real interaction context.
+Worker w of W runs episodes w, w + W, ... and writes each finished episode as its own chunk
+file (temp file + fsync + rename), named with its sample and success counts. A killed run
+(even kill -9) loses at most the episodes in flight; re-running the same command skips the
+chunks that exist. The final file takes episodes in index order until it has exactly `samples`
+rows, so it is identical to an uninterrupted run with the same seed, whatever the workers did.
+
+Layout: DIR/NAME/VERSION/{data.h5, manifest.json, README.md, generate-config.json}
+"""
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import re
+import shutil
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from tqdm.auto import tqdm
+
+from ..methods import list_methods, make_method
+from ..parts.catalog import SPLIT_NAMES
+from ..tasks import TASKS
+from .schema import DatasetError
+
+SAMPLERS = ("random", "heuristic", "hybrid", "oracle")
+CHUNK_RE = re.compile(r"ep-(\d{7})-n(\d)-s(\d)\.h5$")
+
+
+@dataclass(frozen=True)
+class GenerateConfig:
+    task: str
+    split: str = "train"
+    samples: int = 1000
+    sampler: str = "hybrid"
+    random_weight: float = 0.5
+    workers: int = 1
+    seed: int = 0
+    name: str = ""
+    version: str = "1.0.0"
+    out: str = "datasets"
+    task_overrides: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if self.task not in TASKS:
+            raise DatasetError(f"unknown task {self.task!r}; valid: {', '.join(TASKS)}")
+        if self.split not in SPLIT_NAMES:
+            raise DatasetError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
+        if self.samples < 1 or self.workers < 1:
+            raise DatasetError(f"samples and workers must be >= 1, got {self.samples} and {self.workers}")
+        if self.method_name not in list_methods():
+            raise DatasetError(f"unknown sampler {self.sampler!r}; valid: {', '.join(SAMPLERS)} or method:NAME "
+                               f"with NAME one of {', '.join(list_methods())}")
+        if not re.fullmatch(r"\d+\.\d+\.\d+", self.version):
+            raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
+        if not 0.0 <= self.random_weight <= 1.0:
+            raise DatasetError(f"random_weight must be in [0, 1], got {self.random_weight}")
+
+    @property
+    def method_name(self) -> str:
+        return self.sampler.split(":", 1)[1] if self.sampler.startswith("method:") else self.sampler
+
+    @property
+    def dataset_name(self) -> str:
+        return self.name or f"a3d-{self.task}-{self.split}"
+
+    @property
+    def dataset_dir(self) -> Path:
+        return Path(self.out) / self.dataset_name / self.version
+
+    def episode_seed(self, i: int) -> int:
+        return int(self.seed * 1_000_003 + i)
+
+    def identity(self) -> dict:
+        """What must match for a re-run to resume (workers and output root may differ)."""
+        d = asdict(self)
+        d.pop("workers")
+        d.pop("out")
+        return d
+
+
+def _chunks(chunk_dir: Path) -> dict[int, tuple[int, int, Path]]:
+    out = {}
+    for p in chunk_dir.glob("ep-*.h5"):
+        m = CHUNK_RE.search(p.name)
+        if m:
+            out[int(m.group(1))] = (int(m.group(2)), int(m.group(3)), p)
+    return out
+
+
+def _enough(done: dict, upto: int, samples: int) -> bool:
+    """All episodes before `upto` are done and together hold >= samples rows."""
+    if any(j not in done for j in range(upto)):
+        return False
+    return sum(done[j][0] for j in range(upto)) >= samples
+
+
+def _make_sampler(cfg: GenerateConfig):
+    kwargs = {"seed": cfg.seed}
+    if cfg.method_name == "hybrid":
+        kwargs["random_weight"] = cfg.random_weight
+    return make_method(cfg.method_name, **kwargs)
+
+
+def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
+    from ..eval.protocol import run_episode
+    from ..eval.runner import make_env
+    from .samples import attempt_row, write_chunk
+
+    cfg = GenerateConfig(**cfg_dict)
+    chunk_dir = Path(chunk_dir)
+    env = make_env(cfg.task, cfg.split, cfg.task_overrides)
+    u = env.unwrapped
+    method = _make_sampler(cfg)
+    sources: list[str] = []
+    inner_act = method.act
+
+    def act(obs, context, env=None):  # remember which sampler produced each attempt
+        d = inner_act(obs, context, env=env)
+        sources.append(getattr(method, "last_source", "") or cfg.method_name)
+        return d
+
+    method.act = act
+    try:
+        i = worker
+        while True:
+            done = _chunks(chunk_dir)
+            if _enough(done, i, cfg.samples):
+                return
+            if i not in done:
+                sources.clear()
+                rec = run_episode(env, method, cfg.episode_seed(i))
+                rows = [attempt_row(rec, a, i, sources[k] if k < len(sources) else cfg.method_name,
+                                    u.cfg.points_per_part, u.cfg) for k, a in enumerate(rec.attempts)]
+                write_chunk(chunk_dir / f"ep-{i:07d}-n{len(rows)}-s{int(rec.success)}.h5", rows,
+                            u.cfg.points_per_part)
+            i += n_workers
+    finally:
+        env.close()
+
+
+def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
+    """Generate (or resume, or recognise as complete) the dataset; returns its folder."""
+    from .store import finalize, read_manifest
+
+    d = cfg.dataset_dir
+    d.mkdir(parents=True, exist_ok=True)
+    cfg_path = d / "generate-config.json"
+    if cfg_path.exists():
+        old = json.loads(cfg_path.read_text())
+        if old != cfg.identity():
+            diff = sorted(k for k in set(old) | set(cfg.identity()) if old.get(k) != cfg.identity().get(k))
+            raise DatasetError(f"{d} was generated with a different config (differs in {diff}); "
+                               f"choose another --name or --version")
+    else:
+        cfg_path.write_text(json.dumps(cfg.identity(), indent=1, sort_keys=True))
+    if (d / "data.h5").exists() and (d / "manifest.json").exists():
+        read_manifest(d)  # validates
+        return d
+    chunk_dir = d / "chunks"
+    chunk_dir.mkdir(exist_ok=True)
+    for tmp in chunk_dir.glob("*.tmp"):  # a write that was in flight when the last run died
+        tmp.unlink()
+    ctx = mp.get_context("spawn")
+    procs = [ctx.Process(target=_worker, args=(asdict(cfg), w, cfg.workers, str(chunk_dir)), daemon=True)
+             for w in range(cfg.workers)]
+    for p in procs:
+        p.start()
+    bar = tqdm(total=cfg.samples, desc=f"generate {cfg.dataset_name} {cfg.version}", unit="sample",
+               disable=not progress)
+    t0, start_n = time.time(), None
+    try:
+        while any(p.is_alive() for p in procs):
+            _update(bar, chunk_dir, cfg, t0, start_n)
+            start_n = bar.n if start_n is None else start_n
+            time.sleep(0.5)
+        _update(bar, chunk_dir, cfg, t0, start_n)
+    finally:
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        bar.close()
+    bad = [p.exitcode for p in procs if p.exitcode not in (0, None)]
+    if bad:
+        raise DatasetError(f"a generation worker failed (exit codes {bad}); re-run the same command to resume")
+    finalize(cfg, chunk_dir)
+    shutil.rmtree(chunk_dir)
+    return d
+
+
+def _update(bar, chunk_dir: Path, cfg: GenerateConfig, t0: float, start_n) -> None:
+    done = _chunks(chunk_dir)
+    n = min(cfg.samples, sum(v[0] for v in done.values()))
+    eps = max(1, len(done))
+    bar.n = n
+    rate = (n - (start_n or 0)) / max(time.time() - t0, 1e-9)
+    bar.set_postfix(samples_per_s=f"{rate:.2f}", success=f"{sum(v[1] for v in done.values()) / eps:.2f}")
+    bar.refresh()

@@ -1,0 +1,65 @@
+"""Turning protocol attempts into dataset rows, and writing/reading episode chunk files atomically."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from ..tasks.support import SupportAction
+from .schema import FIELDS, STR, DatasetError, empty_columns, to_array
+
+STR_DTYPE = h5py.string_dtype("utf-8")
+
+
+def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg) -> dict:
+    """One schema row from an AttemptRecord of EpisodeRecord `rec`."""
+    obs, res, act = attempt.observation, attempt.result, attempt.decision.action
+    pts = np.zeros((2, n_points, 6), dtype=np.float32)
+    pts[: len(obs.points)] = obs.points
+    has = isinstance(act, SupportAction)
+    g_d = max(res.max_translation / cfg.max_translation, res.max_rotation / cfg.max_rotation)
+    return {
+        "points": pts, "n_parts": len(obs.points), "p_op": obs.p_op, "op_direction": obs.op_direction,
+        "tool_state": obs.tool_state, "has_support": has,
+        "support_point": act.point if has else np.zeros(3),
+        "support_rotation": act.rotation.reshape(-1) if has else np.zeros(9),
+        "support_direction": act.direction if has else np.zeros(3),
+        "m": np.asarray(res.m).reshape(-1), "translation": res.translation, "rotation": res.rotation,
+        "max_translation": res.max_translation, "max_rotation": res.max_rotation,
+        "goal_completion": res.goal_completion, "g_d": g_d, "g_c": 1.0 - res.goal_completion,
+        "reward": res.reward, "success": res.success, "valid": res.valid, "reason": res.reason,
+        "episode_id": episode_id, "attempt": attempt.attempt, "episode_seed": rec.seed, "sampler": sampler,
+        "assembly": rec.assembly, "furniture_type": rec.furniture_type,
+        "base_part": obs.part_names[0], "operated_part": obs.part_names[1] if len(obs.part_names) > 1 else "",
+    }
+
+
+def write_chunk(path: Path, rows: list[dict], n_points: int) -> None:
+    """Write one episode's rows to `path` atomically (temp file, fsync, rename)."""
+    cols = empty_columns(n_points)
+    for r in rows:
+        for k in cols:
+            cols[k].append(r[k])
+    tmp = path.with_name(path.name + ".tmp")
+    with h5py.File(tmp, "w") as f:
+        for fld in FIELDS:
+            arr = to_array(fld, cols[fld.name], n_points)
+            f.create_dataset(fld.name, data=arr, dtype=STR_DTYPE if fld.dtype == STR else fld.dtype)
+        f.attrs["n"] = len(rows)
+        f.flush()
+        os.fsync(f.id.get_vfd_handle())
+    os.replace(tmp, path)
+
+
+def read_chunk(path: Path) -> dict[str, np.ndarray]:
+    try:
+        with h5py.File(path, "r") as f:
+            out = {}
+            for fld in FIELDS:
+                d = f[fld.name][...]
+                out[fld.name] = d.astype(str) if fld.dtype == STR else d
+            return out
+    except (OSError, KeyError) as e:
+        raise DatasetError(f"corrupt chunk {path}: {e}") from None

@@ -1,0 +1,132 @@
+"""The HDF5 interaction dataset: real generation (ManiSkill physics), round trip, kill -9 and resume,
+corruption and version errors."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from a3d_bench.data.generate import GenerateConfig, generate
+from a3d_bench.data.schema import FIELDS, STR, DatasetError, sample_shape
+from a3d_bench.data.store import read_manifest, validate
+from a3d_bench.data.torch_dataset import InteractionDataset
+
+CLI = [sys.executable, "-m", "a3d_bench.cli"]
+ARGS = ["generate", "--task", "screw", "--split", "train", "--samples", "6", "--seed", "4", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """An uninterrupted run (2 workers): the reference for round trip and resume."""
+    root = tmp_path_factory.mktemp("ref")
+    return generate(GenerateConfig("screw", "train", samples=6, seed=4, workers=2, out=str(root)), progress=False)
+
+
+def arrays(d: Path) -> dict:
+    with h5py.File(d / "data.h5", "r") as f:
+        return {k: f[k][...] for k in f}
+
+
+def test_round_trip_fields_context_and_rewards(reference):
+    man = read_manifest(reference)
+    assert man["samples"] == 6 and man["schema_version"] == "1.0" and len(man["sha256"]) == 64
+    assert validate(reference) == []
+    with h5py.File(reference / "data.h5", "r") as f:
+        for fld in FIELDS:
+            assert f[fld.name].shape == (6,) + sample_shape(fld, man["points_per_part"]), fld.name
+            if fld.dtype != STR:
+                assert f[fld.name].dtype == np.dtype(fld.dtype), fld.name
+        assert f["points"].compression == "gzip"
+        assert json.loads(f.attrs["config"])["task"] == "screw"
+        r = f["reward"][...]
+        assert np.all((r >= 0) & (r <= 1))
+        assert set(f["sampler"][...].astype(str)) <= {"random", "heuristic"}
+    assert (reference / "README.md").read_text().startswith("# a3d-screw-train 1.0.0")
+    ds = InteractionDataset(reference, horizon=3)
+    assert len(ds) == 6
+    for i in range(len(ds)):
+        item = ds[i]
+        k = int(item["attempt"])
+        assert int(item["context_mask"].sum()) == min(k, 2)
+        for j, ci in enumerate(ds.context_indices(i)):  # context = the earlier attempts of the episode
+            prev = ds[int(ci)]
+            assert int(prev["episode_id"]) == int(item["episode_id"]) and int(prev["attempt"]) == k - len(
+                ds.context_indices(i)) + j
+            assert np.array_equal(item["context_m"][j].numpy(), prev["m"].numpy())
+        assert not item["context_mask"][min(k, 2):].any()
+        assert item["points"].shape == (2, 2048, 6)
+
+
+def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):
+    cmd = CLI + ARGS + ["--out", str(tmp_path), "--workers", "1"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    chunks = tmp_path / "a3d-screw-train" / "1.0.0" / "chunks"
+    deadline = time.time() + 300
+    while time.time() < deadline and not list(chunks.glob("ep-*.h5")):
+        time.sleep(0.2)
+    assert list(chunks.glob("ep-*.h5")), "no episode finished before the deadline"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (chunks.parent / "data.h5").exists()
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    d = chunks.parent
+    assert validate(d) == []
+    a, b = arrays(reference), arrays(d)
+    assert a.keys() == b.keys()
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+
+
+def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
+    import shutil
+
+    d = tmp_path / "copy"
+    shutil.copytree(reference, d)
+    other = tmp_path / "other"
+    shutil.copytree(reference, other)
+    # corrupted bytes -> hash mismatch named
+    data = bytearray((d / "data.h5").read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (d / "data.h5").write_bytes(bytes(data))
+    problems = validate(d)
+    assert problems and "sha256" in problems[0]
+    # truncated -> cannot be opened, said clearly
+    (d / "data.h5").write_bytes(bytes(data[: len(data) // 3]))
+    assert any("cannot be opened" in p or "sha256" in p for p in validate(d))
+    # wrong schema major -> refused with the versions named
+    man = json.loads((other / "manifest.json").read_text())
+    man["schema_version"] = "2.0"
+    (other / "manifest.json").write_text(json.dumps(man))
+    with pytest.raises(DatasetError, match="schema 2.0 is incompatible with this reader"):
+        InteractionDataset(other)
+    # missing manifest
+    (other / "manifest.json").unlink()
+    with pytest.raises(DatasetError, match="no manifest.json"):
+        validate(other)
+    # nothing else was touched
+    assert validate(reference) == []
+
+
+def test_resume_with_another_config_is_refused(reference):
+    with pytest.raises(DatasetError, match="different config.*samples"):
+        generate(GenerateConfig("screw", "train", samples=7, seed=4, out=str(reference.parent.parent)),
+                 progress=False)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"task": "weld"}, "unknown task 'weld'"), ({"task": "screw", "split": "dev"}, "unknown split 'dev'"),
+    ({"task": "screw", "sampler": "clever"}, "unknown sampler 'clever'.*hybrid"),
+    ({"task": "screw", "version": "v2"}, "X.Y.Z"),
+])
+def test_bad_generate_arguments(kwargs, match):
+    with pytest.raises(DatasetError, match=match):
+        GenerateConfig(**kwargs)
