@@ -20,7 +20,8 @@ def results_table(root: Path) -> pd.DataFrame:
     df = load_summaries(root)
     if df.empty:
         return df
-    df["cell"] = [f"{100 * m:.1f} ± {100 * s:.1f}" for m, s in zip(df["success_mean"], df["success_std"])]
+    df["cell"] = [f"{100 * m:.1f} ± {100 * s:.1f}" if r > 1 else f"{100 * m:.1f} (n={n})"
+                  for m, s, r, n in zip(df["success_mean"], df["success_std"], df["rounds"], df["episodes"])]
     table = df.pivot_table(index="method", columns=["split", "task"], values="cell", aggfunc="last")
     cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
     rows = [m for m in METHOD_ORDER if m in table.index] + sorted(set(table.index) - set(METHOD_ORDER))
@@ -33,4 +34,4 @@ def to_markdown(table: pd.DataFrame) -> str:
     lines = [head, sep]
     for m, row in table.iterrows():
         lines.append(f"| {m} | " + " | ".join("" if pd.isna(v) else str(v) for v in row.values) + " |")
-    return "\n".join(lines) + "\n\n(* = test split: furniture types unseen in training; success % mean ± std over rounds)"
+    return "\n".join(lines) + "\n\n(* = test split: furniture types unseen in training; success %, mean ± std over rounds, or (n=episodes) for one round)"

@@ -112,6 +112,12 @@ def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
     (other / "manifest.json").unlink()
     with pytest.raises(DatasetError, match="no manifest.json"):
         validate(other)
+    # a NaN written into a field is named
+    nan = tmp_path / "nan"
+    shutil.copytree(reference, nan)
+    with h5py.File(nan / "data.h5", "r+") as f:
+        f["reward"][0] = np.nan
+    assert any("reward: contains NaN" in p for p in validate(nan))
     # nothing else was touched
     assert validate(reference) == []
 

@@ -92,11 +92,13 @@ def _chunks(chunk_dir: Path) -> dict[int, tuple[int, int, Path]]:
     return out
 
 
-def _enough(done: dict, upto: int, samples: int) -> bool:
-    """All episodes before `upto` are done and together hold >= samples rows."""
-    if any(j not in done for j in range(upto)):
-        return False
-    return sum(done[j][0] for j in range(upto)) >= samples
+def _enough(done: dict, samples: int) -> bool:
+    """The consecutive finished episodes 0, 1, 2, ... already hold >= samples rows."""
+    total, j = 0, 0
+    while j in done and total < samples:
+        total += done[j][0]
+        j += 1
+    return total >= samples
 
 
 def _make_sampler(cfg: GenerateConfig):
@@ -129,7 +131,7 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
         i = worker
         while True:
             done = _chunks(chunk_dir)
-            if _enough(done, i, cfg.samples):
+            if _enough(done, cfg.samples):
                 return
             if i not in done:
                 sources.clear()
@@ -175,6 +177,8 @@ def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
     t0, start_n = time.time(), None
     try:
         while any(p.is_alive() for p in procs):
+            if any(p.exitcode not in (0, None) for p in procs):
+                break  # a worker died: stop the others, report below
             _update(bar, chunk_dir, cfg, t0, start_n)
             start_n = bar.n if start_n is None else start_n
             time.sleep(0.5)

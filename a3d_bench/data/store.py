@@ -148,34 +148,43 @@ def validate(path: Path) -> list[str]:
         return problems + [f"data.h5 cannot be opened: {e}"]
     with f:
         check_compatible(str(f.attrs.get("schema_version", "?")), str(d / "data.h5"))
-        n = man["samples"]
-        npts = man["points_per_part"]
-        for fld in FIELDS:
-            if fld.name not in f:
-                problems.append(f"missing field {fld.name}")
-                continue
-            ds = f[fld.name]
-            want = (n,) + tuple(npts if s == "N" else s for s in fld.shape)
-            if ds.shape != want:
-                problems.append(f"{fld.name}: shape {ds.shape}, expected {want}")
-            if fld.dtype != STR:
-                if ds.dtype != np.dtype(fld.dtype):
-                    problems.append(f"{fld.name}: dtype {ds.dtype}, expected {fld.dtype}")
-                elif ds.dtype.kind == "f" and not np.all(np.isfinite(ds[...])):
-                    problems.append(f"{fld.name}: contains NaN or inf")
-        if not problems:
-            ep, at = f["episode_id"][...], f["attempt"][...]
-            first = at == 0
-            prev_ok = np.r_[True, (ep[1:] == ep[:-1]) & (at[1:] == at[:-1] + 1)]
-            bad = np.where(~(first | prev_ok))[0]
-            if len(bad):
-                problems.append(f"context references broken at samples {bad[:5].tolist()} (attempt k must follow "
-                                f"attempt k-1 of the same episode)")
-            r = f["reward"][...]
-            if np.any((r < 0) | (r > 1)):
-                problems.append("reward outside [0, 1]")
-            if int(f["success"][...].sum()) != man["successes"]:
-                problems.append("success count differs from the manifest")
+        try:
+            problems += _check_contents(f, man)
+        except (OSError, KeyError, ValueError) as e:  # damaged chunks fail to decompress
+            problems.append(f"data.h5 is corrupt: {e}")
+    return problems
+
+
+def _check_contents(f: h5py.File, man: dict) -> list[str]:
+    problems: list[str] = []
+    n = man["samples"]
+    npts = man["points_per_part"]
+    for fld in FIELDS:
+        if fld.name not in f:
+            problems.append(f"missing field {fld.name}")
+            continue
+        ds = f[fld.name]
+        want = (n,) + tuple(npts if s == "N" else s for s in fld.shape)
+        if ds.shape != want:
+            problems.append(f"{fld.name}: shape {ds.shape}, expected {want}")
+        if fld.dtype != STR:
+            if ds.dtype != np.dtype(fld.dtype):
+                problems.append(f"{fld.name}: dtype {ds.dtype}, expected {fld.dtype}")
+            elif ds.dtype.kind == "f" and not np.all(np.isfinite(ds[...])):
+                problems.append(f"{fld.name}: contains NaN or inf")
+    if not problems:
+        ep, at = f["episode_id"][...], f["attempt"][...]
+        first = at == 0
+        prev_ok = np.r_[True, (ep[1:] == ep[:-1]) & (at[1:] == at[:-1] + 1)]
+        bad = np.where(~(first | prev_ok))[0]
+        if len(bad):
+            problems.append(f"context references broken at samples {bad[:5].tolist()} (attempt k must follow "
+                            f"attempt k-1 of the same episode)")
+        r = f["reward"][...]
+        if np.any((r < 0) | (r > 1)):
+            problems.append("reward outside [0, 1]")
+        if int(f["success"][...].sum()) != man["successes"]:
+            problems.append("success count differs from the manifest")
     return problems
 
 
