@@ -118,15 +118,6 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     env = make_env(cfg.task, cfg.split, cfg.task_overrides)
     u = env.unwrapped
     method = _make_sampler(cfg)
-    sources: list[str] = []
-    inner_act = method.act
-
-    def act(obs, context, env=None):  # remember which sampler produced each attempt
-        d = inner_act(obs, context, env=env)
-        sources.append(getattr(method, "last_source", "") or cfg.method_name)
-        return d
-
-    method.act = act
     try:
         i = worker
         while True:
@@ -134,10 +125,8 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
             if _enough(done, cfg.samples):
                 return
             if i not in done:
-                sources.clear()
                 rec = run_episode(env, method, cfg.episode_seed(i))
-                rows = [attempt_row(rec, a, i, sources[k] if k < len(sources) else cfg.method_name,
-                                    u.cfg.points_per_part, u.cfg) for k, a in enumerate(rec.attempts)]
+                rows = [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts]
                 write_chunk(chunk_dir / f"ep-{i:07d}-n{len(rows)}-s{int(rec.success)}.h5", rows,
                             u.cfg.points_per_part)
             i += n_workers

@@ -23,6 +23,7 @@ class AttemptRecord:
     observation: object
     result: object  # AttemptResult
     method_time: float
+    source: str = ""  # which sampler chose the action (a hybrid sampler's `last_source`, else the method)
 
     def row(self) -> dict:
         r = self.result.summary()
@@ -79,7 +80,8 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
         dt = time.perf_counter() - t0
         next_obs, _, done, _, info = env.step(decision.action)
         res = info["result"]
-        rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt))
+        source = getattr(method, "last_source", "") or method.name
+        rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt, source))
         if res.success or done:
             break
         action = decision.action if isinstance(decision.action, SupportAction) else None
