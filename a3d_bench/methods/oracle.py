@@ -48,7 +48,8 @@ class OracleSupport(SupportMethod):
         for cand in self.candidates(obs):
             res = env.run_attempt(cand)
             env.restore(snap)
-            key = (res.reward, res.success, -res.max_translation - res.max_rotation / 100.0)
+            # invalid candidates (reward 0, no motion) must rank below every executable one
+            key = (res.reward, res.success, res.valid, -res.max_translation - res.max_rotation / 100.0)
             pts.append(cand.point)
             if best_key is None or key > best_key:
                 best, best_key = cand, key
