@@ -1,7 +1,8 @@
 """Trials per hour per core for each task, and the cost of the observation relative to physics.
 
-One trial = reset (scene rebuild + settle) + one observation (4 cameras fused, FPS) + one
-support attempt (approach, hold, operation, back-off). Physics-only = the attempt alone.
+One trial = reset (scene rebuild + settle + the one observation it returns: 4 cameras fused,
+FPS) + one support attempt (approach, hold, operation, back-off). Physics-only = the attempt
+alone. `observe s` is one extra observation timed on its own.
 All figures come from one run on this machine; compare the ratios, not absolute times.
 
     .venv/bin/python benchmarks/trials.py [--trials 5] [--tasks screw,push,pull,pickup]
@@ -31,12 +32,12 @@ def measure(task: str, trials: int) -> dict:
         t2 = time.perf_counter()
         u.run_attempt(method.act(obs, []).action)
         t3 = time.perf_counter()
-        t_reset.append((t1 - t0) - (t2 - t1))
+        t_reset.append(t1 - t0)
         t_obs.append(t2 - t1)
         t_attempt.append(t3 - t2)
     env.close()
     r, o, a = (float(np.median(x)) for x in (t_reset, t_obs, t_attempt))
-    trial = r + o + a
+    trial = r + a
     return {"task": task, "reset_s": r, "observe_s": o, "attempt_s": a, "trial_s": trial,
             "trials_per_hour_per_core": 3600.0 / trial, "trial_over_physics_only": trial / a}
 
@@ -46,11 +47,11 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=5)
     ap.add_argument("--tasks", default="screw,push,pull,pickup")
     args = ap.parse_args()
-    print(f"{'task':7s} {'reset s':>8s} {'observe s':>9s} {'attempt s':>9s} {'trial s':>8s} "
+    print(f"{'task':7s} {'reset+obs s':>11s} {'observe s':>9s} {'attempt s':>9s} {'trial s':>8s} "
           f"{'trials/h/core':>13s} {'trial/physics':>13s}")
     for task in args.tasks.split(","):
         m = measure(task, args.trials)
-        print(f"{task:7s} {m['reset_s']:8.3f} {m['observe_s']:9.3f} {m['attempt_s']:9.3f} {m['trial_s']:8.3f} "
+        print(f"{task:7s} {m['reset_s']:11.3f} {m['observe_s']:9.3f} {m['attempt_s']:9.3f} {m['trial_s']:8.3f} "
               f"{m['trials_per_hour_per_core']:13.0f} {m['trial_over_physics_only']:13.2f}")
 
 
