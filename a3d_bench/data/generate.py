@@ -113,6 +113,9 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     from ..eval.runner import make_env
     from .samples import attempt_row, write_chunk
 
+    import torch
+
+    torch.set_num_threads(1)  # one core per worker: torch's default pool oversubscribes the machine
     cfg = GenerateConfig(**cfg_dict)
     chunk_dir = Path(chunk_dir)
     env = make_env(cfg.task, cfg.split, cfg.task_overrides)
