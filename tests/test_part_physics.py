@@ -6,10 +6,6 @@ import pytest
 from a3d_bench.envs.part_drop import settle
 
 
-def _types(catalog):
-    return catalog.furniture_types()
-
-
 @pytest.mark.parametrize("ftype", ["basket", "box", "bucket", "cabinet", "cask", "chair", "desk", "drawer", "lamp",
                                    "round_table", "square_table", "stool"])
 def test_parts_come_to_rest(catalog, ftype):
@@ -21,7 +17,7 @@ def test_parts_come_to_rest(catalog, ftype):
 
 
 def test_parametrisation_covers_catalog(catalog):
-    assert set(_types(catalog)) == {"basket", "box", "bucket", "cabinet", "cask", "chair", "desk", "drawer", "lamp",
+    assert set(catalog.furniture_types()) == {"basket", "box", "bucket", "cabinet", "cask", "chair", "desk", "drawer", "lamp",
                                     "round_table", "square_table", "stool"}
 
 

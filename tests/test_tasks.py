@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from a3d_bench.eval.protocol import run_episode
+from a3d_bench.geometry import pose_to_mat
 from a3d_bench.eval.runner import EvalConfig, make_env
 from a3d_bench.methods import Decision, SupportMethod, make_method
 from a3d_bench.parts.spec import CatalogError
@@ -80,8 +81,8 @@ def test_observation_contract(task_env):
     assert obs.points.shape == (n_parts, u.cfg.points_per_part, 6)
     assert np.allclose(np.linalg.norm(obs.points[..., 3:], axis=-1), 1.0, atol=1e-3)
     # the base cloud lies on the base part: inside its (posed) bounding box
-    lo, hi = u.catalog.part(info["assembly"] and u.active.spec.base_part).bounds()
-    T = np.linalg.inv(__import__("a3d_bench.geometry", fromlist=["pose_to_mat"]).pose_to_mat(u.base_pose()))
+    lo, hi = u.catalog.part(u.active.spec.base_part).bounds()
+    T = np.linalg.inv(pose_to_mat(u.base_pose()))
     local = obs.base_points[:, :3] @ T[:3, :3].T + T[:3, 3]
     assert np.all(local >= lo - 0.01) and np.all(local <= hi + 0.01)
     assert obs.p_op.shape == (3,) and obs.tool_state.shape == (7,)

@@ -14,7 +14,6 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import gymnasium as gym
-import numpy as np
 import pandas as pd
 from tqdm.auto import tqdm
 
