@@ -139,6 +139,7 @@ def evaluate(
     """Run the protocol for one method on one task and split; store results; print the summary."""
     from .eval.runner import EvalConfig, evaluate as run_eval, format_summary
     from .methods.registry import UnknownMethod
+    from .training.checkpoint import CheckpointError
     from .tasks.config import ConfigError
 
     try:
@@ -146,12 +147,86 @@ def evaluate(
                          _parse_pairs(set_, "--set"))
         out = out or Path("runs/eval") / f"{task}-{split}-{method}"
         res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet)
-    except (ConfigError, CatalogError, UnknownMethod, TypeError) as e:
+    except (ConfigError, CatalogError, UnknownMethod, TypeError, CheckpointError) as e:
         _fail(str(e))
     typer.echo(format_summary(res["summary"]))
     typer.echo(f"results: {out}")
     if rerun is not None:
         typer.echo(f"rerun recording: {rerun}  (open with `rerun {rerun}`)")
+
+
+@app.command()
+def train(
+    dataset: Path = typer.Option(..., "--dataset", "-d", help="dataset folder (datasets/NAME/VERSION)"),
+    out: Path = typer.Option(..., "--out", "-o", help="run folder: last.pt, model.pt, curves.png, training.rrd"),
+    method: str = typer.Option("a3d", "--method", help="the learned method to train (a3d)"),
+    steps: str = typer.Option("1500,1500,1500", help="updates per stage: scoring,proposal,affordance"),
+    batch_size: int = typer.Option(64, help="batch size"),
+    lr: float = typer.Option(1e-3, help="Adam learning rate"),
+    seed: int = typer.Option(0, help="batch sampling and validation split seed"),
+    set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
+    config: Optional[Path] = typer.Option(None, "--config", help="JSON file of A3D model config keys"),
+    quiet: bool = typer.Option(False, help="no progress bar"),
+) -> None:
+    """Train A3D in the paper's order (scoring, proposal, affordance); resumes from OUT/last.pt."""
+    from .data.schema import DatasetError
+    from .models.config import A3DConfig, ConfigError, parse_overrides
+    from .training.checkpoint import CheckpointError
+    from .training.prepared import dataset_identity
+    from .training.train import TrainConfig, train as run_train
+
+    if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
+        _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint)")
+    try:
+        ident = dataset_identity(dataset)
+        keys = {"task": ident["task"]}
+        if config is not None:
+            keys.update(json.loads(config.read_text()))
+        keys.update(parse_overrides(set_))
+        mcfg = A3DConfig.from_dict(keys)
+        tcfg = TrainConfig(str(dataset), str(out), tuple(int(s) for s in steps.split(",")), batch_size, lr,
+                           seed=seed)
+        path = run_train(mcfg, tcfg, progress=not quiet)
+    except (ConfigError, DatasetError, CheckpointError, ValueError) as e:
+        _fail(str(e))
+    metrics = json.loads((out / "metrics.json").read_text())
+    for stage, v in metrics["val"].items():
+        typer.echo(f"{stage:10s} validation " + ", ".join(f"{k} {x:.4f}" for k, x in v.items()))
+    typer.echo(f"model: {path}\ncurves: {out / 'curves.png'}  (and {out / 'training.rrd'})")
+
+
+@app.command()
+def adapt(
+    checkpoint: Path = typer.Option(..., "--checkpoint", "-c", help="trained model.pt"),
+    dataset: Path = typer.Option(..., "--dataset", "-d", help="the offline dataset it was trained on"),
+    out: Path = typer.Option(..., "--out", "-o", help="run folder (resumes from OUT/last.pt)"),
+    rounds: int = typer.Option(10, help="collect-then-update rounds"),
+    episodes: int = typer.Option(4, help="protocol episodes collected per round"),
+    updates: int = typer.Option(3, help="updates per network per round"),
+    fresh_batch: int = typer.Option(32, help="fresh rows per mixed batch"),
+    offline_batch: int = typer.Option(32, help="offline rows per mixed batch"),
+    lr: float = typer.Option(1e-4, help="fine-tuning learning rate"),
+    seed: int = typer.Option(0, help="adaptation seed (episode seeds are disjoint from evaluation and data)"),
+    quiet: bool = typer.Option(False, help="no progress bar"),
+) -> None:
+    """Online adaptation: collect attempts with the model on the training split, fine-tune on
+    mixed fresh + offline batches, repeat."""
+    from .data.schema import DatasetError
+    from .models.config import ConfigError
+    from .training.adapt import AdaptConfig, adapt as run_adapt
+    from .training.checkpoint import CheckpointError
+
+    try:
+        cfg = AdaptConfig(str(checkpoint), str(dataset), str(out), rounds, episodes, updates, fresh_batch,
+                          offline_batch, lr, seed=seed)
+        path = run_adapt(cfg, progress=not quiet)
+    except (ConfigError, DatasetError, CheckpointError) as e:
+        _fail(str(e))
+    log = json.loads((out / "adapt.json").read_text())["rounds"]
+    for r in log:
+        typer.echo(f"round {r['round']}: success {r['success']:.2f} over {r['episodes']} episodes, "
+                   f"{r['fresh_rows']} fresh rows")
+    typer.echo(f"model: {path}")
 
 
 @app.command()
@@ -199,7 +274,7 @@ def generate(
     sampler: str = typer.Option("hybrid", help="random | heuristic | hybrid | oracle | method:NAME"),
     random_weight: float = typer.Option(0.5, help="hybrid: probability of the random sampler per attempt"),
     workers: int = typer.Option(1, help="worker processes, each with its own env"),
-    seed: int = typer.Option(0, help="dataset seed (episode i uses env seed seed*1000003+i)"),
+    seed: int = typer.Option(0, help="dataset seed (episode i uses env seed 1e9+seed*1000003+i, disjoint from evaluation seeds)"),
     out: Path = typer.Option(Path("datasets"), help="datasets root: OUT/NAME/VERSION/"),
     name: str = typer.Option("", help="dataset name (default a3d-TASK-SPLIT)"),
     version: str = typer.Option("1.0.0", help="dataset version X.Y.Z"),

@@ -1,6 +1,7 @@
 """`a3d-bench generate`: the versioned HDF5 interaction dataset, sharded over workers, crash-safe.
 
-Episodes are numbered 0, 1, 2, ...; episode i uses env seed `seed * 1_000_003 + i` and runs the
+Episodes are numbered 0, 1, 2, ...; episode i uses env seed `1e9 + seed * 1_000_003 + i` (the 1e9
+offset keeps dataset episodes disjoint from evaluation seeds, which start at 0) and runs the
 full multi-attempt protocol with the sampler, so later attempts carry real interaction context.
 Worker w of W runs episodes w, w + W, ... and writes each finished episode as its own chunk
 file (temp file + fsync + rename), named with its sample and success counts. A killed run
@@ -28,6 +29,7 @@ from ..tasks import TASKS
 from .schema import DatasetError
 
 SAMPLERS = ("random", "heuristic", "hybrid", "oracle")
+DATASET_SEED_OFFSET = 1_000_000_000  # evaluation seeds are base + 1_000_003 k + i, far below
 CHUNK_RE = re.compile(r"ep-(\d{7})-n(\d)-s(\d)\.h5$")
 
 
@@ -73,7 +75,7 @@ class GenerateConfig:
         return Path(self.out) / self.dataset_name / self.version
 
     def episode_seed(self, i: int) -> int:
-        return int(self.seed * 1_000_003 + i)
+        return int(DATASET_SEED_OFFSET + self.seed * 1_000_003 + i)
 
     def identity(self) -> dict:
         """What must match for a re-run to resume (workers and output root may differ)."""
@@ -121,6 +123,7 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     env = make_env(cfg.task, cfg.split, cfg.task_overrides)
     u = env.unwrapped
     method = _make_sampler(cfg)
+    method.bind(cfg.task)
     try:
         i = worker
         while True:

@@ -77,6 +77,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
     u = env.unwrapped
     method = make_method(cfg.method, **cfg.method_kwargs)
+    method.bind(cfg.task)
     recorder = None
     if rerun is not None:
         from ..viz.rerun_log import EpisodeRecorder

@@ -35,6 +35,10 @@ class SupportMethod(ABC):
     name = "method"
     needs_env = False
 
+    def bind(self, task: str) -> None:
+        """Called once before the first episode with the task it will run on: load what depends on
+        the task here (a checkpoint) so that a mismatch is a clear error, not failed attempts."""
+
     def reset(self, episode_seed: int) -> None:
         """Called at the start of every episode (re-seed internal randomness here)."""
 

@@ -1,0 +1,112 @@
+"""`a3d` and its ablations: the learned support affordance with interaction-context adaptation.
+
+    a3d          affordance over all base points -> top-K points -> M cVAE proposals each ->
+                 the scoring module's best (K = M = 50: 2,500 candidates); the episode's
+                 interaction context conditions all three networks at every new attempt.
+    a3d-no-topk  the affordance argmax point only, with K x M proposals there.
+    a3d-no-adapt the same checkpoint with the interaction context removed (always empty).
+
+The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt);
+pass `--method-arg checkpoint=PATH` for your own. The orientation is completed from the chosen
+direction as the protocol defines (roll 0; pick-up: fingers across the wall, as the heuristic).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from ..models.inputs import observation_inputs
+from ..tasks.support import SupportAction, make_action, rotation_from_axes
+from .base import Decision, SupportMethod
+from .registry import register_method
+
+CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+
+
+def default_checkpoint(task: str) -> Path:
+    return CHECKPOINT_DIR / f"a3d-{task}.pt"
+
+
+@register_method("a3d")
+class A3DSupport(SupportMethod):
+    name = "a3d"
+    use_topk = True
+    use_context = True
+
+    def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
+                 proposals: int | None = None):
+        self.checkpoint = checkpoint
+        self.seed = int(seed)
+        self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
+        self.model = None
+        self.meta: dict = {}
+        self.task = None
+        self.generator = torch.Generator().manual_seed(self.seed)
+
+    def bind(self, task: str) -> None:
+        from ..training.checkpoint import CheckpointError, load_model
+
+        path = Path(self.checkpoint) if self.checkpoint else default_checkpoint(task)
+        if not path.is_file():
+            shipped = sorted(p.name for p in CHECKPOINT_DIR.glob("a3d-*.pt"))
+            raise CheckpointError(f"no A3D checkpoint for task {task!r} at {path}; shipped: "
+                                    f"{', '.join(shipped) or 'none'}; train one with `a3d-bench train` and pass "
+                                    f"--method-arg checkpoint=PATH")
+        self.model, self.meta = load_model(path, task=task)
+        self.task = task
+        self.path = path
+
+    def reset(self, episode_seed: int) -> None:
+        self.generator = torch.Generator().manual_seed(self.seed * 1_000_003 + int(episode_seed))
+
+    def act(self, obs, context, env=None) -> Decision:
+        if self.model is None or self.task != obs.task:
+            self.bind(obs.task)
+        cfg = self.model.cfg
+        x = observation_inputs(obs, context, cfg)
+        out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
+                                use_context=self.use_context, generator=self.generator)
+        cloud = x["points"][0, :, :3] + x["center"][0]
+        i = int(out["point_idx"][0])
+        p = cloud[i].numpy().astype(np.float64)
+        d = out["direction"][0].numpy().astype(np.float64)
+        if obs.task == "pickup":
+            radial = p - obs.base_points[:, :3].mean(axis=0)
+            radial[2] = 0.0
+            action = SupportAction(p, rotation_from_axes(d, radial))
+        else:
+            action = make_action(p, d)
+        return Decision(action, scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
+                        candidates=cloud[out["top_points"][0]].numpy())
+
+    @staticmethod
+    def _scores_on_cloud(obs, x, aff: torch.Tensor) -> np.ndarray:
+        """The affordance of the model's base points carried to every observed base point (nearest)."""
+        base = x["is_base"][0]
+        src = x["points"][0, base, :3] + x["center"][0]
+        dst = torch.as_tensor(obs.base_points[:, :3], dtype=torch.float32)
+        nn_idx = torch.cdist(dst, src).argmin(-1)
+        return aff[base][nn_idx].clamp(0, 1).numpy()
+
+    def config(self) -> dict:
+        c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
+             "top_k": self.top_k or (self.model.cfg.top_k if self.model else None),
+             "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
+             "use_topk": self.use_topk, "use_context": self.use_context}
+        if self.meta:
+            c["dataset"] = self.meta.get("dataset")
+        return c
+
+
+@register_method("a3d-no-topk")
+class A3DNoTopK(A3DSupport):
+    name = "a3d-no-topk"
+    use_topk = False
+
+
+@register_method("a3d-no-adapt")
+class A3DNoAdapt(A3DSupport):
+    name = "a3d-no-adapt"
+    use_context = False

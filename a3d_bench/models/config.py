@@ -1,0 +1,115 @@
+"""The typed, frozen A3D model configuration, validated at construction.
+
+Defaults follow the paper and the authors' layer table where the CPU allows; `n_points`
+(points per model input, all parts together) is the one knob scaled down from the authors'
+2 x 2048 for CPU training, and the SA centroid counts are capped to it (see pointnet2.py).
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, fields, replace
+
+from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
+
+TASKS = ("screw", "push", "pull", "pickup")
+
+
+class ConfigError(ValueError):
+    pass
+
+
+@dataclass(frozen=True)
+class A3DConfig:
+    task: str = "screw"
+    n_points: int = 1024            # model input points (base + operated); the dataset has 2 x 2048
+    base_fraction: float = 0.75     # share of n_points taken from the base part (two-part tasks)
+    sa: tuple[SALevel, ...] = PAPER_SA
+    fp: tuple[tuple[int, ...], ...] = PAPER_FP
+    feature_dim: int = 128
+    point_dim: int = 32             # point encoder 6 -> 32
+    direction_dim: int = 32         # direction encoder 3 -> 32
+    displacement_dim: int = 128     # displacement encoder 12 -> 128
+    context_dim: int = 128
+    hidden_dim: int = 128
+    latent_dim: int = 128
+    horizon: int = 3                # attempts per episode; context holds up to horizon - 1
+    kl_weight: float = 1.0          # proposal loss = (1 - cos) + kl_weight * KL (paper 1:1)
+    aff_points: int = 32            # affordance targets per sample per step
+    aff_directions: int = 50        # proposals scored per target point
+    aff_topk: int = 10              # real top-K averaged into the target
+    top_k: int = 50                 # inference: points kept from the affordance map
+    proposals: int = 50             # inference: cVAE samples per kept point
+
+    def __post_init__(self):
+        errs = []
+        if self.task not in TASKS:
+            errs.append(f"task {self.task!r} not one of {', '.join(TASKS)}")
+        if self.n_points < 64:
+            errs.append(f"n_points must be >= 64, got {self.n_points}")
+        if not 0.1 <= self.base_fraction <= 0.95:
+            errs.append(f"base_fraction must be in [0.1, 0.95], got {self.base_fraction}")
+        if len(self.sa) != len(self.fp) or not self.sa:
+            errs.append(f"sa and fp need the same non-zero length, got {len(self.sa)} and {len(self.fp)}")
+        elif self.fp[-1][-1] != self.feature_dim:
+            errs.append(f"the last fp layer must output feature_dim={self.feature_dim}, got {self.fp[-1][-1]}")
+        for name in ("feature_dim", "point_dim", "direction_dim", "displacement_dim", "context_dim", "hidden_dim",
+                     "latent_dim", "horizon", "aff_points", "aff_directions", "aff_topk", "top_k", "proposals"):
+            if getattr(self, name) < 1:
+                errs.append(f"{name} must be >= 1, got {getattr(self, name)}")
+        if self.aff_topk > self.aff_directions:
+            errs.append(f"aff_topk ({self.aff_topk}) cannot exceed aff_directions ({self.aff_directions})")
+        if self.kl_weight < 0:
+            errs.append(f"kl_weight must be >= 0, got {self.kl_weight}")
+        if errs:
+            raise ConfigError("invalid A3D config: " + "; ".join(errs))
+
+    @property
+    def n_base(self) -> int:
+        return int(round(self.n_points * self.base_fraction))
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["sa"] = [asdict(s) for s in self.sa]
+        d["fp"] = [list(f) for f in self.fp]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "A3DConfig":
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise ConfigError(f"unknown A3D config key(s) {unknown}; valid: {sorted(known)}")
+        d = dict(d)
+        if "sa" in d:
+            d["sa"] = tuple(s if isinstance(s, SALevel) else SALevel(s["npoint"], s["radius"], s["nsample"],
+                                                                    tuple(s["mlp"])) for s in d["sa"])
+        if "fp" in d:
+            d["fp"] = tuple(tuple(f) for f in d["fp"])
+        return cls(**d)
+
+    def with_(self, **kw) -> "A3DConfig":
+        return replace(self, **kw)
+
+    def inference_keys(self) -> set[str]:
+        """Keys that may differ between a checkpoint and its use (they do not change the weights)."""
+        return {"top_k", "proposals"}
+
+    def architecture_diff(self, other: "A3DConfig") -> list[str]:
+        a, b = self.to_dict(), other.to_dict()
+        skip = self.inference_keys() | {"aff_points", "aff_directions", "aff_topk", "kl_weight"}
+        return sorted(k for k in a if k not in skip and a[k] != b[k])
+
+
+def parse_overrides(items: list[str]) -> dict:
+    """`key=value` strings (value parsed as JSON when it can be) -> dict."""
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise ConfigError(f"override {it!r} must look like key=value")
+        k, v = it.split("=", 1)
+        try:
+            out[k.strip()] = json.loads(v)
+        except json.JSONDecodeError:
+            out[k.strip()] = v
+    return out
+

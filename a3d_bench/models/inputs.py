@@ -1,0 +1,108 @@
+"""Model inputs from dataset rows or from a live observation: one conversion for both.
+
+A model input holds the sub-sampled cloud of the base (first `n_base` points) and the operated
+part, centred on the base's centroid, with channels [x, y, z, nx, ny, nz, is_base]; the
+indices of the points nearest to p_op, p_sp and each context support; the support direction;
+the context (support index, direction, displacement m) with its mask; and the backbone geometry
+(pointnet2.compute_geometry). Everything here depends on geometry only, so a dataset is
+converted once (`prepare_rows`) and training steps only index into tensors.
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from .config import A3DConfig
+from .pointnet2 import compute_geometry, farthest_point_sample, gather
+
+IN_FEATURES = 4  # normal (3) + is_base (1); xyz is the position channel
+
+
+def _fps_subsample(pts: torch.Tensor, n: int) -> torch.Tensor:
+    """(B, M, 6) -> (B, n, 6) farthest-point subsample (repeats points when M < n)."""
+    return gather(pts, farthest_point_sample(pts[..., :3].contiguous(), n))
+
+
+def _nearest(cloud_xyz: torch.Tensor, q: torch.Tensor, valid: torch.Tensor | None = None) -> torch.Tensor:
+    """cloud (B, N, 3), queries (B, Q, 3) -> (B, Q) index of the nearest (valid) cloud point."""
+    d = torch.cdist(q, cloud_xyz)
+    if valid is not None:
+        d = d.masked_fill(~valid.unsqueeze(1), float("inf"))
+    return d.argmin(-1)
+
+
+@torch.no_grad()
+def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg: A3DConfig,
+                 support_point: np.ndarray | None = None, support_direction: np.ndarray | None = None,
+                 ctx_point: np.ndarray | None = None, ctx_direction: np.ndarray | None = None,
+                 ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None) -> dict[str, torch.Tensor]:
+    """Batched conversion. points (B, 2, M, 6) [part 0 base, part 1 operated or zeros], n_parts (B,),
+    p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, (B, H, 12), mask (B, H)."""
+    pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
+    b = pts.shape[0]
+    n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
+    n, nb = cfg.n_points, cfg.n_base
+    cloud = torch.zeros(b, n, 7)
+    is_base = torch.zeros(b, n, dtype=torch.bool)
+    two = n_parts_t >= 2
+    if two.any():
+        base = _fps_subsample(pts[two, 0], nb)
+        op = _fps_subsample(pts[two, 1], n - nb)
+        cloud[two, :, :6] = torch.cat([base, op], 1)
+        is_base[two, :nb] = True
+    if (~two).any():
+        cloud[~two, :, :6] = _fps_subsample(pts[~two, 0], n)
+        is_base[~two] = True
+    cloud[..., 6] = is_base.float()
+    # centre on the base centroid: a translation of the whole scene changes nothing
+    center = (cloud[..., :3] * is_base.unsqueeze(-1)).sum(1) / is_base.sum(1, keepdim=True)
+    cloud[..., :3] -= center.unsqueeze(1)
+    out = {"points": cloud, "center": center, "is_base": is_base}
+    p_op_c = torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1)
+    out["op_idx"] = _nearest(cloud[..., :3], p_op_c)[:, 0]
+    if support_point is not None:
+        sp = torch.as_tensor(np.asarray(support_point), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1)
+        out["sp_idx"] = _nearest(cloud[..., :3], sp, is_base)[:, 0]
+        out["direction"] = torch.as_tensor(np.asarray(support_direction), dtype=torch.float32).reshape(b, 3)
+    h = cfg.horizon - 1
+    if ctx_point is None or h == 0:
+        out["ctx_idx"] = torch.zeros(b, h, dtype=torch.long)
+        out["ctx_direction"] = torch.zeros(b, h, 3)
+        out["ctx_m"] = torch.zeros(b, h, 12)
+        out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
+    else:
+        cp = torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3) - center.unsqueeze(1)
+        out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
+        out["ctx_direction"] = torch.as_tensor(np.asarray(ctx_direction), dtype=torch.float32).reshape(b, h, 3)
+        out["ctx_m"] = torch.as_tensor(np.asarray(ctx_m), dtype=torch.float32).reshape(b, h, 12)
+        out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
+    out.update(compute_geometry(cloud[..., :3].contiguous(), cfg.sa))
+    return out
+
+
+def collate(items: list[dict[str, torch.Tensor]]) -> dict[str, torch.Tensor]:
+    return {k: torch.stack([it[k] for it in items]) for k in items[0]}
+
+
+def index_inputs(inputs: dict[str, torch.Tensor], idx) -> dict[str, torch.Tensor]:
+    """Rows `idx` of a prepared batch (all tensors share the leading batch axis)."""
+    return {k: v[idx] for k, v in inputs.items()}
+
+
+def observation_inputs(obs, context, cfg: A3DConfig) -> dict[str, torch.Tensor]:
+    """A batch of one from a live Observation and its interaction context (ContextEntry list,
+    oldest first): the last horizon - 1 entries, masked where the attempt had no support action."""
+    m_parts = obs.points.shape[1]
+    pts = np.zeros((1, 2, m_parts, 6), np.float32)
+    pts[0, : len(obs.points)] = obs.points[:2]
+    h = cfg.horizon - 1
+    cp, cd = np.zeros((1, h, 3), np.float32), np.zeros((1, h, 3), np.float32)
+    cm, mask = np.zeros((1, h, 12), np.float32), np.zeros((1, h), bool)
+    recent = list(context)[-h:] if h else []
+    for j, c in enumerate(recent):
+        if c.action is not None:
+            cp[0, j], cd[0, j] = c.action.point, c.action.direction
+            cm[0, j] = np.asarray(c.m, dtype=np.float32).reshape(12)
+            mask[0, j] = True
+    return build_inputs(pts, np.array([len(obs.points)]), np.asarray(obs.p_op)[None], cfg,
+                        ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask)

@@ -1,0 +1,207 @@
+"""The three A3D networks: action scoring (critic), action proposal (cVAE actor) and the
+point-level affordance, each with its own PointNet++ backbone, encoders and interaction-context
+extractor (as the authors: no sharing between the three).
+
+Conditioning shared by all three (paper, "Method"):
+  F = PointNet++(cloud) per point; f_op = F[op]; e_op = E_point(cloud[op]);
+  context entry i: f_i = MLP([F[sp_i], E_point(cloud[sp_i]), E_dir(d_i), E_disp(m_i)]),
+  w_i = sigmoid(MLP(f_i)), f_I = sum_i w_i f_i / sum_i w_i over the real entries (mask);
+  an episode without context uses a learned `empty` vector instead.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as Fn
+from torch import nn
+
+from .config import A3DConfig
+from .inputs import IN_FEATURES
+from .pointnet2 import PointNet2Seg, gather
+
+
+def mlp(dims: list[int], out_act: bool = False) -> nn.Sequential:
+    layers = []
+    for i, (a, b) in enumerate(zip(dims[:-1], dims[1:])):
+        layers.append(nn.Linear(a, b))
+        if i < len(dims) - 2 or out_act:
+            layers.append(nn.ReLU(inplace=True))
+    return nn.Sequential(*layers)
+
+
+class ContextExtractor(nn.Module):
+    """Interaction context (B, H, ...) + mask (B, H) -> f_I (B, context_dim), attention weights (B, H)."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__()
+        d_in = cfg.feature_dim + cfg.point_dim + cfg.direction_dim + cfg.displacement_dim
+        self.entry = mlp([d_in, cfg.hidden_dim, cfg.context_dim], out_act=True)
+        self.attention = mlp([cfg.context_dim, cfg.hidden_dim // 2, 1])
+        self.empty = nn.Parameter(torch.zeros(cfg.context_dim))
+
+    def aggregate(self, f: torch.Tensor, mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """f (B, H, C) entry features -> the masked attention-weighted mean, or `empty` where H has no real entry."""
+        w = torch.sigmoid(self.attention(f)).squeeze(-1) * mask.float()
+        total = w.sum(-1, keepdim=True)
+        pooled = (w.unsqueeze(-1) * f).sum(1) / total.clamp_min(1e-6)
+        has = mask.any(-1, keepdim=True)
+        return torch.where(has, pooled, self.empty.expand_as(pooled)), w
+
+    def forward(self, entry_inputs: torch.Tensor, mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        if entry_inputs.shape[1] == 0:
+            b = entry_inputs.shape[0]
+            return self.empty.expand(b, -1), entry_inputs.new_zeros(b, 0)
+        return self.aggregate(self.entry(entry_inputs), mask)
+
+
+@dataclass
+class Scene:
+    """Per-sample conditioning computed once and reused for any number of query points/actions."""
+
+    F: torch.Tensor      # (B, N, C) per-point features
+    cloud6: torch.Tensor  # (B, N, 6) centred xyz + normal (point-encoder input)
+    f_op: torch.Tensor   # (B, C)
+    e_op: torch.Tensor   # (B, point_dim)
+    f_I: torch.Tensor    # (B, context_dim)
+    attention: torch.Tensor  # (B, H) context weights (0 for masked entries)
+
+
+class A3DNetwork(nn.Module):
+    """Backbone + encoders + context extractor; subclasses add their head."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.backbone = PointNet2Seg(IN_FEATURES, cfg.sa, cfg.fp, cfg.feature_dim)
+        self.enc_point = mlp([6, cfg.point_dim, cfg.point_dim], out_act=True)
+        self.enc_dir = mlp([3, cfg.direction_dim, cfg.direction_dim], out_act=True)
+        self.enc_disp = mlp([12, cfg.displacement_dim, cfg.displacement_dim], out_act=True)
+        self.context = ContextExtractor(cfg)
+
+    def scene(self, x: dict[str, torch.Tensor], use_context: bool = True) -> Scene:
+        F = self.backbone(x["points"], x)
+        cloud6 = x["points"][..., :6]
+        op = x["op_idx"].unsqueeze(1)
+        f_op = gather(F, op)[:, 0]
+        e_op = self.enc_point(gather(cloud6, op)[:, 0])
+        mask = x["ctx_mask"] if use_context else torch.zeros_like(x["ctx_mask"])
+        ci = x["ctx_idx"]
+        entry = torch.cat([gather(F, ci), self.enc_point(gather(cloud6, ci)), self.enc_dir(x["ctx_direction"]),
+                           self.enc_disp(x["ctx_m"])], -1)
+        f_I, w = self.context(entry, mask)
+        return Scene(F, cloud6, f_op, e_op, f_I, w)
+
+    def point_condition(self, s: Scene, idx: torch.Tensor) -> torch.Tensor:
+        """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I] (B, Q, D)."""
+        q = idx.shape[1]
+        rep = lambda t: t.unsqueeze(1).expand(-1, q, -1)  # noqa: E731
+        return torch.cat([rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(gather(s.cloud6, idx)),
+                          rep(s.f_I)], -1)
+
+    def condition_dim(self) -> int:
+        c = self.cfg
+        return 2 * c.feature_dim + 2 * c.point_dim + c.context_dim
+
+
+class ScoringNet(A3DNetwork):
+    """Success likelihood of a support (point index, direction): [f_op, f_sp, e_op, e_sp, e_dir, f_I] -> [0, 1]."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__(cfg)
+        self.head = mlp([self.condition_dim() + cfg.direction_dim, cfg.hidden_dim, 1])
+
+    def score(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
+        """idx (B, Q), dirs (B, Q, 3) -> (B, Q)."""
+        cond = self.point_condition(s, idx)
+        return torch.sigmoid(self.head(torch.cat([cond, self.enc_dir(dirs)], -1))).squeeze(-1)
+
+
+class AffordanceNet(A3DNetwork):
+    """Per-point actionability: [f_op, f_p, e_op, e_p, f_I] -> [0, 1]."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__(cfg)
+        self.head = mlp([self.condition_dim(), cfg.hidden_dim, 1])
+
+    def affordance(self, s: Scene, idx: torch.Tensor | None = None) -> torch.Tensor:
+        if idx is None:
+            idx = torch.arange(s.F.shape[1], device=s.F.device).expand(s.F.shape[0], -1)
+        return torch.sigmoid(self.head(self.point_condition(s, idx))).squeeze(-1)
+
+
+class ProposalNet(A3DNetwork):
+    """cVAE over support directions at a point: encoder q(z | cond, d), decoder d = g(cond, z) / |g|."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__(cfg)
+        c = self.condition_dim()
+        self.encoder = mlp([c + cfg.direction_dim, cfg.hidden_dim, 2 * cfg.latent_dim])
+        self.decoder = mlp([c + cfg.latent_dim, cfg.hidden_dim, cfg.hidden_dim, 3])
+
+    def decode(self, cond: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        return Fn.normalize(self.decoder(torch.cat([cond, z], -1)), dim=-1, eps=1e-6)
+
+    def forward_vae(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor, generator=None):
+        """Reconstruction for training: (directions (B, Q, 3), mu, logvar)."""
+        cond = self.point_condition(s, idx)
+        mu, logvar = self.encoder(torch.cat([cond, self.enc_dir(dirs)], -1)).chunk(2, -1)
+        logvar = logvar.clamp(-10, 10)
+        eps = torch.randn(mu.shape, generator=generator, device=mu.device)
+        return self.decode(cond, mu + eps * (0.5 * logvar).exp()), mu, logvar
+
+    def sample(self, s: Scene, idx: torch.Tensor, m: int, generator=None) -> torch.Tensor:
+        """idx (B, Q) -> m directions per point from the prior: (B, Q, m, 3)."""
+        cond = self.point_condition(s, idx)
+        b, q, d = cond.shape
+        z = torch.randn(b, q, m, self.cfg.latent_dim, generator=generator, device=cond.device)
+        return self.decode(cond.unsqueeze(2).expand(b, q, m, d), z)
+
+
+def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
+    """KL(N(mu, sigma) || N(0, I)) summed over the latent, per sample."""
+    return -0.5 * (1 + logvar - mu.square() - logvar.exp()).sum(-1)
+
+
+class A3DModel(nn.Module):
+    """The three networks together, with the decision rule used at inference."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.scoring = ScoringNet(cfg)
+        self.proposal = ProposalNet(cfg)
+        self.affordance = AffordanceNet(cfg)
+
+    @torch.no_grad()
+    def decide(self, x: dict[str, torch.Tensor], top_k: int | None = None, proposals: int | None = None,
+               use_topk: bool = True, use_context: bool = True, generator=None) -> dict[str, torch.Tensor]:
+        """One support decision for a batch of one: affordance over all base points -> top-K points
+        -> M proposals each -> the scoring module's best. `use_topk=False` is the w/o Top-K ablation
+        (the argmax point only, with K x M proposals there)."""
+        k = top_k or self.cfg.top_k
+        m = proposals or self.cfg.proposals
+        base = x["is_base"]
+        s_aff = self.affordance.scene(x, use_context)
+        aff = self.affordance.affordance(s_aff).masked_fill(~base, -1.0)
+        n_base = int(base.sum(-1).min())
+        if use_topk:
+            pts = aff.topk(min(k, n_base), dim=-1).indices  # (1, K)
+            per = m
+        else:
+            pts = aff.argmax(-1, keepdim=True)
+            per = k * m
+        s_prop = self.proposal.scene(x, use_context)
+        dirs = self.proposal.sample(s_prop, pts, per, generator)  # (1, K, M, 3)
+        # the gripper cannot come from below the table: reflect downward proposals
+        dirs = torch.cat([dirs[..., :2], dirs[..., 2:].abs()], -1)
+        b, kk, mm, _ = dirs.shape
+        cand_idx = pts.unsqueeze(-1).expand(b, kk, mm).reshape(b, kk * mm)
+        cand_dir = dirs.reshape(b, kk * mm, 3)
+        s_sc = self.scoring.scene(x, use_context)
+        scores = self.scoring.score(s_sc, cand_idx, cand_dir)
+        best = scores.argmax(-1)
+        rows = torch.arange(b)
+        return {"affordance": aff, "top_points": pts, "candidate_idx": cand_idx, "candidate_dir": cand_dir,
+                "candidate_score": scores, "point_idx": cand_idx[rows, best], "direction": cand_dir[rows, best],
+                "score": scores[rows, best], "attention": s_sc.attention}

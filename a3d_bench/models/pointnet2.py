@@ -1,0 +1,169 @@
+"""PointNet++ segmentation backbone (single-scale grouping) in pure PyTorch, channels-last.
+
+Two halves with one job each:
+- geometry (`compute_geometry`): batched farthest-point sampling, ball query and 3-NN
+  interpolation weights. They depend only on the input xyz, so they are computed once per
+  sample (in data preparation, or once per decision at inference) and never in a training step.
+- network (`PointNet2Seg`): set-abstraction and feature-propagation layers as `nn.Linear`
+  over the last axis (channels-last); grouping is a single flat `index_select` per level.
+
+Shapes: B batch, N input points, S_l centroids at level l, k neighbours, C channels.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+
+@dataclass(frozen=True)
+class SALevel:
+    npoint: int
+    radius: float
+    nsample: int
+    mlp: tuple[int, ...]
+
+
+# The authors' layer table (reference-facts.md); npoint is scaled when the input has fewer points.
+PAPER_SA = (SALevel(1024, 0.1, 32, (32, 32, 64)), SALevel(256, 0.2, 32, (64, 64, 128)),
+            SALevel(64, 0.4, 32, (128, 128, 256)), SALevel(16, 0.8, 32, (256, 256, 512)))
+PAPER_FP = ((256, 256), (256, 256), (256, 128), (128, 128, 128))
+
+
+def farthest_point_sample(xyz: torch.Tensor, n: int) -> torch.Tensor:
+    """(B, N, 3) -> (B, n) indices; deterministic (starts at point 0), vectorised over the batch."""
+    b, m, _ = xyz.shape
+    if n >= m:
+        return torch.arange(n, device=xyz.device).remainder(m).expand(b, n).contiguous()
+    idx = torch.zeros(b, n, dtype=torch.long, device=xyz.device)
+    dist = torch.full((b, m), float("inf"), device=xyz.device, dtype=xyz.dtype)
+    cur = torch.zeros(b, dtype=torch.long, device=xyz.device)
+    rows = torch.arange(b, device=xyz.device)
+    for i in range(n):  # n sequential steps; each is one (B, N) update
+        idx[:, i] = cur
+        dist = torch.minimum(dist, ((xyz - xyz[rows, cur].unsqueeze(1)) ** 2).sum(-1))
+        cur = dist.argmax(-1)
+    return idx
+
+
+def ball_query(xyz: torch.Tensor, centers: torch.Tensor, radius: float, k: int) -> torch.Tensor:
+    """(B, N, 3), (B, S, 3) -> (B, S, k): the k lowest-index points within `radius` of each
+    centre, padded with the first one found (each centre is itself a point, so one exists)."""
+    n = xyz.shape[1]
+    d2 = torch.cdist(centers, xyz).square_()
+    cand = torch.arange(n, device=xyz.device).expand_as(d2).masked_fill(d2 > radius * radius, n)
+    kk = min(k, n)
+    idx = cand.topk(kk, dim=-1, largest=False, sorted=True).values
+    if kk < k:
+        idx = torch.cat([idx, idx[..., :1].expand(*idx.shape[:-1], k - kk)], -1)
+    return torch.where(idx == n, idx[..., :1], idx)
+
+
+def three_nn(xyz: torch.Tensor, known: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Interpolation from `known` (B, S, 3) onto `xyz` (B, N, 3): indices (B, N, 3) and
+    inverse-distance weights summing to 1."""
+    d = torch.cdist(xyz, known)
+    k = min(3, known.shape[1])
+    dist, idx = d.topk(k, dim=-1, largest=False)
+    w = 1.0 / (dist + 1e-8)
+    return idx, w / w.sum(-1, keepdim=True)
+
+
+def gather(x: torch.Tensor, idx: torch.Tensor) -> torch.Tensor:
+    """x (B, N, C), idx (B, ...) -> (B, ..., C) with one flat index_select."""
+    b, n, c = x.shape
+    flat = (idx.long() + torch.arange(b, device=x.device).view(b, *([1] * (idx.dim() - 1))) * n).reshape(-1)
+    return x.reshape(b * n, c).index_select(0, flat).view(*idx.shape, c)
+
+
+def level_npoints(sa: tuple[SALevel, ...], n_input: int) -> list[int]:
+    """Centroid counts per level: the table's, capped so each level has at most half the previous."""
+    out, prev = [], n_input
+    for lvl in sa:
+        s = max(1, min(lvl.npoint, prev // 2 if prev > 1 else 1))
+        out.append(s)
+        prev = s
+    return out
+
+
+@torch.no_grad()
+def compute_geometry(xyz: torch.Tensor, sa: tuple[SALevel, ...]) -> dict[str, torch.Tensor]:
+    """Everything the backbone needs that depends only on xyz (B, N, 3).
+
+    Returns, for level l = 1..L: `fps{l}` (B, S_l) centroid indices into level l-1,
+    `group{l}` (B, S_l, k) neighbour indices into level l-1, and for feature propagation
+    `interp{l}` / `weight{l}` (B, S_{l-1}, 3) from level l onto level l-1. Index tensors are
+    int32 to halve the memory of a cached dataset.
+    """
+    geo = {}
+    cur = xyz
+    for l, (lvl, s) in enumerate(zip(sa, level_npoints(sa, xyz.shape[1])), start=1):
+        fps = farthest_point_sample(cur, s)
+        centers = gather(cur, fps)
+        geo[f"fps{l}"] = fps.int()
+        geo[f"group{l}"] = ball_query(cur, centers, lvl.radius, lvl.nsample).int()
+        idx, w = three_nn(cur, centers)
+        geo[f"interp{l}"], geo[f"weight{l}"] = idx.int(), w.float()
+        cur = centers
+    return geo
+
+
+class SharedMLP(nn.Sequential):
+    """Linear -> BatchNorm -> ReLU over the last axis of any-rank input (channels-last)."""
+
+    def __init__(self, channels: list[int]):
+        layers = []
+        for a, b in zip(channels[:-1], channels[1:]):
+            layers += [nn.Linear(a, b, bias=False), _LastAxisBatchNorm(b), nn.ReLU(inplace=True)]
+        super().__init__(*layers)
+
+
+class _LastAxisBatchNorm(nn.BatchNorm1d):
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        shape = x.shape
+        return super().forward(x.reshape(-1, shape[-1])).view(shape)
+
+
+class PointNet2Seg(nn.Module):
+    """Per-point features (B, N, out_dim) from points (B, N, 3 + in_features) and their geometry."""
+
+    def __init__(self, in_features: int, sa: tuple[SALevel, ...] = PAPER_SA,
+                 fp: tuple[tuple[int, ...], ...] = PAPER_FP, out_dim: int = 128):
+        super().__init__()
+        if len(fp) != len(sa):
+            raise ValueError(f"need one feature-propagation layer per set-abstraction level: {len(sa)} SA, {len(fp)} FP")
+        if fp[-1][-1] != out_dim:
+            raise ValueError(f"the last FP layer must end at out_dim={out_dim}, got {fp[-1]}")
+        self.sa_levels = sa
+        self.sa = nn.ModuleList()
+        c = in_features
+        skip = [c]
+        for lvl in sa:
+            self.sa.append(SharedMLP([c + 3, *lvl.mlp]))
+            c = lvl.mlp[-1]
+            skip.append(c)
+        self.fp = nn.ModuleList()
+        for j, mlp in enumerate(fp):  # j = 0 propagates the coarsest level onto the one above it
+            fine = skip[len(sa) - 1 - j]
+            self.fp.append(SharedMLP([c + fine, *mlp]))
+            c = mlp[-1]
+        self.out_dim = out_dim
+
+    def forward(self, points: torch.Tensor, geo: dict[str, torch.Tensor]) -> torch.Tensor:
+        xyz, feats = points[..., :3], points[..., 3:]
+        xyzs, featss = [xyz], [feats]
+        for l, mlp in enumerate(self.sa, start=1):
+            centers = gather(xyz, geo[f"fps{l}"])
+            grouped = gather(torch.cat([xyz, feats], -1), geo[f"group{l}"])  # (B, S, k, 3 + C)
+            rel = grouped[..., :3] - centers.unsqueeze(2)
+            feats = mlp(torch.cat([rel, grouped[..., 3:]], -1)).amax(dim=2)
+            xyz = centers
+            xyzs.append(xyz)
+            featss.append(feats)
+        for j, mlp in enumerate(self.fp):
+            l = len(self.sa) - j  # propagate level l onto level l-1
+            w = geo[f"weight{l}"].unsqueeze(-1)
+            up = (gather(feats, geo[f"interp{l}"]) * w).sum(2)
+            feats = mlp(torch.cat([up, featss[l - 1]], -1))
+        return feats

@@ -1,0 +1,161 @@
+"""`a3d-bench adapt`: online adaptation (paper, appendix D).
+
+Each round runs `episodes` protocol episodes with the current model on the training split,
+turns every attempt into a dataset row (the same `attempt_row` as `generate`), and then makes
+`updates` updates of each network in the paper's order on mixed batches of `fresh_batch` rows
+collected online (all rounds so far) + `offline_batch` rows of the offline dataset. Fresh rows
+are kept as chunk files under OUT/fresh/, the model in OUT/last.pt after every round, so an
+interrupted run resumes at the next round with the same fresh data. OUT/model.pt is the result;
+OUT/adapt.json the per-round success of the collected episodes and the losses.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm.auto import tqdm
+
+from ..data.samples import attempt_row, read_chunk, write_chunk
+from ..models.config import ConfigError
+from ..models.inputs import index_inputs
+from .checkpoint import CheckpointError, load_model, save_checkpoint
+from .losses import LOSSES, STAGES, network_of, stage_rows
+from .prepared import COLUMNS, inputs_from_columns, prepare
+
+ADAPT_SEED_OFFSET = 2_000_000_000  # disjoint from evaluation seeds and dataset seeds (1e9 + ...)
+
+
+@dataclass(frozen=True)
+class AdaptConfig:
+    checkpoint: str
+    dataset: str
+    out: str
+    rounds: int = 10
+    episodes: int = 4
+    updates: int = 3
+    fresh_batch: int = 32
+    offline_batch: int = 32
+    lr: float = 1e-4
+    weight_decay: float = 1e-5
+    split: str = "train"
+    seed: int = 0
+
+    def __post_init__(self):
+        for k in ("rounds", "episodes", "updates", "fresh_batch", "offline_batch"):
+            if getattr(self, k) < 1:
+                raise ConfigError(f"adapt: {k} must be >= 1, got {getattr(self, k)}")
+        if self.lr <= 0:
+            raise ConfigError(f"adapt: lr must be > 0, got {self.lr}")
+
+    def episode_seed(self, round_index: int, i: int) -> int:
+        return ADAPT_SEED_OFFSET + self.seed * 1_000_003 + round_index * 1_000 + i
+
+
+def _fresh_columns(chunks: list[Path]) -> dict[str, np.ndarray]:
+    cols = [read_chunk(p) for p in chunks]
+    return {k: np.concatenate([c[k] for c in cols]) for k in (*COLUMNS, "points")}
+
+
+def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
+    from ..eval.protocol import run_episode
+    from ..eval.runner import make_env
+    from ..methods.a3d import A3DSupport
+
+    out = Path(cfg.out)
+    fresh_dir = out / "fresh"
+    fresh_dir.mkdir(parents=True, exist_ok=True)
+    last = out / "last.pt"
+    src = last if last.exists() else Path(cfg.checkpoint)
+    model, ck = load_model(src)
+    if last.exists() and ck.get("adapt_config") != asdict(cfg):
+        raise CheckpointError(f"{last} belongs to an adaptation run with other settings; use another --out")
+    mcfg = model.cfg
+    offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
+    if offline.dataset["sha256"] != ck["dataset"].get("sha256"):
+        raise CheckpointError(f"the checkpoint was trained on dataset {ck['dataset'].get('name')} "
+                              f"{ck['dataset'].get('version')}, not on {offline.dataset['name']} "
+                              f"{offline.dataset['version']}; adapt with the dataset it was trained on")
+    log = ck.get("adapt_log", [])
+    start = len(log)
+    opts = {s: torch.optim.Adam(network_of(model, s).parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+            for s in STAGES}
+    if ck.get("adapt_optim"):
+        for s in STAGES:
+            opts[s].load_state_dict(ck["adapt_optim"][s])
+    env = make_env(mcfg.task, cfg.split)
+    u = env.unwrapped
+    method = A3DSupport(seed=cfg.seed)
+    method.model, method.task, method.meta = model, mcfg.task, ck
+    n_pts = u.cfg.points_per_part
+    bar = tqdm(total=cfg.rounds, initial=start, desc="adapt", unit="round", disable=not progress)
+    try:
+        for r in range(start, cfg.rounds):
+            model.eval()
+            rows, succ = [], 0
+            for i in range(cfg.episodes):
+                seed = cfg.episode_seed(r, i)
+                rec = run_episode(env, method, seed)
+                succ += rec.success
+                ep_id = r * cfg.episodes + i
+                rows += [attempt_row(rec, a, ep_id, "a3d", n_pts, u.cfg) for a in rec.attempts]
+            write_chunk(fresh_dir / f"round-{r:04d}.h5", rows, n_pts)
+            col = _fresh_columns(sorted(fresh_dir.glob("round-*.h5")))
+            fresh_in, fresh_y = inputs_from_columns(col, lambda idx: col["points"][idx], mcfg)
+            losses = _update(model, cfg, opts, offline, fresh_in, fresh_y, r)
+            log.append({"round": r, "episodes": cfg.episodes, "success": succ / cfg.episodes,
+                        "fresh_rows": int(len(fresh_y["reward"])), **losses})
+            _save(last, model, ck, cfg, log, opts)
+            bar.update(1)
+            bar.set_postfix(success=f"{succ / cfg.episodes:.2f}")
+    finally:
+        bar.close()
+        env.close()
+    final = out / "model.pt"
+    _save(final, model, ck, cfg, log, None)
+    (out / "adapt.json").write_text(json.dumps({"config": asdict(cfg), "rounds": log}, indent=1))
+    return final
+
+
+def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_index: int) -> dict:
+    losses = {}
+    all_off = torch.arange(len(offline))
+    all_fresh = torch.arange(len(fresh_y["reward"]))
+    for si, stage in enumerate(STAGES):
+        net = network_of(model, stage)
+        off_rows = stage_rows(stage, offline.targets, all_off)
+        fr_rows = stage_rows(stage, fresh_y, all_fresh) if len(all_fresh) else all_fresh
+        for k in range(cfg.updates):
+            g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + round_index * 1_009 + si * 101 + k)
+            parts_x, parts_y = [], []
+            for rows, n, x_all, y_all in ((fr_rows, cfg.fresh_batch, fresh_in, fresh_y),
+                                          (off_rows, cfg.offline_batch, offline.inputs, offline.targets)):
+                if len(rows) == 0:
+                    continue
+                pick = rows[torch.randint(len(rows), (n,), generator=g)]
+                parts_x.append(index_inputs(x_all, pick))
+                parts_y.append({key: v[pick] for key, v in y_all.items()})
+            if not parts_x:
+                continue
+            x = {key: torch.cat([p[key] for p in parts_x]) for key in parts_x[0]}
+            y = {key: torch.cat([p[key] for p in parts_y]) for key in parts_y[0]}
+            model.eval()
+            net.train()
+            loss, _ = LOSSES[stage](model, x, y, g)
+            opts[stage].zero_grad(set_to_none=True)
+            loss.backward()
+            opts[stage].step()
+            losses[f"{stage}_loss"] = float(loss)
+    model.eval()
+    return losses
+
+
+def _save(path: Path, model, ck: dict, cfg: AdaptConfig, log: list, opts) -> None:
+    payload = {k: v for k, v in ck.items() if k not in ("format", "format_version", "model", "optim", "sched",
+                                                        "adapt_optim")}
+    payload.update(model=model.state_dict(), adapt_config=asdict(cfg), adapt_log=log,
+                   adapt_optim={s: o.state_dict() for s, o in opts.items()} if opts else None)
+    save_checkpoint(path, payload)
+

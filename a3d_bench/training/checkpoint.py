@@ -1,0 +1,75 @@
+"""A3D checkpoints: written atomically, read back with every compatibility check named.
+
+A checkpoint is one torch file holding plain data only (loaded with weights_only=True):
+format/version, the model config, the training config, the dataset identity (name, version,
+sha256, schema), the stage reached, validation metrics, history and the state dicts.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import torch
+
+from ..data.schema import SCHEMA_VERSION
+from ..models.config import A3DConfig
+from ..models.networks import A3DModel
+
+FORMAT = "a3d-checkpoint"
+FORMAT_VERSION = 1
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used where it was asked for; the message names the mismatch."""
+
+
+def save_checkpoint(path: Path, payload: dict) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save({"format": FORMAT, "format_version": FORMAT_VERSION, **payload}, tmp)
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path: Path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        ck = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as e:  # noqa: BLE001 - any unreadable file gets the same clear error
+        raise CheckpointError(f"{path} is not a readable a3d checkpoint: {e}") from None
+    if not isinstance(ck, dict) or ck.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is not an a3d checkpoint (no format {FORMAT!r})")
+    if ck.get("format_version") != FORMAT_VERSION:
+        raise CheckpointError(f"{path} has checkpoint format {ck.get('format_version')}, this code reads "
+                              f"{FORMAT_VERSION}")
+    schema = str(ck.get("dataset", {}).get("schema_version", ""))
+    if schema.split(".")[0] != SCHEMA_VERSION.split(".")[0]:
+        raise CheckpointError(f"{path} was trained on dataset schema {schema!r}, incompatible with this code's "
+                              f"schema {SCHEMA_VERSION}; retrain on a regenerated dataset")
+    return ck
+
+
+def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = None) -> tuple[A3DModel, dict]:
+    """The trained model (eval mode) and its checkpoint metadata; raises CheckpointError naming a
+    task or architecture mismatch. Inference-only keys (top_k, proposals) may differ."""
+    ck = read_checkpoint(path)
+    cfg = A3DConfig.from_dict(ck["model_config"])
+    if task is not None and cfg.task != task:
+        raise CheckpointError(f"checkpoint {path} was trained for task {cfg.task!r}, not {task!r}; "
+                              f"train one with a {task} dataset (a3d-bench train --dataset ...)")
+    if expect is not None:
+        diff = cfg.architecture_diff(expect)
+        if diff:
+            raise CheckpointError(f"checkpoint {path} has a different model config in {diff}: checkpoint "
+                                  + ", ".join(f"{k}={cfg.to_dict()[k]!r}" for k in diff) + "; requested "
+                                  + ", ".join(f"{k}={expect.to_dict()[k]!r}" for k in diff))
+        cfg = cfg.with_(top_k=expect.top_k, proposals=expect.proposals)
+    model = A3DModel(cfg)
+    try:
+        model.load_state_dict(ck["model"])
+    except RuntimeError as e:
+        raise CheckpointError(f"checkpoint {path} does not match the A3D network of this code: {e}") from None
+    model.eval()
+    return model, ck

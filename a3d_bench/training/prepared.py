@@ -1,0 +1,128 @@
+"""A dataset converted once into model inputs (sub-sampled clouds, nearest indices, context,
+backbone geometry) and kept in memory, cached on disk keyed by the dataset hash and the model
+config's input keys, so that training steps only index tensors.
+
+Context of a row: the earlier attempts of its episode (up to horizon - 1, oldest first) that had a
+support action; their support points are located in the row's own cloud (an episode's clouds
+differ only by the base's small displacement, which m carries explicitly).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+import torch
+from tqdm.auto import tqdm
+
+from ..data.schema import DatasetError, check_compatible
+from ..data.store import read_manifest, resolve
+from ..models.config import A3DConfig
+from ..models.inputs import build_inputs
+
+PREP_VERSION = 1
+TARGETS = ("reward", "success", "valid", "episode_id", "attempt")
+
+
+@dataclass
+class PreparedData:
+    inputs: dict[str, torch.Tensor]   # model inputs, leading axis = sample
+    targets: dict[str, torch.Tensor]  # reward, success, valid, episode_id, attempt
+    dataset: dict                     # name, version, sha256, schema_version, task, split, samples
+
+    def __len__(self) -> int:
+        return int(self.targets["reward"].shape[0])
+
+    def split(self, val_fraction: float, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """(train, val) sample indices, split by whole episodes (no episode on both sides)."""
+        eps = torch.unique(self.targets["episode_id"])
+        g = torch.Generator().manual_seed(seed)
+        perm = eps[torch.randperm(len(eps), generator=g)]
+        n_val = int(round(len(eps) * val_fraction)) if len(eps) > 1 else 0
+        val_eps = perm[:n_val]
+        is_val = torch.isin(self.targets["episode_id"], val_eps)
+        return torch.nonzero(~is_val)[:, 0], torch.nonzero(is_val)[:, 0]
+
+
+def dataset_identity(path) -> dict:
+    d = resolve(Path(path))
+    man = read_manifest(d)
+    cfg = man.get("config", {})
+    return {"name": cfg.get("name") or f"a3d-{man['task']}-{man['split']}", "version": cfg.get("version", ""),
+            "sha256": man["sha256"], "schema_version": man["schema_version"], "task": man["task"],
+            "split": man["split"], "samples": man["samples"], "path": str(d)}
+
+
+def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.ndarray, sp: np.ndarray,
+                   sd: np.ndarray, m: np.ndarray, horizon: int):
+    """Per row: the support point/direction/m of the up to horizon-1 earlier attempts of its episode
+    (rows of an episode are consecutive, attempts ascending) and the mask of real entries."""
+    n, h = len(episode), horizon - 1
+    cp, cd, cm = np.zeros((n, h, 3), np.float32), np.zeros((n, h, 3), np.float32), np.zeros((n, h, 12), np.float32)
+    mask = np.zeros((n, h), bool)
+    for j in range(1, h + 1):  # j-th most recent earlier attempt, vectorised over rows
+        src = np.arange(n) - j
+        ok = (src >= 0) & (attempt >= j)
+        ok[ok] &= episode[src[ok]] == episode[ok]
+        slot = np.clip(np.minimum(attempt, h) - j, 0, max(h - 1, 0))  # oldest first
+        rows = np.nonzero(ok)[0]
+        s = src[rows]
+        cp[rows, slot[rows]], cd[rows, slot[rows]], cm[rows, slot[rows]] = sp[s], sd[s], m[s]
+        mask[rows, slot[rows]] = has_support[s]
+    return cp, cd, cm, mask
+
+
+COLUMNS = ("n_parts", "p_op", "has_support", "support_point", "support_direction", "m", *TARGETS)
+
+
+def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, chunk: int = 64,
+                        progress: bool = False) -> tuple[dict, dict]:
+    """Model inputs and targets of the rows with a support action. `col` holds the COLUMNS of all
+    rows (episodes consecutive); points_of(sorted row indices) returns their (R, 2, M, 6) clouds."""
+    keep = np.nonzero(col["has_support"])[0]  # rows without a support action teach no network
+    cp, cd, cm, mask = context_arrays(col["episode_id"], col["attempt"].astype(np.int64), col["has_support"],
+                                      col["support_point"], col["support_direction"], col["m"], cfg.horizon)
+    parts: list[dict] = []
+    for lo in tqdm(range(0, len(keep), chunk), desc="prepare inputs", unit="batch", disable=not progress):
+        r = keep[lo: lo + chunk]
+        parts.append(build_inputs(points_of(r), col["n_parts"][r], col["p_op"][r], cfg, col["support_point"][r],
+                                  col["support_direction"][r], cp[r], cd[r], cm[r], mask[r]))
+    inputs = {k: torch.cat([p[k] for p in parts]) for k in parts[0]} if parts else {}
+    targets = {k: torch.as_tensor(col[k][keep]) for k in TARGETS}
+    targets["reward"] = targets["reward"].float()
+    return inputs, targets
+
+
+def _cache_key(ident: dict, cfg: A3DConfig) -> str:
+    keys = {k: cfg.to_dict()[k] for k in ("n_points", "base_fraction", "sa", "horizon")}
+    blob = json.dumps({"v": PREP_VERSION, "sha": ident["sha256"], "cfg": keys}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64,
+            progress: bool = True) -> PreparedData:
+    ident = dataset_identity(path)
+    if ident["task"] != cfg.task:
+        raise DatasetError(f"dataset {ident['name']} {ident['version']} is for task {ident['task']!r} but the "
+                           f"model config is for {cfg.task!r}; pass a {cfg.task} dataset or --set task={ident['task']}")
+    cache = None
+    if cache_dir is not None:
+        cache = Path(cache_dir) / f"prepared-{_cache_key(ident, cfg)}.pt"
+        if cache.exists():
+            blob = torch.load(cache, weights_only=True)
+            return PreparedData(blob["inputs"], blob["targets"], ident)
+    h5 = Path(ident["path"]) / "data.h5"
+    with h5py.File(h5, "r") as f:
+        check_compatible(str(f.attrs["schema_version"]), str(h5))
+        col = {k: f[k][...] for k in COLUMNS}
+        inputs, targets = inputs_from_columns(col, lambda r: f["points"][r], cfg, chunk, progress)
+    if cache is not None:
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cache.with_name(cache.name + ".tmp")
+        torch.save({"inputs": inputs, "targets": targets}, tmp)
+        os.replace(tmp, cache)
+    return PreparedData(inputs, targets, ident)
