@@ -164,6 +164,7 @@ def train(
     batch_size: int = typer.Option(64, help="batch size"),
     lr: float = typer.Option(1e-3, help="Adam learning rate"),
     seed: int = typer.Option(0, help="batch sampling and validation split seed"),
+    threads: int = typer.Option(0, help="torch CPU threads (0 = torch's default)"),
     set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
     config: Optional[Path] = typer.Option(None, "--config", help="JSON file of A3D model config keys"),
     quiet: bool = typer.Option(False, help="no progress bar"),
@@ -185,7 +186,7 @@ def train(
         keys.update(parse_overrides(set_))
         mcfg = A3DConfig.from_dict(keys)
         tcfg = TrainConfig(str(dataset), str(out), tuple(int(s) for s in steps.split(",")), batch_size, lr,
-                           seed=seed)
+                           seed=seed, threads=threads)
         path = run_train(mcfg, tcfg, progress=not quiet)
     except (ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))

@@ -1,8 +1,8 @@
 """The typed, frozen A3D model configuration, validated at construction.
 
-Defaults follow the paper and the authors' layer table where the CPU allows; `n_points`
-(points per model input, all parts together) is the one knob scaled down from the authors'
-2 x 2048 for CPU training, and the SA centroid counts are capped to it (see pointnet2.py).
+Defaults follow the paper and the authors' layer table; `n_points` (points per model input, all
+parts together) is the one knob scaled down from the authors' 2 x 2048 for CPU training, and the
+SA centroid counts scale with it (pointnet2.level_npoints: the authors' at n_points=4096).
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ class ConfigError(ValueError):
 @dataclass(frozen=True)
 class A3DConfig:
     task: str = "screw"
-    n_points: int = 1024            # model input points (base + operated); the dataset has 2 x 2048
+    n_points: int = 512             # model input points (base + operated); the paper: 4096 (2 x 2048)
     base_fraction: float = 0.75     # share of n_points taken from the base part (two-part tasks)
     sa: tuple[SALevel, ...] = PAPER_SA
     fp: tuple[tuple[int, ...], ...] = PAPER_FP

@@ -1,5 +1,10 @@
 """Model inputs from dataset rows or from a live observation: one conversion for both.
 
+Observation clouds are in farthest-point order per part (a prefix of a part is its
+farthest-point sample; tasks/observation.py), so sub-sampling a part is taking a prefix and
+the backbone's centroids are nested prefixes too: no farthest-point loop runs at all. Pass
+`fps_ordered=False` for clouds in any other order (batched FPS then).
+
 A model input holds the sub-sampled cloud of the base (first `n_base` points) and the operated
 part, centred on the base's centroid, with channels [x, y, z, nx, ny, nz, is_base]; the
 indices of the points nearest to p_op, p_sp and each context support; the support direction;
@@ -18,8 +23,10 @@ from .pointnet2 import compute_geometry, farthest_point_sample, gather
 IN_FEATURES = 4  # normal (3) + is_base (1); xyz is the position channel
 
 
-def _fps_subsample(pts: torch.Tensor, n: int) -> torch.Tensor:
+def _subsample(pts: torch.Tensor, n: int, fps_ordered: bool) -> torch.Tensor:
     """(B, M, 6) -> (B, n, 6) farthest-point subsample (repeats points when M < n)."""
+    if fps_ordered and n <= pts.shape[1]:
+        return pts[:, :n]
     return gather(pts, farthest_point_sample(pts[..., :3].contiguous(), n))
 
 
@@ -35,7 +42,8 @@ def _nearest(cloud_xyz: torch.Tensor, q: torch.Tensor, valid: torch.Tensor | Non
 def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg: A3DConfig,
                  support_point: np.ndarray | None = None, support_direction: np.ndarray | None = None,
                  ctx_point: np.ndarray | None = None, ctx_direction: np.ndarray | None = None,
-                 ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None) -> dict[str, torch.Tensor]:
+                 ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None,
+                 fps_ordered: bool = True) -> dict[str, torch.Tensor]:
     """Batched conversion. points (B, 2, M, 6) [part 0 base, part 1 operated or zeros], n_parts (B,),
     p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, (B, H, 12), mask (B, H)."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
@@ -46,12 +54,12 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     is_base = torch.zeros(b, n, dtype=torch.bool)
     two = n_parts_t >= 2
     if two.any():
-        base = _fps_subsample(pts[two, 0], nb)
-        op = _fps_subsample(pts[two, 1], n - nb)
+        base = _subsample(pts[two, 0], nb, fps_ordered)
+        op = _subsample(pts[two, 1], n - nb, fps_ordered)
         cloud[two, :, :6] = torch.cat([base, op], 1)
         is_base[two, :nb] = True
     if (~two).any():
-        cloud[~two, :, :6] = _fps_subsample(pts[~two, 0], n)
+        cloud[~two, :, :6] = _subsample(pts[~two, 0], n, fps_ordered)
         is_base[~two] = True
     cloud[..., 6] = is_base.float()
     # centre on the base centroid: a translation of the whole scene changes nothing
@@ -76,7 +84,18 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         out["ctx_direction"] = torch.as_tensor(np.asarray(ctx_direction), dtype=torch.float32).reshape(b, h, 3)
         out["ctx_m"] = torch.as_tensor(np.asarray(ctx_m), dtype=torch.float32).reshape(b, h, 12)
         out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
-    out.update(compute_geometry(cloud[..., :3].contiguous(), cfg.sa))
+    xyz = cloud[..., :3].contiguous()
+    if bool(two.all()) or bool((~two).all()):
+        sizes = (nb, n - nb) if bool(two.all()) else (n,)
+        out.update(compute_geometry(xyz, cfg.sa, sizes if fps_ordered else None))
+    else:  # a batch mixing one- and two-part samples: per group
+        geos = [(mask, compute_geometry(xyz[mask], cfg.sa, sizes if fps_ordered else None))
+                for mask, sizes in ((two, (nb, n - nb)), (~two, (n,)))]
+        for k, v in geos[0][1].items():
+            full = torch.zeros((b,) + v.shape[1:], dtype=v.dtype)
+            for mask, g in geos:
+                full[mask] = g[k]
+            out[k] = full
     return out
 
 

@@ -25,7 +25,7 @@ class SALevel:
     mlp: tuple[int, ...]
 
 
-# The authors' layer table (reference-facts.md); npoint is scaled when the input has fewer points.
+# The authors' layer table (reference-facts.md); npoint is scaled to the input size (level_npoints).
 PAPER_SA = (SALevel(1024, 0.1, 32, (32, 32, 64)), SALevel(256, 0.2, 32, (64, 64, 128)),
             SALevel(64, 0.4, 32, (128, 128, 256)), SALevel(16, 0.8, 32, (256, 256, 512)))
 PAPER_FP = ((256, 256), (256, 256), (256, 128), (128, 128, 128))
@@ -77,29 +77,63 @@ def gather(x: torch.Tensor, idx: torch.Tensor) -> torch.Tensor:
     return x.reshape(b * n, c).index_select(0, flat).view(*idx.shape, c)
 
 
+PAPER_INPUT_POINTS = 4096  # the authors' input: 2 parts x 2048 points
+
+
 def level_npoints(sa: tuple[SALevel, ...], n_input: int) -> list[int]:
-    """Centroid counts per level: the table's, capped so each level has at most half the previous."""
+    """Centroid counts per level: the table's, scaled by n_input / 4096 so that each level keeps the
+    authors' centroids per input point (identical at their 4096 points), at most the previous level."""
     out, prev = [], n_input
     for lvl in sa:
-        s = max(1, min(lvl.npoint, prev // 2 if prev > 1 else 1))
+        s = max(1, min(prev, int(round(lvl.npoint * n_input / PAPER_INPUT_POINTS))))
         out.append(s)
         prev = s
     return out
 
 
+def split_sizes(total: int, parts: tuple[int, ...]) -> list[int]:
+    """Share `total` among parts in proportion to their sizes (largest remainder; each >= 1 if possible)."""
+    n = sum(parts)
+    raw = [total * p / n for p in parts]
+    out = [max(1 if total >= len(parts) else 0, int(r)) for r in raw]
+    while sum(out) > total:
+        out[out.index(max(out))] -= 1
+    order = sorted(range(len(parts)), key=lambda i: raw[i] - int(raw[i]), reverse=True)
+    k = 0
+    while sum(out) < total:
+        out[order[k % len(parts)]] += 1
+        k += 1
+    return out
+
+
 @torch.no_grad()
-def compute_geometry(xyz: torch.Tensor, sa: tuple[SALevel, ...]) -> dict[str, torch.Tensor]:
+def compute_geometry(xyz: torch.Tensor, sa: tuple[SALevel, ...],
+                     part_sizes: tuple[int, ...] | None = None) -> dict[str, torch.Tensor]:
     """Everything the backbone needs that depends only on xyz (B, N, 3).
 
     Returns, for level l = 1..L: `fps{l}` (B, S_l) centroid indices into level l-1,
     `group{l}` (B, S_l, k) neighbour indices into level l-1, and for feature propagation
     `interp{l}` / `weight{l}` (B, S_{l-1}, 3) from level l onto level l-1. Index tensors are
     int32 to halve the memory of a cached dataset.
+
+    `part_sizes`: the input is the concatenation of parts whose points are each in
+    farthest-point order (a prefix of a part is its farthest-point sample, as observations
+    are). Then the centroids of every level are per-part prefixes, shared in proportion to the
+    part sizes, and no farthest-point loop runs at all. Without it, batched FPS over all points.
     """
     geo = {}
     cur = xyz
+    sizes = list(part_sizes) if part_sizes is not None else None
+    if sizes is not None and sum(sizes) != xyz.shape[1]:
+        raise ValueError(f"part_sizes {part_sizes} do not add up to the {xyz.shape[1]} input points")
     for l, (lvl, s) in enumerate(zip(sa, level_npoints(sa, xyz.shape[1])), start=1):
-        fps = farthest_point_sample(cur, s)
+        if sizes is None:
+            fps = farthest_point_sample(cur, s)
+        else:
+            new = split_sizes(s, tuple(sizes))
+            starts = [sum(sizes[:i]) for i in range(len(sizes))]
+            fps = torch.cat([st + torch.arange(k) for st, k in zip(starts, new)]).expand(xyz.shape[0], -1)
+            sizes = new
         centers = gather(cur, fps)
         geo[f"fps{l}"] = fps.int()
         geo[f"group{l}"] = ball_query(cur, centers, lvl.radius, lvl.nsample).int()
@@ -115,7 +149,7 @@ class SharedMLP(nn.Sequential):
     def __init__(self, channels: list[int]):
         layers = []
         for a, b in zip(channels[:-1], channels[1:]):
-            layers += [nn.Linear(a, b, bias=False), _LastAxisBatchNorm(b), nn.ReLU(inplace=True)]
+            layers += [nn.Linear(a, b, bias=False), _LastAxisBatchNorm(b), nn.ReLU()]
         super().__init__(*layers)
 
 
@@ -167,3 +201,32 @@ class PointNet2Seg(nn.Module):
             up = (gather(feats, geo[f"interp{l}"]) * w).sum(2)
             feats = mlp(torch.cat([up, featss[l - 1]], -1))
         return feats
+
+
+@torch.no_grad()
+def fuse_batchnorm(module: nn.Module) -> nn.Module:
+    """In place: every SharedMLP's Linear -> BatchNorm (eval statistics) pair becomes one Linear
+    with a bias, for inference (about a third of the backbone's time is the normalisation)."""
+    for mlp in [m for m in module.modules() if isinstance(m, SharedMLP)]:
+        layers = list(mlp)
+        fused = []
+        i = 0
+        while i < len(layers):
+            lin = layers[i]
+            if isinstance(lin, nn.Linear) and i + 1 < len(layers) and isinstance(layers[i + 1], _LastAxisBatchNorm):
+                bn = layers[i + 1]
+                scale = bn.weight / torch.sqrt(bn.running_var + bn.eps)
+                new = nn.Linear(lin.in_features, lin.out_features, bias=True)
+                new.weight.copy_(lin.weight * scale[:, None])
+                bias = lin.bias if lin.bias is not None else torch.zeros_like(bn.running_mean)
+                new.bias.copy_((bias - bn.running_mean) * scale + bn.bias)
+                fused.append(new)
+                i += 2
+            else:
+                fused.append(lin)
+                i += 1
+        for name in list(mlp._modules):
+            del mlp._modules[name]
+        for j, m in enumerate(fused):
+            mlp.add_module(str(j), m)
+    return module

@@ -70,8 +70,13 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     last = out / "last.pt"
     src = last if last.exists() else Path(cfg.checkpoint)
     model, ck = load_model(src)
-    if last.exists() and ck.get("adapt_config") != asdict(cfg):
-        raise CheckpointError(f"{last} belongs to an adaptation run with other settings; use another --out")
+    if last.exists():
+        old = {k: v for k, v in (ck.get("adapt_config") or {}).items() if k != "rounds"}
+        new = {k: v for k, v in asdict(cfg).items() if k != "rounds"}
+        diff = sorted(k for k in new if old.get(k) != new[k])
+        if diff:
+            raise CheckpointError(f"{last} belongs to an adaptation run with other settings (differs in {diff}); "
+                                  f"use another --out (only --rounds may change on resume)")
     mcfg = model.cfg
     offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
     if offline.dataset["sha256"] != ck["dataset"].get("sha256"):
@@ -147,7 +152,7 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
             opts[stage].zero_grad(set_to_none=True)
             loss.backward()
             opts[stage].step()
-            losses[f"{stage}_loss"] = float(loss)
+            losses[f"{stage}_loss"] = float(loss.detach())
     model.eval()
     return losses
 

@@ -102,7 +102,9 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
     data = prepare(cfg.dataset, model_cfg, cache_dir=out, progress=progress)
     if len(data) == 0:
         raise ConfigError(f"dataset {cfg.dataset} has no rows with a support action to train on")
-    model = A3DModel(model_cfg)
+    with torch.random.fork_rng():  # seeded initial weights, without touching the caller's RNG
+        torch.manual_seed(cfg.seed)
+        model = A3DModel(model_cfg)
     state = {"stage": 0, "step": 0, "history": {s: [] for s in STAGES}, "val": {}}
     last = out / "last.pt"
     if last.exists():
@@ -141,7 +143,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             opt.step()
             sched.step()
             step += 1
-            state["history"][stage].append({"step": step, "loss": float(loss), **metrics,
+            state["history"][stage].append({"step": step, "loss": float(loss.detach()), **metrics,
                                             "lr": opt.param_groups[0]["lr"]})
             if step % cfg.val_every == 0 or step == total:
                 v = validate(model, stage, data, vrows, cfg, cfg.seed)
@@ -149,7 +151,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
                 state["val"][stage] = v
                 write_curves(out, state["history"])
             bar.update(1)
-            bar.set_postfix(loss=f"{float(loss):.4f}", **{k: f"{v:.3f}" for k, v in list(metrics.items())[:2]})
+            bar.set_postfix(loss=f"{float(loss.detach()):.4f}", **{k: f"{v:.3f}" for k, v in list(metrics.items())[:2]})
             if step % cfg.checkpoint_every == 0 and step < total:
                 _save(last, model, model_cfg, cfg, data, si, step, state, opt, sched)
         bar.close()

@@ -1,0 +1,165 @@
+"""Training A3D on a tiny dataset generated with real physics: losses fall, checkpoints round-trip,
+a killed run resumes, mismatches are named, adaptation and evaluation run end to end."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from a3d_bench.data.generate import GenerateConfig, generate
+from a3d_bench.data.schema import DatasetError
+from a3d_bench.models.config import A3DConfig
+from a3d_bench.models.inputs import index_inputs
+from a3d_bench.training.checkpoint import CheckpointError, load_model, read_checkpoint, save_checkpoint
+from a3d_bench.training.prepared import context_arrays, prepare
+from a3d_bench.training.train import TrainConfig, train
+
+SMALL = dict(n_points=256, top_k=8, proposals=6, aff_points=8, aff_directions=8, aff_topk=3)
+
+
+@pytest.fixture(scope="module")
+def tiny_dataset(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("data")
+    return generate(GenerateConfig("screw", samples=20, workers=1, seed=3, out=str(root)), progress=False)
+
+
+@pytest.fixture(scope="module")
+def trained(tiny_dataset, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("run")
+    cfg = TrainConfig(str(tiny_dataset), str(out), steps=(40, 40, 40), batch_size=16, val_fraction=0.0,
+                      val_every=20, checkpoint_every=10)
+    train(A3DConfig(**SMALL), cfg, progress=False)
+    return out
+
+
+def test_context_arrays_hold_the_earlier_attempts_oldest_first():
+    import numpy as np
+
+    episode = np.array([0, 0, 0, 1])
+    attempt = np.array([0, 1, 2, 0])
+    has = np.array([True, False, True, True])
+    sp = np.arange(12, dtype=np.float32).reshape(4, 3)
+    cp, cd, cm, mask = context_arrays(episode, attempt, has, sp, sp, np.zeros((4, 12)), horizon=3)
+    assert mask.tolist() == [[False, False], [True, False], [True, False], [False, False]]
+    assert cp[2, 0].tolist() == sp[0].tolist() and cp[1, 0].tolist() == sp[0].tolist()
+
+
+def test_each_loss_falls_in_a_few_steps(trained):
+    hist = read_checkpoint(trained / "last.pt")["history"]
+    for stage in ("scoring", "proposal", "affordance"):
+        losses = [r["loss"] for r in hist[stage]]
+        first, last = sum(losses[:8]) / 8, sum(losses[-8:]) / 8
+        assert last < 0.8 * first, f"{stage}: loss {first:.4f} -> {last:.4f}"
+    assert (trained / "curves.png").stat().st_size > 1000
+    assert (trained / "training.rrd").exists()
+
+
+def test_checkpoint_round_trip_gives_identical_predictions(trained, tiny_dataset):
+    model, ck = load_model(trained / "model.pt", task="screw")
+    assert ck["dataset"]["sha256"] and ck["dataset"]["schema_version"].startswith("1.")
+    assert os.path.getsize(trained / "model.pt") < 50e6
+    data = prepare(tiny_dataset, model.cfg, cache_dir=trained, progress=False)
+    x = index_inputs(data.inputs, [0])
+    again, _ = load_model(trained / "model.pt")
+    a = model.decide(x, generator=torch.Generator().manual_seed(5))
+    b = again.decide(x, generator=torch.Generator().manual_seed(5))
+    assert torch.equal(a["candidate_score"], b["candidate_score"]) and torch.equal(a["point_idx"], b["point_idx"])
+
+
+def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
+    with pytest.raises(CheckpointError, match="trained for task 'screw', not 'push'"):
+        load_model(trained / "model.pt", task="push")
+    with pytest.raises(CheckpointError, match="n_points"):
+        load_model(trained / "model.pt", expect=A3DConfig(**{**SMALL, "n_points": 512}))
+    ck = read_checkpoint(trained / "model.pt")
+    ck["dataset"] = {**ck["dataset"], "schema_version": "2.0"}
+    save_checkpoint(tmp_path / "future.pt", {k: v for k, v in ck.items() if k not in ("format", "format_version")})
+    with pytest.raises(CheckpointError, match="schema '2.0'"):
+        load_model(tmp_path / "future.pt")
+    with pytest.raises(CheckpointError, match="not an a3d checkpoint"):
+        torch.save({"weights": 1}, tmp_path / "other.pt")
+        load_model(tmp_path / "other.pt")
+    with pytest.raises(DatasetError, match="for task 'screw'"):
+        prepare(tiny_dataset, A3DConfig(task="push"))
+    with pytest.raises(CheckpointError, match="different model config"):  # resume with another architecture
+        train(A3DConfig(**{**SMALL, "n_points": 128}), TrainConfig(str(tiny_dataset), str(trained)), progress=False)
+
+
+def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
+    steps, mcfg = (12, 12, 12), A3DConfig(**SMALL)
+    ref = tmp_path / "ref"
+    train(mcfg, TrainConfig(str(tiny_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
+    run = tmp_path / "run"
+    code = (f"from a3d_bench.training.train import TrainConfig, train; from a3d_bench.models.config import A3DConfig; "
+            f"train(A3DConfig(**{SMALL!r}), TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, steps={steps!r}, "
+            f"batch_size=8, checkpoint_every=3), False)")
+    p = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+    deadline = time.time() + 300
+    try:
+        while time.time() < deadline:  # kill once the proposal stage has a mid-stage checkpoint
+            if (run / "last.pt").exists():
+                try:
+                    ck = torch.load(run / "last.pt", weights_only=True)
+                except Exception:  # noqa: BLE001 - being replaced right now
+                    continue
+                if ck["stage"] == 1 and ck["step"] > 0:
+                    break
+            assert p.poll() is None, "training finished before it could be killed"
+            time.sleep(0.05)
+        os.killpg(p.pid, signal.SIGKILL)
+    finally:
+        p.wait()
+    assert not (run / "model.pt").exists()
+    killed_at = torch.load(run / "last.pt", weights_only=True)
+    assert killed_at["stage"] == 1 and 0 < killed_at["step"] < steps[1]
+    train(mcfg, TrainConfig(str(tiny_dataset), str(run), steps=steps, batch_size=8, checkpoint_every=3), False)
+    a = torch.load(ref / "model.pt", weights_only=True)["model"]
+    b = torch.load(run / "model.pt", weights_only=True)["model"]
+    assert a.keys() == b.keys()
+    for k in a:
+        assert torch.allclose(a[k].float(), b[k].float(), atol=1e-5), k
+
+
+def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_path):
+    from a3d_bench.training.adapt import AdaptConfig, adapt
+
+    out = tmp_path / "adapt"
+    cfg = AdaptConfig(str(trained / "model.pt"), str(tiny_dataset), str(out), rounds=1, episodes=1, updates=2,
+                      fresh_batch=4, offline_batch=4)
+    before = torch.load(trained / "model.pt", weights_only=True)["model"]
+    adapt(cfg, progress=False)
+    log = json.loads((out / "adapt.json").read_text())["rounds"]
+    assert len(log) == 1 and log[0]["fresh_rows"] >= 1 and "scoring_loss" in log[0]
+    after = torch.load(out / "model.pt", weights_only=True)["model"]
+    assert any(not torch.equal(before[k], after[k]) for k in before), "fine-tuning must change the weights"
+    adapt(AdaptConfig(**{**cfg.__dict__, "rounds": 2}), progress=False)  # resumes: runs round 1 only
+    assert len(json.loads((out / "adapt.json").read_text())["rounds"]) == 2
+    assert len(list((out / "fresh").glob("round-*.h5"))) == 2
+    with pytest.raises(CheckpointError, match="updates"):
+        adapt(AdaptConfig(**{**cfg.__dict__, "updates": 5}), progress=False)
+
+
+def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
+    from a3d_bench.eval.runner import EvalConfig, evaluate
+
+    rrd = tmp_path / "a3d.rrd"
+    res = evaluate(EvalConfig("screw", "a3d", episodes=1, rounds=1,
+                              method_kwargs={"checkpoint": str(trained / "model.pt")}), out=tmp_path / "ev",
+                   rerun=rrd, progress=False)
+    assert res["summary"]["episodes"] == 1
+    assert json.loads((tmp_path / "ev" / "config.json").read_text())["method_config"]["use_context"] is True
+    rerun = Path(sys.executable).with_name("rerun")
+    printed = subprocess.run([str(rerun), "rrd", "print", str(rrd)], capture_output=True, text=True,
+                             env={"RERUN_ANALYTICS": "0", "PATH": str(rerun.parent)}).stdout
+    for entity in ("/world/parts/base", "/world/candidates", "/world/support/direction", "/world/displacement"):
+        assert f"- {entity} -" in printed, entity
+    with pytest.raises(CheckpointError, match="no A3D checkpoint"):
+        evaluate(EvalConfig("screw", "a3d-no-adapt", episodes=1, rounds=1,
+                            method_kwargs={"checkpoint": str(tmp_path / "missing.pt")}), progress=False)
