@@ -59,6 +59,21 @@ def test_module_shapes_and_ranges(model):
     assert rec.shape == (3, 1, 3) and mu.shape == logvar.shape == (3, 1, CFG.latent_dim)
 
 
+def test_grouped_scoring_and_sampling_equal_the_plain_forms(model):
+    x = fake_batch()
+    s = model.scoring.scene(x)
+    idx = torch.tensor([[0, 3], [1, 2], [5, 5]])
+    dirs = torch.nn.functional.normalize(torch.randn(3, 2, 4, 3), dim=-1)
+    grouped = model.scoring.score_grouped(s, idx, dirs)
+    flat = model.scoring.score(s, idx.unsqueeze(-1).expand(3, 2, 4).reshape(3, 8), dirs.reshape(3, 8, 3))
+    assert torch.allclose(grouped.reshape(3, 8), flat, atol=1e-6)
+    sp = model.proposal.scene(x)
+    a = model.proposal.sample(sp, idx, 4, torch.Generator().manual_seed(1))
+    z = torch.randn(3, 2, 4, CFG.latent_dim, generator=torch.Generator().manual_seed(1))
+    cond = model.proposal.point_condition(sp, idx).unsqueeze(2).expand(3, 2, 4, -1)
+    assert torch.allclose(a, model.proposal.decode(cond, z), atol=1e-5)
+
+
 def test_decide_returns_k_times_m_candidates_on_base_points(model):
     x = {k: v[:1] for k, v in fake_batch().items()}
     out = model.decide(x, generator=torch.Generator().manual_seed(0))
@@ -108,9 +123,10 @@ def test_topk_mean_and_affordance_target_use_a_real_top_k(model, monkeypatch):
     known = torch.tensor([0.0, 1.0, 0.5, 0.25, 0.75, 0.1])  # aff_directions = 6 scores per point
 
     def fake_score(scene, idx, dirs):
-        return known.repeat(idx.shape[1] // len(known)).expand(idx.shape[0], -1)
+        assert dirs.shape[2] == len(known)
+        return known.expand(*dirs.shape[:3])
 
-    monkeypatch.setattr(model.scoring, "score", fake_score)
+    monkeypatch.setattr(model.scoring, "score_grouped", fake_score)
     t = affordance_target(model, x, torch.tensor([[0, 5, 9]]))
     assert torch.allclose(t, torch.full((1, 3), (1.0 + 0.75) / 2)), "mean of the top-2, not of all 6 (0.433)"
 

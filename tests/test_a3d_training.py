@@ -93,7 +93,7 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
 
 
 def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
-    steps, mcfg = (12, 12, 12), A3DConfig(**SMALL)
+    steps, mcfg = (6, 120, 6), A3DConfig(**SMALL)  # a long middle stage to be killed in
     ref = tmp_path / "ref"
     train(mcfg, TrainConfig(str(tiny_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
     run = tmp_path / "run"
@@ -112,7 +112,7 @@ def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
                 if ck["stage"] == 1 and ck["step"] > 0:
                     break
             assert p.poll() is None, "training finished before it could be killed"
-            time.sleep(0.05)
+            time.sleep(0.02)
         os.killpg(p.pid, signal.SIGKILL)
     finally:
         p.wait()
@@ -163,3 +163,19 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
     with pytest.raises(CheckpointError, match="no A3D checkpoint"):
         evaluate(EvalConfig("screw", "a3d-no-adapt", episodes=1, rounds=1,
                             method_kwargs={"checkpoint": str(tmp_path / "missing.pt")}), progress=False)
+
+
+def test_shipped_screw_checkpoint_matches_its_card():
+    from a3d_bench.methods import make_method
+    from a3d_bench.methods.a3d import default_checkpoint
+
+    path = default_checkpoint("screw")
+    card = json.loads(path.with_suffix(".json").read_text())
+    assert path.stat().st_size < 50e6
+    model, ck = load_model(path, task="screw")
+    assert ck["dataset"]["sha256"] == card["dataset"]["sha256"] and ck["model_config"] == card["model_config"]
+    m = make_method("a3d")
+    m.bind("screw")
+    assert m.model.cfg == model.cfg
+    with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
+        make_method("a3d").bind("push")

@@ -116,6 +116,12 @@ class ScoringNet(A3DNetwork):
         cond = self.point_condition(s, idx)
         return torch.sigmoid(self.head(torch.cat([cond, self.enc_dir(dirs)], -1))).squeeze(-1)
 
+    def score_grouped(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
+        """idx (B, Q), dirs (B, Q, M, 3) -> (B, Q, M): M directions at each point. The same function as
+        `score`, with the head's first layer split so that the point's part is computed once per point."""
+        cond = self.point_condition(s, idx)
+        return torch.sigmoid(_split_first_layer(self.head, cond, self.enc_dir(dirs))).squeeze(-1)
+
 
 class AffordanceNet(A3DNetwork):
     """Per-point actionability: [f_op, f_p, e_op, e_p, f_I] -> [0, 1]."""
@@ -153,9 +159,18 @@ class ProposalNet(A3DNetwork):
     def sample(self, s: Scene, idx: torch.Tensor, m: int, generator=None) -> torch.Tensor:
         """idx (B, Q) -> m directions per point from the prior: (B, Q, m, 3)."""
         cond = self.point_condition(s, idx)
-        b, q, d = cond.shape
+        b, q, _ = cond.shape
         z = torch.randn(b, q, m, self.cfg.latent_dim, generator=generator, device=cond.device)
-        return self.decode(cond.unsqueeze(2).expand(b, q, m, d), z)
+        return Fn.normalize(_split_first_layer(self.decoder, cond, z), dim=-1, eps=1e-6)
+
+
+def _split_first_layer(net: nn.Sequential, cond: torch.Tensor, per: torch.Tensor) -> torch.Tensor:
+    """net(cat([cond broadcast over M, per], -1)) for cond (B, Q, D) and per (B, Q, M, E), computing the
+    first Linear's cond part once per (B, Q) instead of M times (exact: the layer is linear)."""
+    first = net[0]
+    d = cond.shape[-1]
+    h = Fn.linear(cond, first.weight[:, :d], first.bias).unsqueeze(2) + Fn.linear(per, first.weight[:, d:])
+    return net[1:](h)
 
 
 def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
@@ -199,7 +214,7 @@ class A3DModel(nn.Module):
         cand_idx = pts.unsqueeze(-1).expand(b, kk, mm).reshape(b, kk * mm)
         cand_dir = dirs.reshape(b, kk * mm, 3)
         s_sc = self.scoring.scene(x, use_context)
-        scores = self.scoring.score(s_sc, cand_idx, cand_dir)
+        scores = self.scoring.score_grouped(s_sc, pts, dirs).reshape(b, kk * mm)
         best = scores.argmax(-1)
         rows = torch.arange(b)
         return {"affordance": aff, "top_points": pts, "candidate_idx": cand_idx, "candidate_dir": cand_dir,

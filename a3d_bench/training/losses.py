@@ -43,10 +43,8 @@ def affordance_target(model: A3DModel, x: dict, idx: torch.Tensor, generator=Non
     c = model.cfg
     dirs = model.proposal.sample(model.proposal.scene(x), idx, c.aff_directions, generator)
     dirs = torch.cat([dirs[..., :2], dirs[..., 2:].abs()], -1)
-    b, q, m, _ = dirs.shape
-    s = model.scoring.scene(x)
-    scores = model.scoring.score(s, idx.unsqueeze(-1).expand(b, q, m).reshape(b, q * m), dirs.reshape(b, q * m, 3))
-    return topk_mean(scores.view(b, q, m), c.aff_topk)
+    scores = model.scoring.score_grouped(model.scoring.scene(x), idx, dirs)
+    return topk_mean(scores, c.aff_topk)
 
 
 def sample_base_points(is_base: torch.Tensor, q: int, generator=None) -> torch.Tensor:
