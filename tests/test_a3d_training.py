@@ -173,7 +173,8 @@ def test_shipped_screw_checkpoint_matches_its_card():
     card = json.loads(path.with_suffix(".json").read_text())
     assert path.stat().st_size < 50e6
     model, ck = load_model(path, task="screw")
-    assert ck["dataset"]["sha256"] == card["dataset"]["sha256"] and ck["model_config"] == card["model_config"]
+    assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
+    assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
     m = make_method("a3d")
     m.bind("screw")
     assert m.model.cfg == model.cfg
