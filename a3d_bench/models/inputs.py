@@ -99,10 +99,6 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     return out
 
 
-def collate(items: list[dict[str, torch.Tensor]]) -> dict[str, torch.Tensor]:
-    return {k: torch.stack([it[k] for it in items]) for k in items[0]}
-
-
 def index_inputs(inputs: dict[str, torch.Tensor], idx) -> dict[str, torch.Tensor]:
     """Rows `idx` of a prepared batch (all tensors share the leading batch axis)."""
     return {k: v[idx] for k, v in inputs.items()}

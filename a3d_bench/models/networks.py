@@ -164,6 +164,11 @@ class ProposalNet(A3DNetwork):
         return Fn.normalize(_split_first_layer(self.decoder, cond, z), dim=-1, eps=1e-6)
 
 
+def reflect_up(dirs: torch.Tensor) -> torch.Tensor:
+    """Directions with z < 0 mirrored to z > 0: the gripper cannot come from under the table."""
+    return torch.cat([dirs[..., :2], dirs[..., 2:].abs()], -1)
+
+
 def _split_first_layer(net: nn.Sequential, cond: torch.Tensor, per: torch.Tensor) -> torch.Tensor:
     """net(cat([cond broadcast over M, per], -1)) for cond (B, Q, D) and per (B, Q, M, E), computing the
     first Linear's cond part once per (B, Q) instead of M times (exact: the layer is linear)."""
@@ -207,9 +212,7 @@ class A3DModel(nn.Module):
             pts = aff.argmax(-1, keepdim=True)
             per = k * m
         s_prop = self.proposal.scene(x, use_context)
-        dirs = self.proposal.sample(s_prop, pts, per, generator)  # (1, K, M, 3)
-        # the gripper cannot come from below the table: reflect downward proposals
-        dirs = torch.cat([dirs[..., :2], dirs[..., 2:].abs()], -1)
+        dirs = reflect_up(self.proposal.sample(s_prop, pts, per, generator))  # (1, K, M, 3)
         b, kk, mm, _ = dirs.shape
         cand_idx = pts.unsqueeze(-1).expand(b, kk, mm).reshape(b, kk * mm)
         cand_dir = dirs.reshape(b, kk * mm, 3)

@@ -20,10 +20,9 @@ from tqdm.auto import tqdm
 
 from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..models.config import ConfigError
-from ..models.inputs import index_inputs
 from .checkpoint import CheckpointError, load_model, save_checkpoint
 from .losses import LOSSES, STAGES, network_of, stage_rows
-from .prepared import COLUMNS, inputs_from_columns, prepare
+from .prepared import COLUMNS, inputs_from_columns, prepare, select_rows
 
 ADAPT_SEED_OFFSET = 2_000_000_000  # disjoint from evaluation seeds and dataset seeds (1e9 + ...)
 
@@ -139,9 +138,9 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
                                           (off_rows, cfg.offline_batch, offline.inputs, offline.targets)):
                 if len(rows) == 0:
                     continue
-                pick = rows[torch.randint(len(rows), (n,), generator=g)]
-                parts_x.append(index_inputs(x_all, pick))
-                parts_y.append({key: v[pick] for key, v in y_all.items()})
+                px, py = select_rows(x_all, y_all, rows[torch.randint(len(rows), (n,), generator=g)])
+                parts_x.append(px)
+                parts_y.append(py)
             if not parts_x:
                 continue
             x = {key: torch.cat([p[key] for p in parts_x]) for key in parts_x[0]}

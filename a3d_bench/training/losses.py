@@ -9,7 +9,7 @@ from __future__ import annotations
 import torch
 import torch.nn.functional as Fn
 
-from ..models.networks import A3DModel, kl_divergence
+from ..models.networks import A3DModel, kl_divergence, reflect_up
 
 STAGES = ("scoring", "proposal", "affordance")
 
@@ -41,8 +41,7 @@ def topk_mean(scores: torch.Tensor, k: int) -> torch.Tensor:
 def affordance_target(model: A3DModel, x: dict, idx: torch.Tensor, generator=None) -> torch.Tensor:
     """idx (B, Q) -> (B, Q): per point, aff_directions proposals scored by the critic, top-K averaged."""
     c = model.cfg
-    dirs = model.proposal.sample(model.proposal.scene(x), idx, c.aff_directions, generator)
-    dirs = torch.cat([dirs[..., :2], dirs[..., 2:].abs()], -1)
+    dirs = reflect_up(model.proposal.sample(model.proposal.scene(x), idx, c.aff_directions, generator))
     scores = model.scoring.score_grouped(model.scoring.scene(x), idx, dirs)
     return topk_mean(scores, c.aff_topk)
 

@@ -22,7 +22,7 @@ from tqdm.auto import tqdm
 from ..data.schema import DatasetError, check_compatible
 from ..data.store import read_manifest, resolve
 from ..models.config import A3DConfig
-from ..models.inputs import build_inputs
+from ..models.inputs import build_inputs, index_inputs
 
 PREP_VERSION = 1
 TARGETS = ("reward", "success", "valid", "episode_id", "attempt")
@@ -37,6 +37,10 @@ class PreparedData:
     def __len__(self) -> int:
         return int(self.targets["reward"].shape[0])
 
+    def rows(self, pick) -> tuple[dict, dict]:
+        """(inputs, targets) of the rows `pick`."""
+        return select_rows(self.inputs, self.targets, pick)
+
     def split(self, val_fraction: float, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
         """(train, val) sample indices, split by whole episodes (no episode on both sides)."""
         eps = torch.unique(self.targets["episode_id"])
@@ -46,6 +50,10 @@ class PreparedData:
         val_eps = perm[:n_val]
         is_val = torch.isin(self.targets["episode_id"], val_eps)
         return torch.nonzero(~is_val)[:, 0], torch.nonzero(is_val)[:, 0]
+
+
+def select_rows(inputs: dict, targets: dict, pick) -> tuple[dict, dict]:
+    return index_inputs(inputs, pick), {k: v[pick] for k, v in targets.items()}
 
 
 def dataset_identity(path) -> dict:

@@ -17,7 +17,6 @@ import torch
 from tqdm.auto import tqdm
 
 from ..models.config import A3DConfig, ConfigError
-from ..models.inputs import index_inputs
 from ..models.networks import A3DModel
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
@@ -67,8 +66,7 @@ class TrainConfig:
 
 
 def _batch(data: PreparedData, rows: torch.Tensor, size: int, g: torch.Generator):
-    pick = rows[torch.randint(len(rows), (size,), generator=g)]
-    return index_inputs(data.inputs, pick), {k: v[pick] for k, v in data.targets.items()}
+    return data.rows(rows[torch.randint(len(rows), (size,), generator=g)])
 
 
 @torch.no_grad()
@@ -85,8 +83,7 @@ def validate(model: A3DModel, stage: str, data: PreparedData, rows: torch.Tensor
             break
         r = rows[lo: lo + cfg.batch_size]
         g = torch.Generator().manual_seed(seed + i)
-        loss, metrics = LOSSES[stage](model, index_inputs(data.inputs, r), {k: v[r] for k, v in data.targets.items()},
-                                      g)
+        loss, metrics = LOSSES[stage](model, *data.rows(r), g)
         for k, v in {"loss": float(loss), **metrics}.items():
             out[k] = out.get(k, 0.0) + v * len(r)
         n += len(r)
