@@ -1,7 +1,8 @@
 """The shared dual-arm support scene and the attempt protocol, common to the four tasks.
 
-Scene: the work table (top at z = 0), a Panda tool arm, the floating Panda support gripper
-(root PD stiffness from the config) and one assembly of the chosen split. The scene is rebuilt
+Scene: the work table (top at z = 0), a Panda tool arm mounted facing the operation and kept on
+its grasp by IK (sim/tool_arm.py), the floating Panda support gripper (root PD stiffness from the
+config) and one assembly of the chosen split. The scene is rebuilt
 at every reset (the seed picks the assembly, then its random pose): only a fresh PhysX scene
 makes an episode bit-identical given its seed. One `step(action)` is one support attempt:
 
@@ -35,13 +36,18 @@ from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import build_part, build_table
 from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import TCP_OFFSET, support_gripper_class
+from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
 from .config import TaskConfig
 from .observation import Observation, fuse_camera_points
 from .support import InvalidAction, SupportAction, validate_action
 
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
 GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])
-TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
+TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])  # load pose only: every episode mounts the arm at its operation
+TOOL_MIN_REACH = 0.35                        # m, horizontal distance of the arm's base from its grasp
+TOOL_CLEARANCE = 0.25                        # m between the base part's footprint and the arm's base
+TOOL_MOUNT_STEPS = (0.0, 0.1, 0.2, -0.05)    # m added to that distance, tried in order
+TOOL_MOUNT_HEIGHTS = (0.0, -0.15, 0.15)      # m, base height relative to the table top, in order
 
 
 @dataclass
@@ -171,6 +177,12 @@ class A3DSupportEnv(UnscoredEnv):
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
+        self.tool_arm = None  # "parked": the arm stays at rest off the table (benchmark v0.1)
+        self.tool_mounted = False
+        if self.cfg.tool_arm == "posed":
+            self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions)
+            if self.cfg.tool_arm_collisions:  # the support collides with the world and the arm
+                set_collision_bits(self.support.robot.get_links(), WORLD_BIT | ARM_BIT, WORLD_BIT | ARM_BIT)
         self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
         self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
         self._gripper_bodies = {link._objs[0] for link in self.support.robot.get_links()}
@@ -207,6 +219,7 @@ class A3DSupportEnv(UnscoredEnv):
         self.progress = 0.0
         self.episode_done = False
         self._init_operation()
+        self._mount_tool_arm()
         for _ in range(int(0.2 * self.cfg.sim_freq)):  # let contacts settle
             self.scene.step()
 
@@ -306,6 +319,7 @@ class A3DSupportEnv(UnscoredEnv):
         self.attempt_index += 1
         self.progress = 0.0
         self._init_operation()  # the tool has returned the part: the next observation shows the start
+        self._grasp_with_tool()
         self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
         obs = self.observe()
         return obs, result.reward, self.episode_done, False, self._info(result)
@@ -313,7 +327,8 @@ class A3DSupportEnv(UnscoredEnv):
     def _info(self, result: AttemptResult | None = None) -> dict:
         return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
                 "attempt": self.attempt_index, "seed": self._a3d_seed, "result": result,
-                "base_pose": self.base_pose()}
+                "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted,
+                "tool_ik_failures": self.tool_arm.ik_failures if self.tool_arm is not None else 0}
 
     def run_attempt(self, action) -> AttemptResult:
         """One attempt. `action`: a SupportAction or 12-vector; None = no support (the sanity floor);
@@ -322,6 +337,7 @@ class A3DSupportEnv(UnscoredEnv):
         self.progress = 0.0
         self._hold_s = None  # set by the support's approach; None = no support this attempt
         self._init_operation()
+        self._grasp_with_tool()
         start = self.base_pose()
         if isinstance(action, InvalidAction):
             return self._score(AttemptResult(False, action.reason), start)
@@ -391,6 +407,8 @@ class A3DSupportEnv(UnscoredEnv):
             bodies.add(self.active.operated._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent))
         table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
         bodies.add(table)
+        if self.tool_arm is not None and self.cfg.tool_arm_collisions:
+            bodies |= self.tool_arm.bodies
         return bodies
 
     def _gripper_finger_target(self) -> float:
@@ -457,6 +475,7 @@ class A3DSupportEnv(UnscoredEnv):
                 self._operation_step(dt)
                 self.scene.step()
                 t += dt
+            self._follow_with_tool()
             self.progress = self._measure_progress()
             dp, rel = self._deviation(start, self.base_pose())
             y = float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
@@ -470,6 +489,68 @@ class A3DSupportEnv(UnscoredEnv):
                 break
         self._end_operation()
         res.sim_time = t
+
+    # the tool arm
+    def _mount_tool_arm(self):
+        """Stand the tool arm where it reaches this episode's whole operation; grasp."""
+        if self.tool_arm is None:
+            return
+        path = self.tool_path()
+        h = self.tool_standoff(path[0])
+        d0 = self._tool_mount_distance(path[0], h)
+        self.tool_mounted = self.tool_arm.mount(path, h, [max(TOOL_MIN_REACH, d0 + s) for s in TOOL_MOUNT_STEPS],
+                                                TOOL_MOUNT_HEIGHTS)
+        self._grasp_with_tool()
+
+    def tool_path(self) -> list[sapien.Pose]:
+        """TCP waypoints of the operation, its start first (the mount must reach them all)."""
+        return [self.tool_grasp()]
+
+    def _grasp_with_tool(self):
+        """(Re)grasp at the operation's start: remember the TCP in the held body's frame, reach it."""
+        if self.tool_arm is None:
+            return
+        grasp = self.tool_grasp()
+        self._grasp_in_held = self._held_pose().inv() * grasp
+        self.tool_arm.reach(grasp)
+
+    def _follow_with_tool(self):
+        if self.tool_arm is None:
+            return
+        self.tool_arm.reach(self._held_pose() * self._grasp_in_held)
+
+    def _held_pose(self) -> sapien.Pose:
+        """Pose of what the tool holds (the operated part; pick-up overrides)."""
+        raw = self.active.operated.pose.raw_pose[0].numpy().astype(np.float64)
+        return sapien.Pose(p=raw[:3], q=raw[3:])
+
+    def tool_grasp(self) -> sapien.Pose:
+        """World TCP pose of the tool's grasp at the operation's start (subclasses)."""
+        raise NotImplementedError
+
+    def tool_standoff(self, grasp: sapien.Pose) -> np.ndarray:
+        """Horizontal direction from the grasp to the arm's base: away from the base part's centre
+        (the base frame's +x when the grasp is above the centre)."""
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        h = np.asarray(grasp.p) - self.world_from_base((lo + hi) / 2)
+        h[2] = 0.0
+        if np.linalg.norm(h) < 0.03:
+            h = quat_to_mat(self.base_pose()[3:]) @ np.array([1.0, 0.0, 0.0])
+            h[2] = 0.0
+        return h / np.linalg.norm(h)
+
+    def _tool_mount_distance(self, grasp: sapien.Pose, h: np.ndarray) -> float:
+        """Far enough that the arm's base clears the base part's footprint, within reach."""
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        R = quat_to_mat(self.base_pose()[3:])
+        o = R.T @ (np.asarray(grasp.p) - self.base_pose()[:3])
+        d = R.T @ h
+        t_exit = np.inf
+        for k in range(2):  # leave the footprint rectangle along d (slab method)
+            if abs(d[k]) > 1e-9:
+                t_exit = min(t_exit, max((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]))
+        t_exit = max(0.0, t_exit) if np.isfinite(t_exit) else 0.0
+        return float(max(t_exit + TOOL_CLEARANCE, TOOL_MIN_REACH))
 
     # hooks for the tasks
     def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -4,6 +4,9 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field, replace
 
 
+TOOL_ARM_MODES = ("posed", "parked")
+
+
 class ConfigError(ValueError):
     """A configuration value outside what the tasks accept."""
 
@@ -28,6 +31,10 @@ class TaskConfig:
     support_speed: float = 0.15         # m/s approach speed
     support_max_overshoot: float = 0.03  # m past p_sp before the approach gives up (no contact)
     point_tolerance: float = 0.015      # m: p_sp must be this close to the base part's cloud
+    # the tool arm: "posed" = mounted facing the operation, its hand kept on the grasp by IK
+    # (benchmark v0.2); "parked" = at its rest pose off the table (v0.1, the earlier results)
+    tool_arm: str = "posed"
+    tool_arm_collisions: bool = False   # posed arm collides with the support gripper (harder variant)
     # the operation
     strength_scale: float = 1.0
     op_speed: float = 0.0               # deg/s (screw) or m/s (rail, lift); 0 = the task's default
@@ -60,6 +67,10 @@ class TaskConfig:
             raise ConfigError(f"camera resolution {self.camera_width}x{self.camera_height} outside 64x64..1280x720")
         if self.support_preload < 0 or self.op_speed < 0 or not 0 <= self.goal_tolerance < 1:
             raise ConfigError("support_preload and op_speed must be >= 0 and goal_tolerance in [0, 1)")
+        if self.tool_arm not in TOOL_ARM_MODES:
+            raise ConfigError(f"TaskConfig.tool_arm must be one of {', '.join(TOOL_ARM_MODES)}, got {self.tool_arm!r}")
+        if self.tool_arm_collisions and self.tool_arm != "posed":
+            raise ConfigError("TaskConfig.tool_arm_collisions needs tool_arm='posed'")
         if not 0 <= self.yaw_range <= 180:
             raise ConfigError(f"yaw_range must be in [0, 180] deg, got {self.yaw_range}")
 

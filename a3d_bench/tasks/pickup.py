@@ -14,9 +14,11 @@ import sapien
 from mani_skill.utils.registration import register_env
 
 from ..geometry import pose_to_mat, quat_to_mat
+from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv
 from .config import TaskConfig
 from .coupling import ball_joint, remove_joint, set_kinematic_target
+
 
 OPEN, CLOSED = 0.04, -0.01
 
@@ -41,6 +43,21 @@ class PickUpEnv(A3DSupportEnv):
 
     def tool_state(self) -> np.ndarray:
         return self.anchor.pose.raw_pose[0].numpy().astype(np.float64)
+
+    def tool_grasp(self) -> sapien.Pose:
+        """The tool hand on the rim at p_op from above, fingers across the rim."""
+        axis = quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis)
+        return approach_pose(self.operation_point(), [0.0, 0.0, -1.0], axis)
+
+    def tool_path(self) -> list[sapien.Pose]:
+        start = self.tool_grasp()
+        return [start, sapien.Pose(p=(np.asarray(start.p) + [0.0, 0.0, self.goal_amount()]).tolist(), q=start.q)]
+
+    def _held_pose(self) -> sapien.Pose:
+        if self._tool_joint is not None:  # lifting: the hand carries the grasp anchor
+            raw = self.anchor.pose.raw_pose[0].numpy().astype(np.float64)
+            return sapien.Pose(p=raw[:3], q=raw[3:])
+        return sapien.Pose(p=self.operation_point().tolist())
 
     def _gripper_finger_target(self) -> float:
         return OPEN
@@ -106,12 +123,14 @@ class PickUpEnv(A3DSupportEnv):
     def _back_off(self):
         """Lower the object back onto the table, then let go with both hands."""
         steps = int(self._lift / self.op_speed * self.cfg.sim_freq) + 1
-        for _ in range(steps):
+        for k in range(steps):
             self._lift = max(0.0, self._lift - self.op_speed / self.cfg.sim_freq)
             self._anchor_pose = sapien.Pose(p=self._anchor_pose.p - np.array([0, 0, self.op_speed / self.cfg.sim_freq]))
             set_kinematic_target(self.anchor, self._anchor_pose)
             if self._support_active:
                 self._set_gripper_targets(self._support_targets(self._lift)[:6], CLOSED)
             self.scene.step()
+            if k % (self.cfg.sim_freq // self.cfg.control_freq) == 0:
+                self._follow_with_tool()
         self._release_tool()
         self._support_active = False

@@ -11,6 +11,7 @@ import numpy as np
 import sapien
 
 from ..geometry import quat_to_mat
+from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
 from .coupling import rail_joint, set_kinematic_target
 
@@ -30,6 +31,25 @@ class RailEnv(A3DSupportEnv):
 
     def operation_direction(self) -> np.ndarray:
         return self.sign * self._axis_world()
+
+    def tool_grasp(self) -> sapien.Pose:
+        """The tool hand on the handle, approaching the part's front face, fingers horizontal."""
+        a = self.active
+        handle = np.asarray(a.spec.coupling.anchor) - np.asarray(a.spec.operated_pos)  # in the part's frame
+        p = self._held_pose() * sapien.Pose(p=handle.tolist())
+        axis = self._axis_world()
+        return approach_pose(p.p, -axis, np.cross([0.0, 0.0, 1.0], axis))
+
+    def tool_standoff(self, grasp: sapien.Pose) -> np.ndarray:
+        """The arm stands in front of the part, out along the rail."""
+        h = self._axis_world().copy()
+        h[2] = 0.0
+        return h / np.linalg.norm(h)
+
+    def tool_path(self) -> list[sapien.Pose]:
+        start = self.tool_grasp()
+        shift = self.operation_direction() * self.goal_amount()
+        return [start, sapien.Pose(p=(np.asarray(start.p) + shift).tolist(), q=start.q)]
 
     def _rail_position(self) -> float:
         """Operated part's offset from its closed position along the rail, in the base frame (m)."""

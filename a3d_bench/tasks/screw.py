@@ -13,9 +13,12 @@ import sapien
 from mani_skill.utils.registration import register_env
 
 from ..geometry import quat_to_mat
+from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
 from .config import TaskConfig
 from .coupling import screw_joint, set_kinematic_target
+
+GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free end
 
 
 @register_env("A3D-Screw-v1", max_episode_steps=3)
@@ -33,6 +36,19 @@ class ScrewEnv(A3DSupportEnv):
 
     def operation_direction(self) -> np.ndarray:
         return -(quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis))
+
+    def tool_grasp(self) -> sapien.Pose:
+        """The tool hand on the operated part's free end, approaching along the screw axis."""
+        a = self.active
+        axis = np.asarray(a.spec.coupling.axis, dtype=np.float64)
+        lo, hi = self.catalog.part(a.spec.operated_part).bounds()
+        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        centre = (lo + hi) / 2
+        end = centre + axis * (float((corners @ axis).max() - centre @ axis) - GRASP_BELOW_TOP)
+        tip = self._held_pose() * sapien.Pose(p=end.tolist())
+        axis_world = quat_to_mat(self.base_pose()[3:]) @ axis
+        side = quat_to_mat(self.base_pose()[3:]) @ np.array([1.0, 0.0, 0.0])
+        return approach_pose(tip.p, -axis_world, side)
 
     def _task_state(self):
         return self._prev_rel

@@ -1,0 +1,210 @@
+"""The Panda tool arm: mounted facing the operation, its TCP kept on the grasp by inverse kinematics.
+
+The benchmark idealises the tool's grasp: the operated part (or the pick-up anchor) is driven
+kinematically along the operation. The arm follows that grasp kinematically: at every control
+step its joint positions are set from an IK solve (SAPIEN's Pinocchio model, warm-started from
+the current joints), so it stands where a real tool arm would stand and the support gripper
+can see where it must not go. The arm never collides with the furniture or the table (the
+idealised grasp overlaps the part, and the arm carries no load: the forces on the base come
+from the couplings). With `collide_with_support` (TaskConfig.tool_arm_collisions) its links
+collide with the support gripper: a support pose inside the arm is a "collision" and a support
+that runs into the arm during the operation is pushed by it. Off by default: the observation
+holds only the furniture, so methods cannot see the arm (see docs/design.md).
+
+The Panda hand is symmetric under a half turn about its approach axis, so a target that
+would drive joint 7 past its limit (screwing turns a leg by up to 370 deg) is re-grasped
+half a turn round: the hand lets go and grasps again, as a real arm regrasps a screw.
+"""
+from __future__ import annotations
+
+import numpy as np
+import sapien
+
+from ..geometry import mat_to_quat, quat_to_mat
+
+TCP_LINK = "panda_hand_tcp"
+ARM_JOINTS = 7
+FINGER_HOLD = 0.02  # m per finger: a closed-on-the-part look; the grasp itself is idealised
+# collision group bits (PhysX filter: shapes collide when (a.g0 & b.g1) or (b.g0 & a.g1))
+WORLD_BIT = 1
+ARM_BIT = 2
+HALF_TURN = sapien.Pose(q=[0.0, 0.0, 0.0, 1.0])  # 180 deg about the TCP's z (approach) axis
+IK_ITERATIONS = 200
+IK_POS_TOL, IK_ROT_TOL = 1e-3, 1e-2  # m, rad
+IK_DAMPING = 1e-3
+IK_MAX_STEP = 0.2  # rad per iteration
+IK_RANDOM_SEEDS = 24
+
+
+def skew(v) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def rotation_vector(R: np.ndarray) -> np.ndarray:
+    """Axis * angle of a rotation matrix (robust near 0; near pi the axis from the diagonal)."""
+    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
+    angle = float(np.arccos(c))
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if angle < 1e-6:
+        return 0.5 * w
+    if np.pi - angle < 1e-3:
+        axis = np.sqrt(np.clip((np.diag(R) + 1.0) / 2.0, 0.0, None))
+        axis *= np.where(w >= 0, 1.0, -1.0)
+        return angle * axis / max(np.linalg.norm(axis), 1e-9)
+    return angle * w / (2.0 * np.sin(angle))
+
+
+def _shapes(links):
+    for link in links:
+        for body in link._objs:
+            yield from body.collision_shapes
+
+
+def set_collision_bits(links, member: int, collides_with: int) -> None:
+    """Put every collision shape of `links` in group `member`, colliding with `collides_with`."""
+    for shape in _shapes(links):
+        g = list(shape.get_collision_groups())
+        g[0], g[1] = member, collides_with
+        shape.set_collision_groups(g)
+
+
+class ToolArm:
+    """One Panda articulation used as the tool arm of the current scene (rebuilt every episode)."""
+
+    def __init__(self, agent, collide_with_support: bool = False):
+        self.robot = agent.robot
+        self._art = self.robot._objs[0]
+        self._pin = self._art.create_pinocchio_model()
+        names = [link.name for link in self.robot.get_links()]
+        self._tcp = names.index(TCP_LINK)
+        joints = self.robot.get_active_joints()
+        self._joints = joints
+        self._limits = np.array([j.get_limits()[0] for j in joints[:ARM_JOINTS]], dtype=np.float64)
+        self._mask = np.r_[np.ones(ARM_JOINTS), np.zeros(len(joints) - ARM_JOINTS)].astype(np.int32)
+        self._rest = agent.keyframes["rest"].qpos.astype(np.float64).copy()
+        self._rest[ARM_JOINTS:] = FINGER_HOLD
+        self._q = self._rest.copy()
+        rng = np.random.default_rng(0)  # fixed: the same seeds in every episode (determinism)
+        self._seeds = [self._rest] + [np.r_[rng.uniform(self._limits[:, 0], self._limits[:, 1]),
+                                            self._rest[ARM_JOINTS:]] for _ in range(IK_RANDOM_SEEDS)]
+        self.ik_failures = 0
+        for link in self._art.links:
+            link.disable_gravity = True  # it is posed, never carried by its drives
+        if collide_with_support:
+            set_collision_bits(self.robot.get_links(), ARM_BIT, ARM_BIT)
+        else:  # a pose, not an obstacle: it collides with nothing
+            set_collision_bits(self.robot.get_links(), 0, 0)
+
+    @property
+    def bodies(self) -> set:
+        """The arm's PhysX link components (to find contacts with the support gripper)."""
+        return set(self._art.links)
+
+    def mount(self, waypoints: list[sapien.Pose], standoff: np.ndarray, distances, heights) -> bool:
+        """Stand the arm's base facing the grasp along the horizontal `standoff` direction: the
+        first (height, distance) in the given orders from which every TCP waypoint of the
+        operation (its start first) is reachable. The base may sit below the table top (an arm
+        mounted beside the work table); it never collides with it. Returns False, leaving the
+        arm at the first candidate, when none works."""
+        h = np.asarray(standoff, dtype=np.float64)
+        h = h / np.linalg.norm(h)
+        yaw = float(np.arctan2(-h[1], -h[0]))
+        q = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        grasp = np.asarray(waypoints[0].p)
+        first = None
+        for z in heights:
+            for d in distances:
+                pose = sapien.Pose(p=[*(grasp[:2] + d * h[:2]), z], q=q)
+                first = first or pose
+                self.robot.set_root_pose(pose)
+                self._q = self._rest.copy()
+                if all(self.solve(w) is not None for w in waypoints[::-1]):
+                    return True
+        self.robot.set_root_pose(first)
+        self._q = self._rest.copy()
+        return False
+
+    def solve(self, target: sapien.Pose) -> np.ndarray | None:
+        """Joint positions putting the TCP on `target` (world), or None when out of reach.
+
+        Tries the target and its half-turn twin warm-started from the current joints (the usual
+        case: the grasp moved a little since the last control step), else from a fixed set of
+        seeds (the rest pose, then random in-limit configurations), and keeps the solution
+        nearest the current joints."""
+        root = self.robot.pose.raw_pose[0].numpy().astype(np.float64)
+        to_root = sapien.Pose(p=root[:3], q=root[3:]).inv()
+        best, best_cost = None, np.inf
+        for seed in (self._q, *self._seeds):
+            for t in (target, target * HALF_TURN):
+                q = self._clamped_ik(to_root * t, seed)
+                if q is None:
+                    continue
+                cost = float(np.abs(q[:ARM_JOINTS] - self._q[:ARM_JOINTS]).sum())
+                if cost < best_cost:
+                    best, best_cost = q, cost
+            if best is not None:
+                return best
+        return None
+
+    def _clamped_ik(self, target: sapien.Pose, seed: np.ndarray) -> np.ndarray | None:
+        """Damped least squares on the TCP (root frame), clamping to the joint limits at every
+        step (Pinocchio's own solver ignores them)."""
+        q = seed.copy()
+        lo, hi = self._limits[:, 0], self._limits[:, 1]
+        R_t = quat_to_mat(np.asarray(target.q))
+        p_t = np.asarray(target.p)
+        for _ in range(IK_ITERATIONS):
+            self._pin.compute_forward_kinematics(q)
+            cur = self._pin.get_link_pose(self._tcp)
+            p = np.asarray(cur.p)
+            e_p = p_t - p
+            e_r = rotation_vector(R_t @ quat_to_mat(np.asarray(cur.q)).T)
+            if np.linalg.norm(e_p) < IK_POS_TOL and np.linalg.norm(e_r) < IK_ROT_TOL:
+                return q
+            self._pin.compute_full_jacobian(q)
+            J = self._pin.get_link_jacobian(self._tcp, local=False)[:, :ARM_JOINTS]
+            J_lin = J[:3] - skew(p) @ J[3:]  # spatial twist -> the TCP point's velocity
+            A = np.vstack([J_lin, J[3:]])
+            e = np.r_[e_p, e_r]
+            dq = A.T @ np.linalg.solve(A @ A.T + IK_DAMPING * np.eye(6), e)
+            dq *= min(1.0, IK_MAX_STEP / max(np.abs(dq).max(), 1e-12))  # small steps stay in the basin
+            q[:ARM_JOINTS] = np.clip(q[:ARM_JOINTS] + dq, lo, hi)
+        return None
+
+    def reach(self, target: sapien.Pose) -> bool:
+        """Pose the arm on `target`; on failure the arm keeps its last pose and the miss is counted."""
+        q = self.solve(target)
+        if q is None:
+            self.ik_failures += 1
+            return False
+        q[ARM_JOINTS:] = FINGER_HOLD
+        self._q = q
+        self._apply()
+        return True
+
+    def _apply(self) -> None:
+        import torch
+
+        q = torch.as_tensor(self._q[None], dtype=torch.float32)
+        self.robot.set_qpos(q)
+        self.robot.set_qvel(torch.zeros_like(q))
+        self.robot.set_joint_drive_targets(q, self._joints)
+
+    def tcp_pose(self) -> np.ndarray:
+        """(7,) world pose of the TCP (p, q wxyz)."""
+        return self.robot.links_map[TCP_LINK].pose.raw_pose[0].numpy().astype(np.float64)
+
+
+def approach_pose(point, approach, finger_axis) -> sapien.Pose:
+    """A TCP pose at `point` whose z (approach) is `approach` and whose y (finger travel) is
+    `finger_axis` made orthogonal to it."""
+    z = np.asarray(approach, dtype=np.float64)
+    z = z / np.linalg.norm(z)
+    y = np.asarray(finger_axis, dtype=np.float64)
+    y = y - (y @ z) * z
+    if np.linalg.norm(y) < 1e-6:
+        y = np.cross(z, [1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.cross(z, [0.0, 1.0, 0.0])
+    y = y / np.linalg.norm(y)
+    x = np.cross(y, z)
+    return sapien.Pose(p=np.asarray(point, dtype=np.float64).tolist(),
+                       q=mat_to_quat(np.stack([x, y, z], axis=1)).tolist())
