@@ -126,12 +126,18 @@ def test_resume_with_another_config_is_refused(reference):
     with pytest.raises(DatasetError, match="different config.*samples"):
         generate(GenerateConfig("screw", "train", samples=7, seed=4, out=str(reference.parent.parent)),
                  progress=False)
+    # another scene (a task default or override) is another dataset, never a mixed resume
+    with pytest.raises(DatasetError, match="different config.*task_config"):
+        generate(GenerateConfig("screw", "train", samples=6, seed=4, out=str(reference.parent.parent),
+                                task_overrides={"tool_arm": "parked"}), progress=False)
 
 
 @pytest.mark.parametrize("kwargs, match", [
     ({"task": "weld"}, "unknown task 'weld'"), ({"task": "screw", "split": "dev"}, "unknown split 'dev'"),
     ({"task": "screw", "sampler": "clever"}, "unknown sampler 'clever'.*hybrid"),
     ({"task": "screw", "version": "v2"}, "X.Y.Z"),
+    ({"task": "screw", "task_overrides": {"tool_arms": "parked"}}, "unknown TaskConfig field.*tool_arm"),
+    ({"task": "screw", "task_overrides": {"tool_arm": "floating"}}, "one of posed, parked"),
 ])
 def test_bad_generate_arguments(kwargs, match):
     with pytest.raises(DatasetError, match=match):

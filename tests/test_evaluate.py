@@ -40,7 +40,8 @@ def test_evaluate_writes_results_and_rerun(tmp_path):
     assert verify.returncode == 0, verify.stderr
     printed = subprocess.run([str(RERUN), "rrd", "print", str(rrd)], capture_output=True, text=True, env=env).stdout
     for entity in ("/world/parts/base", "/world/parts/operated", "/world/p_op", "/world/support/point",
-                   "/world/support/direction", "/world/displacement", "/status", "/metrics/success"):
+                   "/world/support/direction", "/world/displacement", "/world/tool_arm", "/status",
+                   "/metrics/success"):
         assert f"- {entity} -" in printed, entity
 
     # a stored episode re-runs exactly from its seed

@@ -61,6 +61,12 @@ class GenerateConfig:
             raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
         if not 0.0 <= self.random_weight <= 1.0:
             raise DatasetError(f"random_weight must be in [0, 1], got {self.random_weight}")
+        from ..tasks import ENV_CLASSES, ConfigError
+
+        try:
+            ENV_CLASSES[self.task].default_config.with_(**self.task_overrides)
+        except ConfigError as e:
+            raise DatasetError(f"bad task override (--set): {e}") from e
 
     @property
     def method_name(self) -> str:
@@ -78,10 +84,15 @@ class GenerateConfig:
         return int(DATASET_SEED_OFFSET + self.seed * 1_000_003 + i)
 
     def identity(self) -> dict:
-        """What must match for a re-run to resume (workers and output root may differ)."""
+        """What must match for a re-run to resume (workers and output root may differ). It holds the
+        resolved task config, so a change of a task default (v0.2 posed the tool arm) is a new
+        dataset, not a resume that mixes two scenes."""
+        from ..tasks import ENV_CLASSES
+
         d = asdict(self)
         d.pop("workers")
         d.pop("out")
+        d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
         return d
 
 

@@ -3,8 +3,8 @@
 The benchmark idealises the tool's grasp: the operated part (or the pick-up anchor) is driven
 kinematically along the operation. The arm follows that grasp kinematically: at every control
 step its joint positions are set from an IK solve (SAPIEN's Pinocchio model, warm-started from
-the current joints), so it stands where a real tool arm would stand and the support gripper
-can see where it must not go. The arm never collides with the furniture or the table (the
+the current joints), so it stands where a real tool arm would stand and occludes the cameras
+as one would. The arm never collides with the furniture or the table (the
 idealised grasp overlaps the part, and the arm carries no load: the forces on the base come
 from the couplings). With `collide_with_support` (TaskConfig.tool_arm_collisions) its links
 collide with the support gripper: a support pose inside the arm is a "collision" and a support
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 import sapien
+import torch
 
 from ..geometry import mat_to_quat, quat_to_mat
 
@@ -34,6 +35,7 @@ IK_POS_TOL, IK_ROT_TOL = 1e-3, 1e-2  # m, rad
 IK_DAMPING = 1e-3
 IK_MAX_STEP = 0.2  # rad per iteration
 IK_RANDOM_SEEDS = 24
+IK_STALL, IK_STALL_GAIN = 10, 1e-4  # give up when 10 iterations gain < 0.1 mm
 
 
 def skew(v) -> np.ndarray:
@@ -153,7 +155,8 @@ class ToolArm:
         lo, hi = self._limits[:, 0], self._limits[:, 1]
         R_t = quat_to_mat(np.asarray(target.q))
         p_t = np.asarray(target.p)
-        for _ in range(IK_ITERATIONS):
+        history = []
+        for it in range(IK_ITERATIONS):
             self._pin.compute_forward_kinematics(q)
             cur = self._pin.get_link_pose(self._tcp)
             p = np.asarray(cur.p)
@@ -161,6 +164,9 @@ class ToolArm:
             e_r = rotation_vector(R_t @ quat_to_mat(np.asarray(cur.q)).T)
             if np.linalg.norm(e_p) < IK_POS_TOL and np.linalg.norm(e_r) < IK_ROT_TOL:
                 return q
+            history.append(np.linalg.norm(e_p) + 0.1 * np.linalg.norm(e_r))
+            if it >= 2 * IK_STALL and history[-IK_STALL - 1] - history[-1] < IK_STALL_GAIN:
+                return None  # stuck against the limits or out of reach: let the next seed try
             self._pin.compute_full_jacobian(q)
             J = self._pin.get_link_jacobian(self._tcp, local=False)[:, :ARM_JOINTS]
             J_lin = J[:3] - skew(p) @ J[3:]  # spatial twist -> the TCP point's velocity
@@ -183,8 +189,6 @@ class ToolArm:
         return True
 
     def _apply(self) -> None:
-        import torch
-
         q = torch.as_tensor(self._q[None], dtype=torch.float32)
         self.robot.set_qpos(q)
         self.robot.set_qvel(torch.zeros_like(q))

@@ -40,14 +40,11 @@ from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
 from .config import TaskConfig
 from .observation import Observation, fuse_camera_points
 from .support import InvalidAction, SupportAction, validate_action
+from .tool_mount import ToolArmMount
 
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
 GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])
 TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])  # load pose only: every episode mounts the arm at its operation
-TOOL_MIN_REACH = 0.35                        # m, horizontal distance of the arm's base from its grasp
-TOOL_CLEARANCE = 0.25                        # m between the base part's footprint and the arm's base
-TOOL_MOUNT_STEPS = (0.0, 0.1, 0.2, -0.05)    # m added to that distance, tried in order
-TOOL_MOUNT_HEIGHTS = (0.0, -0.15, 0.15)      # m, base height relative to the table top, in order
 
 
 @dataclass
@@ -85,7 +82,7 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
-class A3DSupportEnv(UnscoredEnv):
+class A3DSupportEnv(ToolArmMount, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -263,7 +260,7 @@ class A3DSupportEnv(UnscoredEnv):
         names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
         self._cached_obs = ((self._a3d_seed, self.attempt_index), points[0])
         return Observation(points, self.operation_point(), self.tool_state(), self.operation_direction(), names,
-                           self.task_category)
+                           self.task_category, self.tool_arm_chain())
 
     def get_rgb_views(self) -> dict[str, np.ndarray]:
         """uint8 RGB image of each camera (for the LLM-guided method and visualisation)."""
@@ -489,68 +486,6 @@ class A3DSupportEnv(UnscoredEnv):
                 break
         self._end_operation()
         res.sim_time = t
-
-    # the tool arm
-    def _mount_tool_arm(self):
-        """Stand the tool arm where it reaches this episode's whole operation; grasp."""
-        if self.tool_arm is None:
-            return
-        path = self.tool_path()
-        h = self.tool_standoff(path[0])
-        d0 = self._tool_mount_distance(path[0], h)
-        self.tool_mounted = self.tool_arm.mount(path, h, [max(TOOL_MIN_REACH, d0 + s) for s in TOOL_MOUNT_STEPS],
-                                                TOOL_MOUNT_HEIGHTS)
-        self._grasp_with_tool()
-
-    def tool_path(self) -> list[sapien.Pose]:
-        """TCP waypoints of the operation, its start first (the mount must reach them all)."""
-        return [self.tool_grasp()]
-
-    def _grasp_with_tool(self):
-        """(Re)grasp at the operation's start: remember the TCP in the held body's frame, reach it."""
-        if self.tool_arm is None:
-            return
-        grasp = self.tool_grasp()
-        self._grasp_in_held = self._held_pose().inv() * grasp
-        self.tool_arm.reach(grasp)
-
-    def _follow_with_tool(self):
-        if self.tool_arm is None:
-            return
-        self.tool_arm.reach(self._held_pose() * self._grasp_in_held)
-
-    def _held_pose(self) -> sapien.Pose:
-        """Pose of what the tool holds (the operated part; pick-up overrides)."""
-        raw = self.active.operated.pose.raw_pose[0].numpy().astype(np.float64)
-        return sapien.Pose(p=raw[:3], q=raw[3:])
-
-    def tool_grasp(self) -> sapien.Pose:
-        """World TCP pose of the tool's grasp at the operation's start (subclasses)."""
-        raise NotImplementedError
-
-    def tool_standoff(self, grasp: sapien.Pose) -> np.ndarray:
-        """Horizontal direction from the grasp to the arm's base: away from the base part's centre
-        (the base frame's +x when the grasp is above the centre)."""
-        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
-        h = np.asarray(grasp.p) - self.world_from_base((lo + hi) / 2)
-        h[2] = 0.0
-        if np.linalg.norm(h) < 0.03:
-            h = quat_to_mat(self.base_pose()[3:]) @ np.array([1.0, 0.0, 0.0])
-            h[2] = 0.0
-        return h / np.linalg.norm(h)
-
-    def _tool_mount_distance(self, grasp: sapien.Pose, h: np.ndarray) -> float:
-        """Far enough that the arm's base clears the base part's footprint, within reach."""
-        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
-        R = quat_to_mat(self.base_pose()[3:])
-        o = R.T @ (np.asarray(grasp.p) - self.base_pose()[:3])
-        d = R.T @ h
-        t_exit = np.inf
-        for k in range(2):  # leave the footprint rectangle along d (slab method)
-            if abs(d[k]) > 1e-9:
-                t_exit = min(t_exit, max((lo[k] - o[k]) / d[k], (hi[k] - o[k]) / d[k]))
-        t_exit = max(0.0, t_exit) if np.isfinite(t_exit) else 0.0
-        return float(max(t_exit + TOOL_CLEARANCE, TOOL_MIN_REACH))
 
     # hooks for the tasks
     def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,9 @@ class Observation:
     p_op: (3,) operation point; tool_state: (7,) tool (operated part) pose [xyz, wxyz quaternion];
     op_direction: (3,) unit vector of the tool's motion at p_op (rail: travel direction; lift: up;
     screw: the angular velocity's direction, i.e. -axis when tightening clockwise about +axis);
-    part_names: the catalog part ids in the order of `points`; task: the task category.
+    part_names: the catalog part ids in the order of `points`; task: the task category;
+    tool_arm: (L, 3) the tool arm's joint chain (link origins from its base to the TCP), for
+    visualisation; not stored in datasets (docs/dataset.md), so learned methods do not see it.
     """
 
     points: np.ndarray
@@ -24,6 +26,7 @@ class Observation:
     op_direction: np.ndarray
     part_names: tuple[str, ...]
     task: str
+    tool_arm: np.ndarray | None = None
 
     @property
     def base_points(self) -> np.ndarray:

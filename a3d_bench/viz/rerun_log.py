@@ -7,6 +7,7 @@ Timelines: `episode` (index in the run) and `attempt`. Entities, per attempt:
     world/support/point     p_sp;  world/support/direction: arrow along d
     world/candidates        the method's best candidate points (if any)
     world/displacement      arrow from the base's start to end position over the attempt
+    world/tool_arm          the tool arm's joint chain (base to TCP) as a line strip
     status                  text: assembly, outcome and displacement numbers
     metrics/translation_cm, metrics/rotation_deg, metrics/success   scalars
 """
@@ -49,6 +50,9 @@ class EpisodeRecorder:
             else:
                 colors = np.repeat(PART_COLORS[k][None], len(pts), 0)
             r.log(f"world/parts/{name}", rr.Points3D(pts[:, :3], colors=colors, radii=0.003))
+        chain = getattr(obs, "tool_arm", None)
+        if chain is not None:
+            r.log("world/tool_arm", rr.LineStrips3D([np.asarray(chain)], colors=[[200, 200, 200]], radii=0.01))
         r.log("world/p_op", rr.Points3D(obs.p_op[None], colors=[[255, 0, 255]], radii=0.012))
         action = getattr(dec, "action", None)
         if action is not None and hasattr(action, "point"):

@@ -1,0 +1,124 @@
+"""The Panda tool arm on real ManiSkill scenes: mounted at the operation, its hand on the grasp
+through the whole operation (IK every control step), parked mode, optional collisions with the
+support gripper, and bad configuration."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sapien
+
+from a3d_bench.eval.runner import make_env
+from a3d_bench.geometry import quat_to_mat
+from a3d_bench.methods import make_method
+from a3d_bench.tasks import ConfigError, TaskConfig
+from a3d_bench.tasks.base_env import TOOL_BASE
+from a3d_bench.tasks.support import make_action
+
+
+def tcp_error(u, target: sapien.Pose) -> tuple[float, float]:
+    """(m, deg) between the arm's TCP and `target`, the angle modulo the hand's half-turn symmetry."""
+    tcp = u.tool_arm.tcp_pose()
+    dp = float(np.linalg.norm(tcp[:3] - np.asarray(target.p)))
+    Ra, Rb = quat_to_mat(tcp[3:]), quat_to_mat(np.asarray(target.q))
+    z_err = np.degrees(np.arccos(np.clip(Ra[:, 2] @ Rb[:, 2], -1, 1)))   # approach axis
+    y_err = np.degrees(np.arccos(np.clip(abs(Ra[:, 1] @ Rb[:, 1]), -1, 1)))  # finger axis, up to sign
+    return dp, float(max(z_err, y_err))
+
+
+@pytest.mark.parametrize("task", ["screw", "pull", "pickup"])
+def test_hand_stays_on_the_grasp_through_the_operation(task):
+    env = make_env(task, "train")
+    u = env.unwrapped
+    errors = []
+    follow = u._follow_with_tool
+
+    def recording_follow():
+        follow()
+        errors.append(tcp_error(u, u._held_pose() * u._grasp_in_held))
+
+    u._follow_with_tool = recording_follow
+    try:
+        for seed in (3, 4):
+            obs, info = env.reset(seed=seed)
+            assert info["tool_mounted"], (task, seed)
+            dp, ang = tcp_error(u, u.tool_grasp())
+            assert dp < 2e-3 and ang < 2.0, (task, seed, dp, ang)
+            base = u.tool_arm.robot.pose.raw_pose[0].numpy()
+            assert np.allclose(obs.tool_arm[0], base[:3], atol=1e-5)  # the chain runs base -> TCP
+            assert np.allclose(obs.tool_arm[-1], u.tool_arm.tcp_pose()[:3], atol=1e-5)
+            assert 0.3 < np.linalg.norm(base[:2] - obs.p_op[:2]) < 1.0  # mounted beside the work
+            method = make_method("heuristic")
+            method.reset(seed)
+            _, _, _, _, info = env.step(method.act(obs, []).action)
+            assert info["tool_ik_failures"] == 0, (task, seed)
+        assert len(errors) > 20  # it followed at every control step
+        dps, angs = np.array(errors).T
+        assert dps.max() < 2e-3 and angs.max() < 2.0, (task, dps.max(), angs.max())
+    finally:
+        env.close()
+
+
+def test_parked_arm_stays_at_rest_off_the_table():
+    env = make_env("screw", "train", {"tool_arm": "parked"})
+    try:
+        obs, info = env.reset(seed=1)
+        u = env.unwrapped
+        assert u.tool_arm is None and not info["tool_mounted"]
+        assert np.allclose(u.tool.robot.pose.raw_pose[0, :3].numpy(), TOOL_BASE.p, atol=1e-4)
+        env.step(make_action(obs.base_points[0, :3], [0, 0, 1]))
+        assert np.allclose(u.tool.robot.pose.raw_pose[0, :3].numpy(), TOOL_BASE.p, atol=1e-4)
+    finally:
+        env.close()
+
+
+def support_inside_the_tool_hand(obs, u):
+    """A support action whose gripper start pose overlaps the tool arm's hand: pressing down on the
+    base point nearest below the tool's TCP, approached along the tool's own approach axis."""
+    pts = obs.base_points
+    tcp = u.tool_arm.tcp_pose()
+    i = int(np.argmin(np.linalg.norm(pts[:, :2] - tcp[:2], axis=1)))
+    return make_action(pts[i, :3], -quat_to_mat(tcp[3:])[:, 2])
+
+
+def test_collisions_with_the_tool_arm_are_optional():
+    """Pick-up (the tool's hand comes from above onto the rim): a support started inside the
+    tool's hand is a collision with the arm only when tool_arm_collisions is on."""
+    for collide in (True, False):
+        env = make_env("pickup", "train", {"tool_arm_collisions": collide})
+        try:
+            u = env.unwrapped
+            obs, _ = env.reset(seed=2)
+            _, _, _, _, info = env.step(support_inside_the_tool_hand(obs, u))
+            res = info["result"]
+            arm_links = {link.name for link in u.tool.robot.get_links()}
+            hit_arm = res.reason == "collision"
+            assert hit_arm == collide, (collide, res.reason, res.contact_with)
+            if not collide:
+                assert res.contact_with not in arm_links or res.contact_with == ""
+        finally:
+            env.close()
+
+
+def test_unreachable_target_is_counted_not_raised():
+    env = make_env("push", "train")
+    try:
+        env.reset(seed=0)
+        arm = env.unwrapped.tool_arm
+        q_before = arm.robot.get_qpos()[0].numpy().copy()
+        far = sapien.Pose(p=[5.0, 5.0, 1.0])
+        assert arm.solve(far) is None
+        assert not arm.reach(far)
+        assert arm.ik_failures == 1
+        assert np.allclose(arm.robot.get_qpos()[0].numpy(), q_before)
+        lo, hi = arm._limits[:, 0], arm._limits[:, 1]
+        q = arm.solve(env.unwrapped.tool_grasp())
+        assert q is not None and np.all(q[:7] >= lo - 1e-6) and np.all(q[:7] <= hi + 1e-6)
+    finally:
+        env.close()
+
+
+def test_bad_tool_arm_config_names_the_choices():
+    with pytest.raises(ConfigError, match="posed, parked"):
+        TaskConfig(tool_arm="floating")
+    with pytest.raises(ConfigError, match="tool_arm='posed'"):
+        TaskConfig(tool_arm="parked", tool_arm_collisions=True)
