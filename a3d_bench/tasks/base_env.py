@@ -6,7 +6,8 @@ config) and one assembly of the chosen split. The scene is rebuilt
 at every reset (the seed picks the assembly, then its random pose): only a fresh PhysX scene
 makes an episode bit-identical given its seed. One `step(action)` is one support attempt:
 
-  1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d;
+  1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d
+     (steps 1-2: tasks/support_execution.py);
      reject a start pose in collision;
   2. approach along -d until the contact force reaches `support_preload`, then hold
      there with the stiff root PD (the support model: a stiff, blocking hand with a small preload);
@@ -30,20 +31,20 @@ from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
 
-from ..geometry import mat_to_quat, pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
+from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
 from ..parts.catalog import Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import build_part, build_table
 from ..sim.unscored_env import UnscoredEnv
-from ..sim.support_gripper import TCP_OFFSET, support_gripper_class
+from ..sim.support_gripper import support_gripper_class
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
 from .config import TaskConfig
 from .observation import Observation, fuse_camera_points
-from .support import InvalidAction, SupportAction, validate_action
+from .support import InvalidAction, validate_action
+from .support_execution import GRIPPER_PARK, SupportGripperExecution
 from .tool_mount import ToolArmMount
 
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
-GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])
 TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])  # load pose only: every episode mounts the arm at its operation
 
 
@@ -82,7 +83,7 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
-class A3DSupportEnv(ToolArmMount, UnscoredEnv):
+class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -227,16 +228,6 @@ class A3DSupportEnv(ToolArmMount, UnscoredEnv):
         if a.operated is not None:
             a.operated.set_pose(base_pose * sapien.Pose(p=list(a.spec.operated_pos)))
 
-    def _park_gripper(self):
-        self.support.robot.set_root_pose(GRIPPER_PARK)
-        self.support.robot.set_qpos(torch.zeros(1, len(self._root_joints) + len(self._finger_joints)))
-        self.support.robot.set_qvel(torch.zeros(1, len(self._root_joints) + len(self._finger_joints)))
-        self._set_gripper_targets(np.zeros(6), 0.0)
-
-    def _set_gripper_targets(self, root6: np.ndarray, finger: float):
-        self.support.robot.set_joint_drive_targets(torch.as_tensor(np.r_[root6, finger, finger][None]),
-                                                   self._root_joints + self._finger_joints)
-
     # ------------------------------------------------------------------ observation
     def observe(self) -> Observation:
         """Render the 4 cameras once and fuse them into the per-part point cloud."""
@@ -378,83 +369,6 @@ class A3DSupportEnv(ToolArmMount, UnscoredEnv):
         if not res.valid:
             res.reward = 0.0
         return res
-
-    # support execution
-    def _contact(self, others: set) -> tuple[float, str]:
-        """Total contact force (N) between the gripper and `others` (components), and the first name."""
-        total, name = 0.0, ""
-        dt = 1.0 / self.cfg.sim_freq
-        for c in self.scene.get_contacts():
-            b0, b1 = c.bodies
-            if b0 in self._gripper_bodies and b1 in others:
-                other = b1
-            elif b1 in self._gripper_bodies and b0 in others:
-                other = b0
-            else:
-                continue
-            f = float(np.linalg.norm(np.sum([p.impulse for p in c.points], axis=0))) / dt if c.points else 0.0
-            if f > 0 and not name:
-                name = other.entity.name
-            total += f
-        return total, name
-
-    def _scene_bodies(self) -> set:
-        bodies = {self.active.base._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)}
-        if self.active.operated is not None:
-            bodies.add(self.active.operated._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent))
-        table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
-        bodies.add(table)
-        if self.tool_arm is not None and self.cfg.tool_arm_collisions:
-            bodies |= self.tool_arm.bodies
-        return bodies
-
-    def _gripper_finger_target(self) -> float:
-        return 0.0  # closed fingers press; pick-up opens them
-
-    def _execute_support(self, act: SupportAction) -> tuple[float, str]:
-        cfg = self.cfg
-        R = act.rotation
-        z = R[:, 2]
-        tcp_start = act.point - cfg.support_clearance * z
-        hand = tcp_start - TCP_OFFSET * z
-        if hand[2] < 0.02 or tcp_start[2] < 0.0:
-            raise InvalidAction("unreachable", "the gripper would start below the table (approach from below)")
-        before = self.get_state_dict()  # a colliding start pose must not push the parts around
-        self.support.robot.set_root_pose(sapien.Pose(p=hand.tolist(), q=mat_to_quat(R).tolist()))
-        finger = self._gripper_finger_target()
-        n = len(self._root_joints) + len(self._finger_joints)
-        self.support.robot.set_qpos(torch.as_tensor(np.r_[np.zeros(6), finger, finger][None], dtype=torch.float32))
-        self.support.robot.set_qvel(torch.zeros(1, n))
-        self._set_gripper_targets(np.zeros(6), finger)
-        self.scene.step()
-        bodies = self._scene_bodies()
-        f0, who = self._contact(bodies)
-        if f0 > 1e-3:
-            self.set_state_dict(before)
-            raise InvalidAction("collision", f"the gripper's start pose collides with {who}")
-        per_step = cfg.support_speed / cfg.sim_freq
-        s_max = cfg.support_clearance + cfg.support_max_overshoot
-        s, force, touched = 0.0, 0.0, ""
-        substeps = cfg.sim_freq // cfg.control_freq
-        while s < s_max:
-            for _ in range(substeps):
-                s = min(s + per_step, s_max)
-                self._set_gripper_targets(np.array([0, 0, s, 0, 0, 0]), finger)
-                self.scene.step()
-            force, who = self._contact(bodies)
-            if who and not touched:
-                touched = who
-            if force >= cfg.support_preload:
-                break
-        # hold where the hand is now plus the preload's spring compression
-        q = self.support.robot.get_qpos()[0].numpy()
-        hold = q[2] + cfg.support_preload / cfg.support_stiffness
-        self._hold_s = hold
-        self._set_gripper_targets(np.array([0, 0, hold, 0, 0, 0]), finger)
-        for _ in range(int(cfg.settle_time * cfg.sim_freq)):
-            self.scene.step()
-        force, _ = self._contact(bodies)
-        return force, touched
 
     # operation
     def goal_amount(self) -> float:
