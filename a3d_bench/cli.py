@@ -252,14 +252,20 @@ def tasks() -> None:
 
 @app.command()
 def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding evaluation result folders"),
-           out: Optional[Path] = typer.Option(None, help="write the table as Markdown here")) -> None:
+           out: Optional[Path] = typer.Option(None, help="write the table as Markdown here"),
+           metric: str = typer.Option("success", help="success | first_attempt_success | mean_attempts | "
+                                      "invalid_attempt_rate | median_max_translation_cm | median_max_rotation_deg"),
+           ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from .report import results_table, to_markdown
+    from .report import ReportError, results_table, to_markdown
 
-    table = results_table(runs)
+    try:
+        table = results_table(runs, metric)
+    except ReportError as e:
+        _fail(str(e))
     if table.empty:
         _fail(f"no summary.json found under {runs}; run `a3d-bench evaluate` first")
-    md = to_markdown(table)
+    md = to_markdown(table, metric)
     typer.echo(md)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)

@@ -56,6 +56,12 @@ def test_evaluate_writes_results_and_rerun(tmp_path):
 
     table = results_table(tmp_path)
     assert ("train", "push") in table.columns and "heuristic" in table.index
+    summary = json.loads((out / "summary.json").read_text())
+    res = runner_invoke(["report", "--runs", str(tmp_path), "--metric", "mean_attempts", "--out", str(tmp_path / "t.md")])
+    assert res.exit_code == 0, res.output
+    assert f"| heuristic | {summary['mean_attempts']:.2f} (n={summary['episodes']}) |" in (tmp_path / "t.md").read_text()
+    res = runner_invoke(["report", "--runs", str(tmp_path), "--metric", "first_try"])
+    assert res.exit_code == 2 and "unknown metric 'first_try'" in res.output and "first_attempt_success" in res.output
 
 
 def test_evaluate_bad_input_is_a_clear_error():
