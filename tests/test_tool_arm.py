@@ -99,6 +99,49 @@ def test_collisions_with_the_tool_arm_are_optional():
             env.close()
 
 
+def test_colliding_tool_arm_never_jumps_through_the_support(monkeypatch):
+    """Pull, seed 0: before the continuity guard, the arm switched IK branch mid-attempt (one
+    teleport of ~3 rad through the support gripper) and flung the drawer up to 1 m. With arm
+    collisions on, every following step moves each joint by at most TOOL_TRACK_MAX_JUMP and the
+    base stays near its threshold."""
+    from a3d_bench.eval.protocol import run_episode
+    from a3d_bench.sim.tool_arm import ToolArm
+    from a3d_bench.tasks.tool_mount import TOOL_TRACK_MAX_JUMP
+
+    env = make_env("pull", "train", {"tool_arm_collisions": True})
+    try:
+        jumps = []
+        reach = ToolArm.reach
+
+        def tracked(arm, target, max_jump=None):
+            q0 = arm._q.copy()
+            ok = reach(arm, target, max_jump)
+            if max_jump is not None:
+                jumps.append(float(np.abs(arm._q[:7] - q0[:7]).max()))
+            return ok
+
+        monkeypatch.setattr(ToolArm, "reach", tracked)  # the scene (and its arm) is rebuilt every reset
+        rec = run_episode(env, make_method("heuristic"), 0)
+        assert jumps and max(jumps) <= TOOL_TRACK_MAX_JUMP + 1e-9
+        for a in rec.attempts:
+            assert a.result.max_translation < 0.1, (a.result.reason, a.result.max_translation)
+    finally:
+        env.close()
+
+
+def test_a_part_thrown_out_of_view_ends_the_episode_not_the_run():
+    env = make_env("push", "train")
+    try:
+        u = env.unwrapped
+        env.reset(seed=0)
+        u.active.base.set_pose(sapien.Pose(p=[0.0, 0.0, -5.0]))  # below the table: no camera sees it
+        obs, _, done, _, info = env.step(None)
+        assert obs is None and done and "not visible" in info["observation_error"]
+        assert info["result"].reason in {"displaced", "goal_missed", "ok"}
+    finally:
+        env.close()
+
+
 def test_unreachable_target_is_counted_not_raised():
     env = make_env("push", "train")
     try:

@@ -177,9 +177,13 @@ class ToolArm:
             q[:ARM_JOINTS] = np.clip(q[:ARM_JOINTS] + dq, lo, hi)
         return None
 
-    def reach(self, target: sapien.Pose) -> bool:
-        """Pose the arm on `target`; on failure the arm keeps its last pose and the miss is counted."""
+    def reach(self, target: sapien.Pose, max_jump: float | None = None) -> bool:
+        """Pose the arm on `target`; on failure the arm keeps its last pose and the miss is counted.
+        `max_jump` (rad): refuse (as a failure) a solution moving any joint further than this, so a
+        colliding arm moves continuously instead of teleporting to another IK branch."""
         q = self.solve(target)
+        if q is not None and max_jump is not None and np.abs(q[:ARM_JOINTS] - self._q[:ARM_JOINTS]).max() > max_jump:
+            q = None
         if q is None:
             self.ik_failures += 1
             return False

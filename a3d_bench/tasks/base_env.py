@@ -39,7 +39,7 @@ from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
 from .config import TaskConfig
-from .observation import Observation, fuse_camera_points
+from .observation import Observation, PartNotVisible, fuse_camera_points
 from .support import InvalidAction, validate_action
 from .support_execution import GRIPPER_PARK, SupportGripperExecution
 from .tool_mount import ToolArmMount
@@ -309,8 +309,13 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         self._init_operation()  # the tool has returned the part: the next observation shows the start
         self._grasp_with_tool()
         self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
-        obs = self.observe()
-        return obs, result.reward, self.episode_done, False, self._info(result)
+        info = self._info(result)
+        try:
+            obs = self.observe()
+        except PartNotVisible as e:  # the attempt threw a part out of every camera: the episode ends
+            obs, self.episode_done = None, True
+            info["observation_error"] = str(e)
+        return obs, result.reward, self.episode_done, False, info
 
     def _info(self, result: AttemptResult | None = None) -> dict:
         return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
@@ -352,6 +357,13 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             self._cached_obs = ((self._a3d_seed, self.attempt_index), self.observe().base_points)
         return self._cached_obs[1]
 
+    def _tool_touches_support(self) -> bool:
+        """With `tool_arm_collisions`: whether the last physics step had the support gripper in
+        contact with the tool arm (the attempt then stops, reason "arm_collision")."""
+        if self.tool_arm is None or not self.cfg.tool_arm_collisions or self._hold_s is None:
+            return False
+        return self._contact(self.tool_arm.bodies)[0] > 0.0
+
     def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
         end = self.base_pose()
         res.m = relative_transform(start, end)
@@ -387,6 +399,9 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
                 self.scene.step()
                 t += dt
             self._follow_with_tool()
+            if self._tool_touches_support():
+                res.reason = "arm_collision"  # the tool arm stops on contact, as a real one would
+                break
             self.progress = self._measure_progress()
             dp, rel = self._deviation(start, self.base_pose())
             y = float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))

@@ -51,6 +51,10 @@ def farthest_point_sample(xyz: torch.Tensor, n: int, generator: torch.Generator 
     return idx
 
 
+class PartNotVisible(RuntimeError):
+    """A part has no pixel in any camera (e.g. it was knocked off the table): no observation exists."""
+
+
 def fuse_camera_points(frames: list[dict], seg_ids: list[int], n_per_part: int, seed: int) -> np.ndarray:
     """frames: per camera {position (H,W,3) camera-GL frame, normal (H,W,3), segmentation (H,W), cam2world (4,4)}.
     Returns (len(seg_ids), n_per_part, 6)."""
@@ -71,7 +75,7 @@ def fuse_camera_points(frames: list[dict], seg_ids: list[int], n_per_part: int, 
     for sid in seg_ids:
         sel = seg == sid
         if not bool(sel.any()):
-            raise RuntimeError(f"part with segmentation id {sid} is not visible to any camera")
+            raise PartNotVisible(f"part with segmentation id {sid} is not visible to any camera")
         pts, nr = xyz[sel], nrm[sel]
         idx = farthest_point_sample(pts, n_per_part, gen)
         out.append(torch.cat([pts[idx], nr[idx]], dim=-1))

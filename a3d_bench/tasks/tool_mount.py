@@ -19,6 +19,7 @@ TOOL_MIN_REACH = 0.35                        # m, horizontal distance of the arm
 TOOL_CLEARANCE = 0.25                        # m between the base part's footprint and the arm's base
 TOOL_MOUNT_STEPS = (0.0, 0.1, 0.2, -0.05)    # m added to that distance, tried in order
 TOOL_MOUNT_HEIGHTS = (0.0, -0.15, 0.15)      # m, base height relative to the table top, in order
+TOOL_TRACK_MAX_JUMP = 0.3                    # rad per control step, any joint (with arm collisions only)
 
 
 class ToolArmMount:
@@ -48,9 +49,12 @@ class ToolArmMount:
         self.tool_arm.reach(grasp)
 
     def _follow_with_tool(self):
+        """Keep the hand on the held body (every control step). A colliding arm may not jump to
+        another IK branch (it would sweep through the support gripper in one step)."""
         if self.tool_arm is None:
             return
-        self.tool_arm.reach(self._held_pose() * self._grasp_in_held)
+        jump = TOOL_TRACK_MAX_JUMP if self.cfg.tool_arm_collisions else None
+        self.tool_arm.reach(self._held_pose() * self._grasp_in_held, max_jump=jump)
 
     def _held_pose(self) -> sapien.Pose:
         """Pose of what the tool holds (the operated part; pick-up overrides)."""
