@@ -7,8 +7,9 @@ the current joints), so it stands where a real tool arm would stand and occludes
 as one would. The arm never collides with the furniture or the table (the
 idealised grasp overlaps the part, and the arm carries no load: the forces on the base come
 from the couplings). With `collide_with_support` (TaskConfig.tool_arm_collisions) its links
-collide with the support gripper: a support pose inside the arm is a "collision" and a support
-that runs into the arm during the operation is pushed by it. Off by default: the observation
+collide with the support gripper: a support pose inside the arm is a "collision", the arm moves
+continuously (no jump to another IK branch) and the operation stops when it touches the support
+("arm_collision", tasks/tool_mount.py). Off by default: the observation
 holds only the furniture, so methods cannot see the arm (see docs/design.md).
 
 The Panda hand is symmetric under a half turn about its approach axis, so a target that
@@ -82,7 +83,6 @@ class ToolArm:
         joints = self.robot.get_active_joints()
         self._joints = joints
         self._limits = np.array([j.get_limits()[0] for j in joints[:ARM_JOINTS]], dtype=np.float64)
-        self._mask = np.r_[np.ones(ARM_JOINTS), np.zeros(len(joints) - ARM_JOINTS)].astype(np.int32)
         self._rest = agent.keyframes["rest"].qpos.astype(np.float64).copy()
         self._rest[ARM_JOINTS:] = FINGER_HOLD
         self._q = self._rest.copy()
@@ -201,6 +201,11 @@ class ToolArm:
     def tcp_pose(self) -> np.ndarray:
         """(7,) world pose of the TCP (p, q wxyz)."""
         return self.robot.links_map[TCP_LINK].pose.raw_pose[0].numpy().astype(np.float64)
+
+
+def translated(pose: sapien.Pose, offset) -> sapien.Pose:
+    """`pose` moved by the world-frame `offset`, its orientation kept (a straight grasp path)."""
+    return sapien.Pose(p=(np.asarray(pose.p) + offset).tolist(), q=pose.q)
 
 
 def approach_pose(point, approach, finger_axis) -> sapien.Pose:

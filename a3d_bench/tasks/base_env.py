@@ -357,13 +357,6 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             self._cached_obs = ((self._a3d_seed, self.attempt_index), self.observe().base_points)
         return self._cached_obs[1]
 
-    def _tool_touches_support(self) -> bool:
-        """With `tool_arm_collisions`: whether the last physics step had the support gripper in
-        contact with the tool arm (the attempt then stops, reason "arm_collision")."""
-        if self.tool_arm is None or not self.cfg.tool_arm_collisions or self._hold_s is None:
-            return False
-        return self._contact(self.tool_arm.bodies)[0] > 0.0
-
     def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
         end = self.base_pose()
         res.m = relative_transform(start, end)

@@ -14,7 +14,7 @@ import sapien
 from mani_skill.utils.registration import register_env
 
 from ..geometry import pose_to_mat, quat_to_mat
-from ..sim.tool_arm import approach_pose
+from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv
 from .config import TaskConfig
 from .coupling import ball_joint, remove_joint, set_kinematic_target
@@ -51,7 +51,7 @@ class PickUpEnv(A3DSupportEnv):
 
     def tool_path(self) -> list[sapien.Pose]:
         start = self.tool_grasp()
-        return [start, sapien.Pose(p=(np.asarray(start.p) + [0.0, 0.0, self.goal_amount()]).tolist(), q=start.q)]
+        return [start, translated(start, [0.0, 0.0, self.goal_amount()])]
 
     def _held_pose(self) -> sapien.Pose:
         if self._tool_joint is not None:  # lifting: the hand carries the grasp anchor

@@ -11,7 +11,7 @@ import numpy as np
 import sapien
 
 from ..geometry import quat_to_mat
-from ..sim.tool_arm import approach_pose
+from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv, Assembly
 from .coupling import rail_joint, set_kinematic_target
 
@@ -49,7 +49,7 @@ class RailEnv(A3DSupportEnv):
     def tool_path(self) -> list[sapien.Pose]:
         start = self.tool_grasp()
         shift = self.operation_direction() * self.goal_amount()
-        return [start, sapien.Pose(p=(np.asarray(start.p) + shift).tolist(), q=start.q)]
+        return [start, translated(start, shift)]
 
     def _rail_position(self) -> float:
         """Operated part's offset from its closed position along the rail, in the base frame (m)."""

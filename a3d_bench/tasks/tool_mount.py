@@ -23,7 +23,8 @@ TOOL_TRACK_MAX_JUMP = 0.3                    # rad per control step, any joint (
 
 
 class ToolArmMount:
-    """Mixin: the tool arm's mount, grasp and following (needs `tool_arm`, `active`, `catalog`)."""
+    """Mixin: the tool arm's mount, grasp and following (needs `tool_arm`, `active`, `catalog`, `cfg`;
+    `_contact` from SupportGripperExecution)."""
 
     def _mount_tool_arm(self):
         """Stand the tool arm where it reaches this episode's whole operation; grasp."""
@@ -55,6 +56,13 @@ class ToolArmMount:
             return
         jump = TOOL_TRACK_MAX_JUMP if self.cfg.tool_arm_collisions else None
         self.tool_arm.reach(self._held_pose() * self._grasp_in_held, max_jump=jump)
+
+    def _tool_touches_support(self) -> bool:
+        """With `tool_arm_collisions`: whether the last physics step had the support gripper in
+        contact with the tool arm (the attempt then stops, reason "arm_collision")."""
+        if self.tool_arm is None or not self.cfg.tool_arm_collisions or self._hold_s is None:
+            return False
+        return self._contact(self.tool_arm.bodies)[0] > 0.0
 
     def _held_pose(self) -> sapien.Pose:
         """Pose of what the tool holds (the operated part; pick-up overrides)."""
