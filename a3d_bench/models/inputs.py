@@ -18,7 +18,8 @@ import numpy as np
 import torch
 
 from .config import A3DConfig
-from .pointnet2 import compute_geometry, farthest_point_sample, gather
+from ..point_sampling import farthest_point_sample
+from .pointnet2 import compute_geometry, gather
 
 IN_FEATURES = 4  # normal (3) + is_base (1); xyz is the position channel
 

@@ -1,7 +1,8 @@
 """PointNet++ segmentation backbone (single-scale grouping) in pure PyTorch, channels-last.
 
 Two halves with one job each:
-- geometry (`compute_geometry`): batched farthest-point sampling, ball query and 3-NN
+- geometry (`compute_geometry`): farthest-point sampling (point_sampling.py, the observation's
+  sampler too), ball query and 3-NN
   interpolation weights. They depend only on the input xyz, so they are computed once per
   sample (in data preparation, or once per decision at inference) and never in a training step.
 - network (`PointNet2Seg`): set-abstraction and feature-propagation layers as `nn.Linear`
@@ -16,6 +17,8 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from ..point_sampling import farthest_point_sample
+
 
 @dataclass(frozen=True)
 class SALevel:
@@ -29,22 +32,6 @@ class SALevel:
 PAPER_SA = (SALevel(1024, 0.1, 32, (32, 32, 64)), SALevel(256, 0.2, 32, (64, 64, 128)),
             SALevel(64, 0.4, 32, (128, 128, 256)), SALevel(16, 0.8, 32, (256, 256, 512)))
 PAPER_FP = ((256, 256), (256, 256), (256, 128), (128, 128, 128))
-
-
-def farthest_point_sample(xyz: torch.Tensor, n: int) -> torch.Tensor:
-    """(B, N, 3) -> (B, n) indices; deterministic (starts at point 0), vectorised over the batch."""
-    b, m, _ = xyz.shape
-    if n >= m:
-        return torch.arange(n, device=xyz.device).remainder(m).expand(b, n).contiguous()
-    idx = torch.zeros(b, n, dtype=torch.long, device=xyz.device)
-    dist = torch.full((b, m), float("inf"), device=xyz.device, dtype=xyz.dtype)
-    cur = torch.zeros(b, dtype=torch.long, device=xyz.device)
-    rows = torch.arange(b, device=xyz.device)
-    for i in range(n):  # n sequential steps; each is one (B, N) update
-        idx[:, i] = cur
-        dist = torch.minimum(dist, ((xyz - xyz[rows, cur].unsqueeze(1)) ** 2).sum(-1))
-        cur = dist.argmax(-1)
-    return idx
 
 
 def ball_query(xyz: torch.Tensor, centers: torch.Tensor, radius: float, k: int) -> torch.Tensor:

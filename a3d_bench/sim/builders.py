@@ -45,6 +45,11 @@ def build_part(scene, catalog: Catalog, part_id: str, name: str, pose: sapien.Po
     return b.build_kinematic(name) if kinematic else b.build(name)
 
 
+def rigid_component(actor):
+    """The PhysX rigid body (dynamic or kinematic) behind a single-scene ManiSkill actor."""
+    return actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+
+
 def build_table(scene, friction: float = TABLE_FRICTION, center=(0.0, 0.0), half_xy=TABLE_HALF[:2]):
     """A static slab whose top face is z = 0."""
     b = scene.create_actor_builder()

@@ -37,6 +37,10 @@ IK_DAMPING = 1e-3
 IK_MAX_STEP = 0.2  # rad per iteration
 IK_RANDOM_SEEDS = 24
 IK_STALL, IK_STALL_GAIN = 10, 1e-4  # give up when 10 iterations gain < 0.1 mm
+# A warm-started solution of the target itself that moves the joints less than this (summed, rad)
+# is the nearest one: the half-turn twin needs the hand turned by pi - eps (eps = the target's own
+# change since the last solve), and the hand turns at most sum(|dq|), so the twin is not tried.
+TWIN_SKIP = np.pi / 2
 
 
 def skew(v) -> np.ndarray:
@@ -72,7 +76,7 @@ def set_collision_bits(links, member: int, collides_with: int) -> None:
 
 
 class ToolArm:
-    """One Panda articulation used as the tool arm of the current scene (rebuilt every episode)."""
+    """One Panda articulation used as the tool arm of the scene (built once; `reset()` per episode)."""
 
     def __init__(self, agent, collide_with_support: bool = False):
         self.robot = agent.robot
@@ -96,6 +100,11 @@ class ToolArm:
             set_collision_bits(self.robot.get_links(), ARM_BIT, ARM_BIT)
         else:  # a pose, not an obstacle: it collides with nothing
             set_collision_bits(self.robot.get_links(), 0, 0)
+
+    def reset(self) -> None:
+        """The episode's start: joints at rest (the warm start of the mount), no misses counted."""
+        self._q = self._rest.copy()
+        self.ik_failures = 0
 
     @property
     def bodies(self) -> set:
@@ -136,7 +145,7 @@ class ToolArm:
         root = self.robot.pose.raw_pose[0].numpy().astype(np.float64)
         to_root = sapien.Pose(p=root[:3], q=root[3:]).inv()
         best, best_cost = None, np.inf
-        for seed in (self._q, *self._seeds):
+        for k, seed in enumerate((self._q, *self._seeds)):
             for t in (target, target * HALF_TURN):
                 q = self._clamped_ik(to_root * t, seed)
                 if q is None:
@@ -144,6 +153,8 @@ class ToolArm:
                 cost = float(np.abs(q[:ARM_JOINTS] - self._q[:ARM_JOINTS]).sum())
                 if cost < best_cost:
                     best, best_cost = q, cost
+                if k == 0 and t is target and cost < TWIN_SKIP:
+                    return best
             if best is not None:
                 return best
         return None

@@ -2,9 +2,10 @@
 
 Scene: the work table (top at z = 0), a Panda tool arm mounted facing the operation and kept on
 its grasp by IK (sim/tool_arm.py), the floating Panda support gripper (root PD stiffness from the
-config) and one assembly of the chosen split. The scene is rebuilt
-at every reset (the seed picks the assembly, then its random pose): only a fresh PhysX scene
-makes an episode bit-identical given its seed. One `step(action)` is one support attempt:
+config) and every assembly of the chosen split, built once (tasks/assembly_pool.py): the episode
+seed picks the assembly, which is moved onto the table, then its random pose; the others stay
+parked out of reach and out of view. An episode is bit-identical given its seed, whatever ran
+before it. One `step(action)` is one support attempt:
 
   1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d
      (steps 1-2: tasks/support_execution.py);
@@ -18,7 +19,7 @@ makes an episode bit-identical given its seed. One `step(action)` is one support
      attempt performs the whole operation), measure m = the base's relative SE(3) over the
      attempt, compute goal completion and the reward, take a new observation.
 
-Cameras render only in `observe()`, never during physics steps.
+Cameras render only in `observe()` (4 cameras, once per attempt), never during physics steps.
 """
 from __future__ import annotations
 
@@ -33,11 +34,13 @@ from mani_skill.utils.structs.types import SimConfig
 
 from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
 from ..parts.catalog import Catalog
-from ..parts.spec import AssemblySpec, CatalogError
-from ..sim.builders import build_part, build_table
+from ..parts.spec import CatalogError
+from ..sim.builders import build_table
 from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
+from ..sim.visual_lod import simplify_visuals
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
+from .assembly_pool import Assembly, AssemblyPool
 from .config import TaskConfig
 from .observation import Observation, PartNotVisible, fuse_camera_points
 from .support import InvalidAction, validate_action
@@ -73,23 +76,14 @@ class AttemptResult:
         return d
 
 
-@dataclass
-class Assembly:
-    """One assembly's actors and coupling joint inside the scene."""
-
-    spec: AssemblySpec
-    base: object
-    operated: object | None
-    joint: object | None       # PhysxDriveComponent base <-> operated
-
-
-class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
+class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
     task_category = ""
     default_config = TaskConfig()
     default_op_speed = 1.0
+    _shader_pack = "default"
 
     def __init__(self, *args, split: str = "train", config: TaskConfig | None = None,
                  catalog: Catalog | None = None, assemblies: list[str] | None = None, **kwargs):
@@ -114,9 +108,9 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         self.progress = 0.0
         support = support_gripper_class(self.cfg.support_stiffness, self.cfg.support_damping,
                                         self.cfg.support_force_limit)
-        # rebuild the scene every episode: PhysX keeps contact caches across teleports, so only a
-        # fresh scene makes an episode bit-identical given its seed (+0.2 s per episode)
-        kwargs.setdefault("reconfiguration_freq", 1)
+        # the scene is built once (every assembly of the split, tasks/assembly_pool.py); pass
+        # reconfiguration_freq=1 to rebuild it at every reset (same episodes, ~0.5 s slower each)
+        kwargs.setdefault("reconfiguration_freq", 0)
         kwargs.setdefault("obs_mode", "none")
         kwargs.setdefault("sim_backend", "physx_cpu")
         self.SUPPORTED_ROBOTS = [("panda", support)]  # this instance's support-gripper class
@@ -137,7 +131,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             pose = sapien_utils.look_at([x, y, 0.67], target)
             # 50 deg vertical field of view frames the ~0.8 m work area from ~1 m away
             cams.append(CameraConfig(name, pose, self.cfg.camera_width, self.cfg.camera_height, np.deg2rad(50.0),
-                                     0.05, 3.0, shader_pack="default"))
+                                     0.05, 3.0, shader_pack=self._shader_pack))
         return cams
 
     @property
@@ -148,22 +142,9 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         super()._load_agent(options, [TOOL_BASE, GRIPPER_PARK])
 
     def _load_scene(self, options: dict):
-        """Build the table and this episode's assembly (chosen by the episode seed or options)."""
+        """Build the table and every assembly of the split (parked until an episode uses it)."""
         build_table(self.scene)
-        options = options or {}
-        if options.get("assembly") is not None:
-            ids = [a.id for a in self.specs]
-            if options["assembly"] not in ids:
-                raise CatalogError(f"assembly {options['assembly']!r} not in this env's split; valid: {', '.join(ids)}")
-            spec = self.specs[ids.index(options["assembly"])]
-        else:
-            spec = self.specs[int(self._rng.integers(len(self.specs)))]
-        base = build_part(self.scene, self.catalog, spec.base_part, "base", HOLD_POSE)
-        operated = None
-        if spec.operated_part is not None:
-            operated = build_part(self.scene, self.catalog, spec.operated_part, "operated",
-                                  HOLD_POSE * sapien.Pose(p=list(spec.operated_pos)), kinematic=True)
-        self.active = Assembly(spec, base, operated, None)
+        self._build_assemblies()
         self._load_task_objects()
 
     def _load_task_objects(self):
@@ -171,7 +152,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
 
     def _after_reconfigure(self, options):
         super()._after_reconfigure(options)
-        self.active.joint = self._make_coupling(self.active)
+        self._couple_assemblies()
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
@@ -181,6 +162,9 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions)
             if self.cfg.tool_arm_collisions:  # the support collides with the world and the arm
                 set_collision_bits(self.support.robot.get_links(), WORLD_BIT | ARM_BIT, WORLD_BIT | ARM_BIT)
+        if self.cfg.robot_mesh_detail < 1.0:
+            for agent in (self.tool, self.support):
+                simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail)
         self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
         self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
         self._gripper_bodies = {link._objs[0] for link in self.support.robot.get_links()}
@@ -203,6 +187,11 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         return self.observe(), self._info()
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
+        self._activate(self._pick_assembly(options or {}, self._rng))
+        self._cached_obs = None
+        self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
+        if self.tool_arm is not None:
+            self.tool_arm.reset()
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
         centre = (lo + hi) / 2
         yaw = np.deg2rad(self._rng.uniform(-self.cfg.yaw_range, self.cfg.yaw_range))
@@ -231,19 +220,16 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     # ------------------------------------------------------------------ observation
     def observe(self) -> Observation:
         """Render the 4 cameras once and fuse them into the per-part point cloud."""
+        self._sync_tool_arm()
         self.scene.update_render()
         frames = []
         for cam in self._sensors.values():
             cam.capture()
             # raw textures: float positions (m, camera GL frame), not the int16 millimetres
-            o = cam.get_obs(rgb=False, depth=False, position=True, segmentation=True, normal=True,
-                            apply_texture_transforms=False)
-            frames.append({
-                "position": o["Position"][0, ..., :3].float(),
-                "normal": o["Normal"][0, ..., :3].float(),
-                "segmentation": o["Segmentation"][0, ..., 1].long(),  # actor/link level id
-                "cam2world": torch.as_tensor(cam.camera.get_model_matrix()[0], dtype=torch.float32),
-            })
+            pos, normal, seg = (x[0].numpy() for x in cam.camera.get_picture(["Position", "Normal", "Segmentation"]))
+            frames.append({"position": pos[..., :3], "normal": normal[..., :3],
+                           "segmentation": seg[..., 1],  # actor/link level id
+                           "cam2world": cam.camera.get_model_matrix()[0].numpy()})
         parts = [self.active.base] + ([self.active.operated] if self.active.operated is not None else [])
         ids = [int(p.per_scene_id[0]) for p in parts]
         seed = self._a3d_seed * 31 + self.attempt_index
@@ -255,12 +241,17 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
 
     def get_rgb_views(self) -> dict[str, np.ndarray]:
         """uint8 RGB image of each camera (for the LLM-guided method and visualisation)."""
+        self._sync_tool_arm()
         self.scene.update_render()
         out = {}
         for name, cam in self._sensors.items():
             cam.capture()
             out[name] = cam.get_obs(rgb=True, depth=False, position=False, segmentation=False)["rgb"][0].numpy()
         return out
+
+    def render(self):
+        self._sync_tool_arm()
+        return super().render()
 
     def tool_state(self) -> np.ndarray:
         body = self.active.operated if self.active.operated is not None else self.active.base

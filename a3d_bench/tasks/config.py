@@ -35,6 +35,9 @@ class TaskConfig:
     # (benchmark v0.2); "parked" = at its rest pose off the table (v0.1, the earlier results)
     tool_arm: str = "posed"
     tool_arm_collisions: bool = False   # posed arm collides with the support gripper (harder variant)
+    # fraction of the robots' visual-mesh triangles kept (quadric decimation, sim/visual_lod.py);
+    # 1.0 = the stock meshes. Only what the cameras see of the arms changes (they occlude parts).
+    robot_mesh_detail: float = 0.1
     # the operation
     strength_scale: float = 1.0
     op_speed: float = 0.0               # deg/s (screw) or m/s (rail, lift); 0 = the task's default
@@ -71,6 +74,8 @@ class TaskConfig:
             raise ConfigError(f"TaskConfig.tool_arm must be one of {', '.join(TOOL_ARM_MODES)}, got {self.tool_arm!r}")
         if self.tool_arm_collisions and self.tool_arm != "posed":
             raise ConfigError("TaskConfig.tool_arm_collisions needs tool_arm='posed'")
+        if not 0.0 < self.robot_mesh_detail <= 1.0:
+            raise ConfigError(f"TaskConfig.robot_mesh_detail must be in (0, 1], got {self.robot_mesh_detail!r}")
         if not 0 <= self.yaw_range <= 180:
             raise ConfigError(f"yaw_range must be in [0, 180] deg, got {self.yaw_range}")
 

@@ -9,6 +9,7 @@ import numpy as np
 import sapien
 
 from ..geometry import mat_to_quat
+from ..sim.builders import rigid_component
 
 BIG = 1e10
 
@@ -65,7 +66,7 @@ def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: floa
 
 
 def set_kinematic_target(actor, pose: sapien.Pose) -> None:
-    actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).set_kinematic_target(pose)
+    rigid_component(actor).set_kinematic_target(pose)
 
 
 def ball_joint(scene, holder, holder_local: sapien.Pose, body, body_local: sapien.Pose):

@@ -13,6 +13,7 @@ import sapien
 import torch
 
 from ..geometry import mat_to_quat
+from ..sim.builders import rigid_component
 from ..sim.support_gripper import TCP_OFFSET
 from .support import InvalidAction, SupportAction
 
@@ -51,9 +52,9 @@ class SupportGripperExecution:
         return total, name
 
     def _scene_bodies(self) -> set:
-        bodies = {self.active.base._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)}
+        bodies = {rigid_component(self.active.base)}
         if self.active.operated is not None:
-            bodies.add(self.active.operated._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent))
+            bodies.add(rigid_component(self.active.operated))
         table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
         bodies.add(table)
         if self.tool_arm is not None and self.cfg.tool_arm_collisions:

@@ -4,7 +4,12 @@ A mixin of `A3DSupportEnv`: the scene owns a `ToolArm` (sim/tool_arm.py) in `sel
 (None when the arm is parked, benchmark v0.1). Tasks say where the tool grasps (`tool_grasp`),
 how the grasp moves (`tool_path`) and, if not the operated part, what it holds (`_held_pose`);
 this mixin mounts the arm where the whole path is reachable, regrasps at every attempt's start
-and keeps the hand on the held body at every control step.
+and keeps the hand on the held body.
+
+Following is on demand where the arm is only seen: by default the arm collides with nothing, so
+its joints during the operation change no physics; they are solved when something looks at the
+arm (an observation, an RGB view, a render, its joint chain), from the held body's pose at that
+moment. With `tool_arm_collisions` the arm is an obstacle and is solved at every control step.
 """
 from __future__ import annotations
 
@@ -47,15 +52,25 @@ class ToolArmMount:
             return
         grasp = self.tool_grasp()
         self._grasp_in_held = self._held_pose().inv() * grasp
+        self._tool_arm_stale = False
         self.tool_arm.reach(grasp)
 
     def _follow_with_tool(self):
-        """Keep the hand on the held body (every control step). A colliding arm may not jump to
-        another IK branch (it would sweep through the support gripper in one step)."""
+        """Keep the hand on the held body (called every control step). A colliding arm is solved
+        now and may not jump to another IK branch (it would sweep through the support gripper in
+        one step); a non-colliding one only when next seen (`_sync_tool_arm`)."""
         if self.tool_arm is None:
             return
-        jump = TOOL_TRACK_MAX_JUMP if self.cfg.tool_arm_collisions else None
-        self.tool_arm.reach(self._held_pose() * self._grasp_in_held, max_jump=jump)
+        if not self.cfg.tool_arm_collisions:
+            self._tool_arm_stale = True
+            return
+        self.tool_arm.reach(self._held_pose() * self._grasp_in_held, max_jump=TOOL_TRACK_MAX_JUMP)
+
+    def _sync_tool_arm(self):
+        """Pose a non-colliding arm on the held body before anything renders or reads it."""
+        if self.tool_arm is not None and getattr(self, "_tool_arm_stale", False):
+            self._tool_arm_stale = False
+            self.tool_arm.reach(self._held_pose() * self._grasp_in_held)
 
     def _tool_touches_support(self) -> bool:
         """With `tool_arm_collisions`: whether the last physics step had the support gripper in
@@ -99,5 +114,6 @@ class ToolArmMount:
 
     def tool_arm_chain(self) -> np.ndarray:
         """(L, 3) world positions of the tool arm's links from its base to the TCP."""
+        self._sync_tool_arm()
         return np.stack([self.tool.robot.links_map[n].pose.raw_pose[0, :3].numpy().astype(np.float64)
                          for n in TOOL_CHAIN])
