@@ -50,6 +50,13 @@ def rigid_component(actor):
     return actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
 
 
+def actor_pose(actor) -> np.ndarray:
+    """(7,) float64 [x y z qw qx qy qz] of a single-scene ManiSkill actor, read from its SAPIEN
+    entity (the same float32 values as `actor.pose.raw_pose[0]`, without the torch round trip)."""
+    pose = actor._objs[0].pose
+    return np.concatenate([pose.p, pose.q]).astype(np.float64)
+
+
 def build_table(scene, friction: float = TABLE_FRICTION, center=(0.0, 0.0), half_xy=TABLE_HALF[:2]):
     """A static slab whose top face is z = 0."""
     b = scene.create_actor_builder()

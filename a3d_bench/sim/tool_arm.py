@@ -18,6 +18,8 @@ half a turn round: the hand lets go and grasps again, as a real arm regrasps a s
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import sapien
 import torch
@@ -37,10 +39,11 @@ IK_DAMPING = 1e-3
 IK_MAX_STEP = 0.2  # rad per iteration
 IK_RANDOM_SEEDS = 24
 IK_STALL, IK_STALL_GAIN = 10, 1e-4  # give up when 10 iterations gain < 0.1 mm
-# A warm-started solution of the target itself that moves the joints less than this (summed, rad)
-# is the nearest one: the half-turn twin needs the hand turned by pi - eps (eps = the target's own
-# change since the last solve), and the hand turns at most sum(|dq|), so the twin is not tried.
+# A warm-started solution that moves the joints less than this (summed, rad) is the nearest one
+# when it solves the one of (target, half-turn twin) nearer the current hand orientation (at most
+# pi/2 away): the other is at least pi/2 away and the hand turns at most sum(|dq|), so it is not tried.
 TWIN_SKIP = np.pi / 2
+_DAMP6 = IK_DAMPING * np.eye(6)
 
 
 def skew(v) -> np.ndarray:
@@ -59,6 +62,21 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
         axis *= np.where(w >= 0, 1.0, -1.0)
         return angle * axis / max(np.linalg.norm(axis), 1e-9)
     return angle * w / (2.0 * np.sin(angle))
+
+
+def _quat_error(tw, tx, ty, tz, cw, cx, cy, cz) -> np.ndarray:
+    """Rotation vector (axis * angle) of q_t * conj(q_c), both wxyz unit quaternions."""
+    w = tw * cw + tx * cx + ty * cy + tz * cz
+    x = -tw * cx + tx * cw - ty * cz + tz * cy
+    y = -tw * cy + tx * cz + ty * cw - tz * cx
+    z = -tw * cz - tx * cy + ty * cx + tz * cw
+    if w < 0.0:  # the shorter way round
+        w, x, y, z = -w, -x, -y, -z
+    s = math.sqrt(x * x + y * y + z * z)
+    if s < 1e-12:
+        return np.array([2.0 * x, 2.0 * y, 2.0 * z])
+    k = 2.0 * math.atan2(s, w) / s
+    return np.array([k * x, k * y, k * z])
 
 
 def _shapes(links):
@@ -129,7 +147,13 @@ class ToolArm:
                 first = first or pose
                 self.robot.set_root_pose(pose)
                 self._q = self._rest.copy()
-                if all(self.solve(w) is not None for w in waypoints[::-1]):
+                q = None
+                for w in waypoints[::-1]:  # the start last: its solution is where the arm stands
+                    q = self.solve(w)
+                    if q is None:
+                        break
+                if q is not None:
+                    self._q = q  # what reach(start) would solve again from the same warm start
                     return True
         self.robot.set_root_pose(first)
         self._q = self._rest.copy()
@@ -142,50 +166,64 @@ class ToolArm:
         case: the grasp moved a little since the last control step), else from a fixed set of
         seeds (the rest pose, then random in-limit configurations), and keeps the solution
         nearest the current joints."""
-        root = self.robot.pose.raw_pose[0].numpy().astype(np.float64)
-        to_root = sapien.Pose(p=root[:3], q=root[3:]).inv()
+        to_root = self._art.root_pose.inv()
         best, best_cost = None, np.inf
         for k, seed in enumerate((self._q, *self._seeds)):
-            for t in (target, target * HALF_TURN):
+            pair = (target, target * HALF_TURN)
+            if k == 0 and self._nearer_is_twin(to_root, pair):
+                pair = pair[::-1]
+            for j, t in enumerate(pair):
                 q = self._clamped_ik(to_root * t, seed)
                 if q is None:
                     continue
                 cost = float(np.abs(q[:ARM_JOINTS] - self._q[:ARM_JOINTS]).sum())
                 if cost < best_cost:
                     best, best_cost = q, cost
-                if k == 0 and t is target and cost < TWIN_SKIP:
+                if k == 0 and j == 0 and cost < TWIN_SKIP:
                     return best
             if best is not None:
                 return best
         return None
 
+    def _nearer_is_twin(self, to_root: sapien.Pose, pair) -> bool:
+        """Whether the current TCP's orientation is nearer the half-turn twin than the target."""
+        self._pin.compute_forward_kinematics(self._q)
+        R = quat_to_mat(np.asarray(self._pin.get_link_pose(self._tcp).q))
+        a, b = (float(np.trace(quat_to_mat(np.asarray((to_root * t).q)).T @ R)) for t in pair)
+        return b > a  # larger trace = smaller rotation angle
+
     def _clamped_ik(self, target: sapien.Pose, seed: np.ndarray) -> np.ndarray | None:
         """Damped least squares on the TCP (root frame), clamping to the joint limits at every
-        step (Pinocchio's own solver ignores them)."""
+        step (Pinocchio's own solver ignores them). Orientation error = the rotation vector of
+        q_target * q_current^-1, from the quaternions (scalar maths: an iteration is ~40 us, most of
+        it numpy's per-call overhead)."""
         q = seed.copy()
         lo, hi = self._limits[:, 0], self._limits[:, 1]
-        R_t = quat_to_mat(np.asarray(target.q))
-        p_t = np.asarray(target.p)
+        tw, tx, ty, tz = (float(v) for v in target.q)
+        p_t = np.asarray(target.p, dtype=np.float64)
         history = []
         for it in range(IK_ITERATIONS):
             self._pin.compute_forward_kinematics(q)
             cur = self._pin.get_link_pose(self._tcp)
-            p = np.asarray(cur.p)
+            p = np.asarray(cur.p, dtype=np.float64)
             e_p = p_t - p
-            e_r = rotation_vector(R_t @ quat_to_mat(np.asarray(cur.q)).T)
-            if np.linalg.norm(e_p) < IK_POS_TOL and np.linalg.norm(e_r) < IK_ROT_TOL:
+            e_r = _quat_error(tw, tx, ty, tz, *(float(v) for v in cur.q))
+            n_p, n_r = math.sqrt(float(e_p @ e_p)), math.sqrt(float(e_r @ e_r))
+            if n_p < IK_POS_TOL and n_r < IK_ROT_TOL:
                 return q
-            history.append(np.linalg.norm(e_p) + 0.1 * np.linalg.norm(e_r))
+            history.append(n_p + 0.1 * n_r)
             if it >= 2 * IK_STALL and history[-IK_STALL - 1] - history[-1] < IK_STALL_GAIN:
                 return None  # stuck against the limits or out of reach: let the next seed try
             self._pin.compute_full_jacobian(q)
-            J = self._pin.get_link_jacobian(self._tcp, local=False)[:, :ARM_JOINTS]
-            J_lin = J[:3] - skew(p) @ J[3:]  # spatial twist -> the TCP point's velocity
-            A = np.vstack([J_lin, J[3:]])
-            e = np.r_[e_p, e_r]
-            dq = A.T @ np.linalg.solve(A @ A.T + IK_DAMPING * np.eye(6), e)
-            dq *= min(1.0, IK_MAX_STEP / max(np.abs(dq).max(), 1e-12))  # small steps stay in the basin
-            q[:ARM_JOINTS] = np.clip(q[:ARM_JOINTS] + dq, lo, hi)
+            A = self._pin.get_link_jacobian(self._tcp, local=False)[:, :ARM_JOINTS].astype(np.float64)
+            w = A[3:]
+            # spatial twist -> the TCP point's velocity: v_p = v - p x w
+            A[0] -= p[1] * w[2] - p[2] * w[1]
+            A[1] -= p[2] * w[0] - p[0] * w[2]
+            A[2] -= p[0] * w[1] - p[1] * w[0]
+            dq = A.T @ np.linalg.solve(A @ A.T + _DAMP6, np.concatenate([e_p, e_r]))
+            dq *= min(1.0, IK_MAX_STEP / max(float(np.abs(dq).max()), 1e-12))  # small steps stay in the basin
+            q[:ARM_JOINTS] = np.minimum(np.maximum(q[:ARM_JOINTS] + dq, lo), hi)
         return None
 
     def reach(self, target: sapien.Pose, max_jump: float | None = None) -> bool:

@@ -35,7 +35,7 @@ from mani_skill.utils.structs.types import SimConfig
 from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
 from ..parts.catalog import Catalog
 from ..parts.spec import CatalogError
-from ..sim.builders import build_table
+from ..sim.builders import actor_pose, build_table
 from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
@@ -167,6 +167,7 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
                 simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail)
         self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
         self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
+        self._gripper_px_joints = [j._objs[0] for j in self._root_joints + self._finger_joints]
         self._gripper_bodies = {link._objs[0] for link in self.support.robot.get_links()}
 
     def _make_coupling(self, a: Assembly):
@@ -225,8 +226,10 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
         frames = []
         for cam in self._sensors.values():
             cam.capture()
-            # raw textures: float positions (m, camera GL frame), not the int16 millimetres
-            pos, normal, seg = (x[0].numpy() for x in cam.camera.get_picture(["Position", "Normal", "Segmentation"]))
+            # raw SAPIEN textures as numpy (ManiSkill's get_picture converts each to a torch tensor
+            # first, ~4 ms a texture): float positions (m, camera GL frame), not int16 millimetres
+            rc = cam.camera._render_cameras[0]
+            pos, normal, seg = (rc.get_picture(name) for name in ("Position", "Normal", "Segmentation"))
             frames.append({"position": pos[..., :3], "normal": normal[..., :3],
                            "segmentation": seg[..., 1],  # actor/link level id
                            "cam2world": cam.camera.get_model_matrix()[0].numpy()})
@@ -255,10 +258,10 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
 
     def tool_state(self) -> np.ndarray:
         body = self.active.operated if self.active.operated is not None else self.active.base
-        return body.pose.raw_pose[0].numpy().astype(np.float64)
+        return actor_pose(body)
 
     def base_pose(self) -> np.ndarray:
-        return self.active.base.pose.raw_pose[0].numpy().astype(np.float64)
+        return actor_pose(self.active.base)
 
     def world_from_base(self, local) -> np.ndarray:
         T = pose_to_mat(self.base_pose())

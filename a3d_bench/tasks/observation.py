@@ -45,11 +45,13 @@ def fuse_camera_points(frames: list[dict], seg_ids: list[int], n_per_part: int, 
     xyz_all, nrm_all, seg_all = [], [], []
     for f in frames:
         pos = np.asarray(f["position"], dtype=np.float32).reshape(-1, 3)
-        keep = pos[:, 2] < 0  # valid depth (GL camera looks down -z)
+        seg = np.asarray(f["segmentation"]).reshape(-1)
+        # valid depth (the GL camera looks down -z) on the wanted parts only (the table fills most pixels)
+        keep = np.flatnonzero((pos[:, 2] < 0) & np.isin(seg, seg_ids))
         T = np.asarray(f["cam2world"], dtype=np.float32)
         xyz_all.append(pos[keep] @ T[:3, :3].T + T[:3, 3])
         nrm_all.append(np.asarray(f["normal"], dtype=np.float32).reshape(-1, 3)[keep] @ T[:3, :3].T)
-        seg_all.append(np.asarray(f["segmentation"]).reshape(-1)[keep])
+        seg_all.append(seg[keep])
     xyz, nrm, seg = (np.concatenate(x) for x in (xyz_all, nrm_all, seg_all))
     rng = np.random.default_rng(seed)
     out = np.empty((len(seg_ids), n_per_part, 6), dtype=np.float32)

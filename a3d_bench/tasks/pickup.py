@@ -13,6 +13,7 @@ import numpy as np
 import sapien
 from mani_skill.utils.registration import register_env
 
+from ..sim.builders import actor_pose
 from ..geometry import pose_to_mat, quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv
@@ -42,7 +43,7 @@ class PickUpEnv(A3DSupportEnv):
         return np.array([0.0, 0.0, 1.0])
 
     def tool_state(self) -> np.ndarray:
-        return self.anchor.pose.raw_pose[0].numpy().astype(np.float64)
+        return actor_pose(self.anchor)
 
     def tool_grasp(self) -> sapien.Pose:
         """The tool hand on the rim at p_op from above, fingers across the rim."""
@@ -55,7 +56,7 @@ class PickUpEnv(A3DSupportEnv):
 
     def _held_pose(self) -> sapien.Pose:
         if self._tool_joint is not None:  # lifting: the hand carries the grasp anchor
-            raw = self.anchor.pose.raw_pose[0].numpy().astype(np.float64)
+            raw = actor_pose(self.anchor)
             return sapien.Pose(p=raw[:3], q=raw[3:])
         return sapien.Pose(p=self.operation_point().tolist())
 

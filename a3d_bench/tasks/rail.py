@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import sapien
 
+from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv, Assembly
@@ -54,7 +55,7 @@ class RailEnv(A3DSupportEnv):
     def _rail_position(self) -> float:
         """Operated part's offset from its closed position along the rail, in the base frame (m)."""
         b = self.base_pose()
-        o = self.active.operated.pose.raw_pose[0].numpy().astype(np.float64)
+        o = actor_pose(self.active.operated)
         local = quat_to_mat(b[3:]).T @ (o[:3] - b[:3]) - np.asarray(self.active.spec.operated_pos)
         return float(local @ np.asarray(self.active.spec.coupling.axis))
 
@@ -66,7 +67,7 @@ class RailEnv(A3DSupportEnv):
         return offset
 
     def _begin_operation(self):
-        raw = self.active.operated.pose.raw_pose[0].numpy()
+        raw = actor_pose(self.active.operated)
         self._op_pose = sapien.Pose(p=raw[:3], q=raw[3:])
         self._dir = self.operation_direction()
 

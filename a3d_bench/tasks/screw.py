@@ -12,6 +12,7 @@ import numpy as np
 import sapien
 from mani_skill.utils.registration import register_env
 
+from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
@@ -63,12 +64,12 @@ class ScrewEnv(A3DSupportEnv):
     def _relative_angle(self) -> float:
         """Leg rotation about the base-frame screw axis (z), relative to the base, in deg."""
         Rb = quat_to_mat(self.base_pose()[3:])
-        Rl = quat_to_mat(self.active.operated.pose.raw_pose[0].numpy()[3:])
+        Rl = quat_to_mat(actor_pose(self.active.operated)[3:])
         rel = Rb.T @ Rl
         return float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
 
     def _begin_operation(self):
-        raw = self.active.operated.pose.raw_pose[0].numpy()
+        raw = actor_pose(self.active.operated)
         self._leg_pose = sapien.Pose(p=raw[:3], q=raw[3:])
         self._axis_world = quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis)
         self._prev_rel = self._relative_angle()

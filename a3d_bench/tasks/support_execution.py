@@ -30,8 +30,10 @@ class SupportGripperExecution:
         self._set_gripper_targets(np.zeros(6), 0.0)
 
     def _set_gripper_targets(self, root6: np.ndarray, finger: float):
-        self.support.robot.set_joint_drive_targets(torch.as_tensor(np.r_[root6, finger, finger][None]),
-                                                   self._root_joints + self._finger_joints)
+        # straight to the PhysX joints: ManiSkill's batched setter costs ~0.1 ms per call and this
+        # runs at every physics step of an approach or a lift
+        for joint, target in zip(self._gripper_px_joints, (*root6, finger, finger)):
+            joint.set_drive_target(float(target))
 
     def _contact(self, others: set) -> tuple[float, str]:
         """Total contact force (N) between the gripper and `others` (components), and the first name."""

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import sapien
 
+from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 
 TOOL_CHAIN = ("panda_link0", "panda_link2", "panda_link3", "panda_link4", "panda_link5", "panda_link7",
@@ -81,7 +82,7 @@ class ToolArmMount:
 
     def _held_pose(self) -> sapien.Pose:
         """Pose of what the tool holds (the operated part; pick-up overrides)."""
-        raw = self.active.operated.pose.raw_pose[0].numpy().astype(np.float64)
+        raw = actor_pose(self.active.operated)
         return sapien.Pose(p=raw[:3], q=raw[3:])
 
     def tool_grasp(self) -> sapien.Pose:
