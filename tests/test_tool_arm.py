@@ -1,5 +1,5 @@
 """The Panda tool arm on real ManiSkill scenes: mounted at the operation, its hand on the grasp
-through the whole operation (IK every control step), parked mode, optional collisions with the
+whenever it is looked at during the operation (solved on demand), parked mode, optional collisions with the
 support gripper, and bad configuration."""
 from __future__ import annotations
 
@@ -27,16 +27,26 @@ def tcp_error(u, target: sapien.Pose) -> tuple[float, float]:
 
 @pytest.mark.parametrize("task", ["screw", "pull", "pickup"])
 def test_hand_stays_on_the_grasp_through_the_operation(task):
+    """Whenever something looks at the arm during the operation (here: at every control step),
+    its hand is on the held body's grasp; in the default (non-colliding) mode nothing is solved
+    unless something looks."""
+    from a3d_bench.sim.tool_arm import ToolArm
+
     env = make_env(task, "train")
     u = env.unwrapped
-    errors = []
+    errors, solves = [], []
     follow = u._follow_with_tool
+    solve = ToolArm.solve
 
-    def recording_follow():
+    def looking_follow():
         follow()
+        u._sync_tool_arm()  # what observe(), render() and tool_arm_chain() do before reading the arm
         errors.append(tcp_error(u, u._held_pose() * u._grasp_in_held))
 
-    u._follow_with_tool = recording_follow
+    def counting_solve(arm, target):
+        solves.append(1)
+        return solve(arm, target)
+
     try:
         for seed in (3, 4):
             obs, info = env.reset(seed=seed)
@@ -49,9 +59,22 @@ def test_hand_stays_on_the_grasp_through_the_operation(task):
             assert 0.3 < np.linalg.norm(base[:2] - obs.p_op[:2]) < 1.0  # mounted beside the work
             method = make_method("heuristic")
             method.reset(seed)
-            _, _, _, _, info = env.step(method.act(obs, []).action)
+            action = method.act(obs, []).action
+            # unobserved: the attempt solves the arm only at its start and for the next observation
+            ToolArm.solve = counting_solve
+            try:
+                _, _, _, _, info = env.step(action)
+            finally:
+                ToolArm.solve = solve
             assert info["tool_ik_failures"] == 0, (task, seed)
-        assert len(errors) > 20  # it followed at every control step
+            assert 1 <= len(solves) <= 4, (task, len(solves))
+            solves.clear()
+            u._follow_with_tool = looking_follow
+            try:
+                u.run_attempt(action)
+            finally:
+                u._follow_with_tool = follow
+        assert len(errors) > 20  # looked at every control step of two operations
         dps, angs = np.array(errors).T
         assert dps.max() < 2e-3 and angs.max() < 2.0, (task, dps.max(), angs.max())
     finally:
@@ -120,7 +143,7 @@ def test_colliding_tool_arm_never_jumps_through_the_support(monkeypatch):
                 jumps.append(float(np.abs(arm._q[:7] - q0[:7]).max()))
             return ok
 
-        monkeypatch.setattr(ToolArm, "reach", tracked)  # the scene (and its arm) is rebuilt every reset
+        monkeypatch.setattr(ToolArm, "reach", tracked)
         rec = run_episode(env, make_method("heuristic"), 0)
         assert jumps and max(jumps) <= TOOL_TRACK_MAX_JUMP + 1e-9
         for a in rec.attempts:

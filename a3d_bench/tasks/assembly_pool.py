@@ -63,18 +63,25 @@ class AssemblyPool:
 
     def _park(self, a: Assembly) -> None:
         body = rigid_component(a.base)
-        body.set_kinematic(True)
+        body.disable_gravity = True
         a.base.set_pose(a.park)
+        body.set_linear_velocity(np.zeros(3))
+        body.set_angular_velocity(np.zeros(3))
         if a.operated is not None:
             a.operated.set_pose(a.park * sapien.Pose(p=list(a.spec.operated_pos)))
 
     def _activate(self, spec_id: str) -> "Assembly":
-        """Make `spec_id` the episode's assembly (dynamic base); park the previous one."""
+        """Make `spec_id` the episode's assembly (dynamic base). The previous one (the same one
+        included) is parked first and the scene stepped once, so that PhysX drops every contact
+        pair it had (a pair that survives a teleport keeps its contact cache and changes the next
+        episode); the step runs at every reset, the first after a build too, so every episode
+        starts from the same sequence."""
         a = self.assemblies[spec_id]
-        if self.active is not None and self.active is not a:
+        if self.active is not None:
             self._park(self.active)
+        self.scene.step()
         body = rigid_component(a.base)
-        body.set_kinematic(False)
+        body.disable_gravity = False
         body.wake_up()
         self.active = a
         return a

@@ -30,7 +30,7 @@ import sapien
 import torch
 from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
-from mani_skill.utils.structs.types import SimConfig
+from mani_skill.utils.structs.types import SceneConfig, SimConfig
 
 from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
 from ..parts.catalog import Catalog
@@ -48,7 +48,8 @@ from .support_execution import GRIPPER_PARK, SupportGripperExecution
 from .tool_mount import ToolArmMount
 
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
-TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])  # load pose only: every episode mounts the arm at its operation
+TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
+FINGER_PAIR_BIT = 30  # PhysX group-2 bit: shapes sharing it never collide (the support's two fingers)  # load pose only: every episode mounts the arm at its operation
 
 
 @dataclass
@@ -121,7 +122,14 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
     # ------------------------------------------------------------------ scene
     @property
     def _default_sim_config(self):
-        return SimConfig(sim_freq=self.cfg.sim_freq, control_freq=self.cfg.control_freq)
+        # An episode must not depend on the episodes before it in the same scene (it is built once,
+        # tasks/assembly_pool.py). Measured on push, the same seed repeated: with PhysX's TGS
+        # solver, bodies allowed to sleep, or without enhanced determinism the base motion varied
+        # (0.024301 / 0.024343 m, ...) with the history; with all three settings below it is the
+        # same every time (tests/test_scene_reuse.py).
+        return SimConfig(sim_freq=self.cfg.sim_freq, control_freq=self.cfg.control_freq,
+                         scene_config=SceneConfig(enable_tgs=False, sleep_threshold=0.0,
+                                                  enable_enhanced_determinism=True))
 
     @property
     def _default_sensor_configs(self):
@@ -165,6 +173,11 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
         if self.cfg.robot_mesh_detail < 1.0:
             for agent in (self.tool, self.support):
                 simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail)
+        # the support gripper's closed fingers touch each other while parked: that contact pair never
+        # leaves the broad phase, so its contact cache carried one episode's history into the next
+        # (measured on push: the same seed gave 0.024301 or 0.024343 m depending on the episode before)
+        for name in ("panda_leftfinger", "panda_rightfinger"):
+            self.support.robot.links_map[name].set_collision_group_bit(2, FINGER_PAIR_BIT, 1)
         self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
         self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
         self._gripper_px_joints = [j._objs[0] for j in self._root_joints + self._finger_joints]
@@ -234,7 +247,7 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
                            "segmentation": seg[..., 1],  # actor/link level id
                            "cam2world": cam.camera.get_model_matrix()[0].numpy()})
         parts = [self.active.base] + ([self.active.operated] if self.active.operated is not None else [])
-        ids = [int(p.per_scene_id[0]) for p in parts]
+        ids = [int(p._objs[0].per_scene_id) for p in parts]
         seed = self._a3d_seed * 31 + self.attempt_index
         points = fuse_camera_points(frames, ids, self.cfg.points_per_part, seed)
         names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
