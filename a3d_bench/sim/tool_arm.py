@@ -94,12 +94,14 @@ def set_collision_bits(links, member: int, collides_with: int) -> None:
 
 
 class ToolArm:
-    """One Panda articulation used as the tool arm of the scene (built once; `reset()` per episode)."""
+    """One Panda articulation used as the tool arm of the current scene (rebuilt every episode)."""
 
-    def __init__(self, agent, collide_with_support: bool = False):
+    def __init__(self, agent, collide_with_support: bool = False, pinocchio=None):
+        """`pinocchio`: a kinematic model made earlier for the same robot (the scene is rebuilt at
+        every reset; the model depends only on the URDF, so an env makes it once)."""
         self.robot = agent.robot
         self._art = self.robot._objs[0]
-        self._pin = self._art.create_pinocchio_model()
+        self._pin = pinocchio if pinocchio is not None else self._art.create_pinocchio_model()
         names = [link.name for link in self.robot.get_links()]
         self._tcp = names.index(TCP_LINK)
         joints = self.robot.get_active_joints()
@@ -118,11 +120,6 @@ class ToolArm:
             set_collision_bits(self.robot.get_links(), ARM_BIT, ARM_BIT)
         else:  # a pose, not an obstacle: it collides with nothing
             set_collision_bits(self.robot.get_links(), 0, 0)
-
-    def reset(self) -> None:
-        """The episode's start: joints at rest (the warm start of the mount), no misses counted."""
-        self._q = self._rest.copy()
-        self.ik_failures = 0
 
     @property
     def bodies(self) -> set:

@@ -32,9 +32,11 @@ def _decimated(vertices: np.ndarray, triangles: np.ndarray, keep: float) -> tupl
     return np.asarray(v, dtype=np.float32), np.asarray(f, dtype=np.uint32)
 
 
-def simplify_visuals(links, keep: float = 0.1) -> tuple[int, int]:
+def simplify_visuals(links, keep: float = 0.1, cache: dict | None = None) -> tuple[int, int]:
     """Replace the render shapes of every link (ManiSkill Link wrappers) by decimated copies keeping
-    about `keep` of their triangles. Returns the triangle counts (before, after)."""
+    about `keep` of their triangles. Returns the triangle counts (before, after). `cache` (a dict
+    owned by the caller) keeps the decimated arrays per (link, shape, part, keep), so a robot that
+    is rebuilt at every reset is decimated once (~0.2 s for the Panda)."""
     if not 0.0 < keep <= 1.0:
         raise ValueError(f"keep must be in (0, 1], got {keep}")
     before = after = 0
@@ -46,16 +48,24 @@ def simplify_visuals(links, keep: float = 0.1) -> tuple[int, int]:
                 continue
             new = sapien.render.RenderBodyComponent()
             new.name = old.name
-            for shape in old.render_shapes:
+            for si, shape in enumerate(old.render_shapes):
                 if not isinstance(shape, sapien.render.RenderShapeTriangleMesh):
                     new.attach(shape.clone())
                     continue
-                for part in shape.parts:
-                    tri = np.asarray(part.triangles)
-                    v, f = _decimated(np.asarray(part.vertices), tri, keep)
-                    before += len(tri)
+                for pi, part in enumerate(shape.parts):
+                    key = (link.name, si, pi, keep)
+                    if cache is None or key not in cache:
+                        tri = np.asarray(part.triangles)
+                        v, f = _decimated(np.asarray(part.vertices), tri, keep)
+                        normals = trimesh.Trimesh(v, f, process=False).vertex_normals.astype(np.float32)
+                        entry = (len(tri), v, f, normals)
+                        if cache is not None:
+                            cache[key] = entry
+                    else:
+                        entry = cache[key]
+                    n_before, v, f, normals = entry
+                    before += n_before
                     after += len(f)
-                    normals = trimesh.Trimesh(v, f, process=False).vertex_normals.astype(np.float32)
                     piece = sapien.render.RenderShapeTriangleMesh(v, f, normals, np.zeros((len(v), 2), np.float32),
                                                                  part.material)
                     piece.local_pose = shape.local_pose

@@ -2,10 +2,11 @@
 
 Scene: the work table (top at z = 0), a Panda tool arm mounted facing the operation and kept on
 its grasp by IK (sim/tool_arm.py), the floating Panda support gripper (root PD stiffness from the
-config) and every assembly of the chosen split, built once (tasks/assembly_pool.py): the episode
-seed picks the assembly, which is moved onto the table, then its random pose; the others stay
-parked out of reach and out of view. An episode is bit-identical given its seed, whatever ran
-before it. One `step(action)` is one support attempt:
+config) and one assembly of the chosen split. The scene is rebuilt at every reset (the seed picks
+the assembly, then its random pose): PhysX carries solver state from one episode into the next
+inside a reused scene (measured, docs/design.md), and only a fresh PhysX scene makes an episode
+bit-identical given its seed whatever ran before it. The rebuild is kept cheap: no full garbage
+collection per reset, robot visuals decimated once per env (sim/visual_lod.py). One `step(action)` is one support attempt:
 
   1. validate u = (p_sp, R); place the gripper `support_clearance` off p_sp along d
      (steps 1-2: tasks/support_execution.py);
@@ -30,17 +31,16 @@ import sapien
 import torch
 from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
-from mani_skill.utils.structs.types import SceneConfig, SimConfig
+from mani_skill.utils.structs.types import SimConfig
 
 from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
 from ..parts.catalog import Catalog
-from ..parts.spec import CatalogError
-from ..sim.builders import actor_pose, build_table
+from ..parts.spec import AssemblySpec, CatalogError
+from ..sim.builders import actor_pose, build_part, build_table
 from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
-from .assembly_pool import Assembly, AssemblyPool
 from .config import TaskConfig
 from .observation import Observation, PartNotVisible, fuse_camera_points
 from .support import InvalidAction, validate_action
@@ -77,7 +77,17 @@ class AttemptResult:
         return d
 
 
-class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, UnscoredEnv):
+@dataclass
+class Assembly:
+    """One assembly's actors and coupling joint inside the scene."""
+
+    spec: AssemblySpec
+    base: object
+    operated: object | None
+    joint: object | None       # PhysxDriveComponent base <-> operated
+
+
+class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -109,9 +119,10 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
         self.progress = 0.0
         support = support_gripper_class(self.cfg.support_stiffness, self.cfg.support_damping,
                                         self.cfg.support_force_limit)
-        # the scene is built once (every assembly of the split, tasks/assembly_pool.py); pass
-        # reconfiguration_freq=1 to rebuild it at every reset (same episodes, ~0.5 s slower each)
-        kwargs.setdefault("reconfiguration_freq", 0)
+        # a fresh scene at every reset: the only way to make an episode independent of the
+        # episodes before it (a reused PhysX scene carries solver state across episodes)
+        kwargs.setdefault("reconfiguration_freq", 1)
+        self._visual_cache: dict = {}  # decimated robot meshes and the arm's kinematic model, once per env
         kwargs.setdefault("obs_mode", "none")
         kwargs.setdefault("sim_backend", "physx_cpu")
         self.SUPPORTED_ROBOTS = [("panda", support)]  # this instance's support-gripper class
@@ -122,14 +133,7 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
     # ------------------------------------------------------------------ scene
     @property
     def _default_sim_config(self):
-        # An episode must not depend on the episodes before it in the same scene (it is built once,
-        # tasks/assembly_pool.py). Measured on push, the same seed repeated: with PhysX's TGS
-        # solver, bodies allowed to sleep, or without enhanced determinism the base motion varied
-        # (0.024301 / 0.024343 m, ...) with the history; with all three settings below it is the
-        # same every time (tests/test_scene_reuse.py).
-        return SimConfig(sim_freq=self.cfg.sim_freq, control_freq=self.cfg.control_freq,
-                         scene_config=SceneConfig(enable_tgs=False, sleep_threshold=0.0,
-                                                  enable_enhanced_determinism=True))
+        return SimConfig(sim_freq=self.cfg.sim_freq, control_freq=self.cfg.control_freq)
 
     @property
     def _default_sensor_configs(self):
@@ -146,13 +150,41 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
     def _default_human_render_camera_configs(self):
         return CameraConfig("render", sapien_utils.look_at([1.0, -1.0, 0.9], [0, 0, 0.1]), 512, 512, 1.0, 0.01, 10)
 
+    def _clear(self):
+        """ManiSkill's `_clear` without its `gc.collect()`, which took ~0.11 s of every reset here
+        (a full collection over torch's and ManiSkill's objects) to free GPU memory early. The CPU
+        renderer's scene is freed by reference counting; Python's own collector still runs as
+        usual (memory over 300 resets: docs/results.md)."""
+        self._close_viewer()
+        self.agent = None
+        self._sensors = dict()
+        self._human_render_cameras = dict()
+        self.scene = None
+        self._hidden_objects = []
+
+    def close(self):
+        super()._clear()  # the full clean-up, garbage collection included
+
     def _load_agent(self, options: dict):
         super()._load_agent(options, [TOOL_BASE, GRIPPER_PARK])
 
     def _load_scene(self, options: dict):
-        """Build the table and every assembly of the split (parked until an episode uses it)."""
+        """Build the table and this episode's assembly (chosen by the episode seed or options)."""
         build_table(self.scene)
-        self._build_assemblies()
+        options = options or {}
+        if options.get("assembly") is not None:
+            ids = [a.id for a in self.specs]
+            if options["assembly"] not in ids:
+                raise CatalogError(f"assembly {options['assembly']!r} not in this env's split; valid: {', '.join(ids)}")
+            spec = self.specs[ids.index(options["assembly"])]
+        else:
+            spec = self.specs[int(self._rng.integers(len(self.specs)))]
+        base = build_part(self.scene, self.catalog, spec.base_part, "base", HOLD_POSE)
+        operated = None
+        if spec.operated_part is not None:
+            operated = build_part(self.scene, self.catalog, spec.operated_part, "operated",
+                                  HOLD_POSE * sapien.Pose(p=list(spec.operated_pos)), kinematic=True)
+        self.active = Assembly(spec, base, operated, None)
         self._load_task_objects()
 
     def _load_task_objects(self):
@@ -160,24 +192,20 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
 
     def _after_reconfigure(self, options):
         super()._after_reconfigure(options)
-        self._couple_assemblies()
+        self.active.joint = self._make_coupling(self.active)
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
         self.tool_arm = None  # "parked": the arm stays at rest off the table (benchmark v0.1)
         self.tool_mounted = False
         if self.cfg.tool_arm == "posed":
-            self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions)
+            self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions, self._visual_cache.get("pinocchio"))
+            self._visual_cache["pinocchio"] = self.tool_arm._pin
             if self.cfg.tool_arm_collisions:  # the support collides with the world and the arm
                 set_collision_bits(self.support.robot.get_links(), WORLD_BIT | ARM_BIT, WORLD_BIT | ARM_BIT)
         if self.cfg.robot_mesh_detail < 1.0:
             for agent in (self.tool, self.support):
-                simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail)
-        # the support gripper's closed fingers touch each other while parked: that contact pair never
-        # leaves the broad phase, so its contact cache carried one episode's history into the next
-        # (measured on push: the same seed gave 0.024301 or 0.024343 m depending on the episode before)
-        for name in ("panda_leftfinger", "panda_rightfinger"):
-            self.support.robot.links_map[name].set_collision_group_bit(2, FINGER_PAIR_BIT, 1)
+                simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail, self._visual_cache)
         self._root_joints = [j for j in self.support.robot.get_active_joints() if j.name.startswith("root")]
         self._finger_joints = [j for j in self.support.robot.get_active_joints() if "finger" in j.name]
         self._gripper_px_joints = [j._objs[0] for j in self._root_joints + self._finger_joints]
@@ -201,11 +229,7 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
         return self.observe(), self._info()
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
-        self._activate(self._pick_assembly(options or {}, self._rng))
         self._cached_obs = None
-        self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
-        if self.tool_arm is not None:
-            self.tool_arm.reset()
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
         centre = (lo + hi) / 2
         yaw = np.deg2rad(self._rng.uniform(-self.cfg.yaw_range, self.cfg.yaw_range))
@@ -247,7 +271,7 @@ class A3DSupportEnv(AssemblyPool, SupportGripperExecution, ToolArmMount, Unscore
                            "segmentation": seg[..., 1],  # actor/link level id
                            "cam2world": cam.camera.get_model_matrix()[0].numpy()})
         parts = [self.active.base] + ([self.active.operated] if self.active.operated is not None else [])
-        ids = [int(p._objs[0].per_scene_id) for p in parts]
+        ids = [int(p.per_scene_id[0]) for p in parts]
         seed = self._a3d_seed * 31 + self.attempt_index
         points = fuse_camera_points(frames, ids, self.cfg.points_per_part, seed)
         names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
