@@ -24,6 +24,7 @@ Cameras render only in `observe()` (4 cameras, once per attempt), never during p
 """
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -151,16 +152,22 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         return CameraConfig("render", sapien_utils.look_at([1.0, -1.0, 0.9], [0, 0, 0.1]), 512, 512, 1.0, 0.01, 10)
 
     def _clear(self):
-        """ManiSkill's `_clear` without its `gc.collect()`, which took ~0.11 s of every reset here
-        (a full collection over torch's and ManiSkill's objects) to free GPU memory early. The CPU
-        renderer's scene is freed by reference counting; Python's own collector still runs as
-        usual (memory over 300 resets: docs/results.md)."""
+        """ManiSkill's `_clear` with a cheap garbage collection. ManiSkill ends it with a full
+        `gc.collect()` (~0.11 s of every reset here: it walks every object of torch and ManiSkill);
+        skipping it leaks the old scene's reference cycles (2.3 GB after 300 resets, measured). So
+        the first clear collects once and freezes what is alive (`gc.freeze()`: imports, catalog,
+        this env), and every later clear collects only what was made since: 2-3 ms, memory flat
+        (docs/design.md)."""
         self._close_viewer()
         self.agent = None
         self._sensors = dict()
         self._human_render_cameras = dict()
         self.scene = None
         self._hidden_objects = []
+        gc.collect()
+        if not getattr(self, "_gc_frozen", False):
+            gc.freeze()
+            self._gc_frozen = True
 
     def close(self):
         super()._clear()  # the full clean-up, garbage collection included
