@@ -1,3 +1,3 @@
 """a3d-bench: benchmark and dataset toolkit for dual-arm assembly with adaptive support (A3D)."""
 
-__version__ = "0.2.0"
+__version__ = "0.2.1"

@@ -1,4 +1,5 @@
-"""Small rigid-body helpers on numpy arrays: quaternions (wxyz), relative poses, displacement."""
+"""Small rigid-body helpers on numpy arrays: quaternions (wxyz), rotation errors, relative poses,
+displacement."""
 from __future__ import annotations
 
 import math
@@ -22,6 +23,25 @@ def quat_to_mat(q) -> np.ndarray:
         np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
         np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
     ], -2)
+
+
+def quat_difference_rotvec(q_target, q_current) -> np.ndarray:
+    """Rotation vector (axis * angle, the shorter way) of q_target * conj(q_current), both wxyz unit
+    quaternions given as 4 floats: the orientation error of an IK step, in plain scalar maths
+    (it runs every iteration; numpy's per-call overhead would dominate)."""
+    tw, tx, ty, tz = q_target
+    cw, cx, cy, cz = q_current
+    w = tw * cw + tx * cx + ty * cy + tz * cz
+    x = -tw * cx + tx * cw - ty * cz + tz * cy
+    y = -tw * cy + tx * cz + ty * cw - tz * cx
+    z = -tw * cz - tx * cy + ty * cx + tz * cw
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    s = math.sqrt(x * x + y * y + z * z)
+    if s < 1e-12:
+        return np.array([2.0 * x, 2.0 * y, 2.0 * z])
+    k = 2.0 * math.atan2(s, w) / s
+    return np.array([k * x, k * y, k * z])
 
 
 def mat_to_quat(m) -> np.ndarray:

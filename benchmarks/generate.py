@@ -5,7 +5,7 @@ the wall time includes the workers' start-up (process spawn, env build). `--agai
 the same generations with git revision REV (a worktree, benchmarks/revision.py) in the same run,
 alternating with this checkout, and prints the speed-up per worker count.
 
-    .venv/bin/python benchmarks/generate.py [--samples 40] [--task screw] [--against 5d5e0c6]
+    .venv/bin/python benchmarks/generate.py [--samples 200] [--task screw] [--against 5d5e0c6]
 """
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def run(task: str, samples: int, workers: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--samples", type=int, default=40)
+    ap.add_argument("--samples", type=int, default=200)
     ap.add_argument("--task", default="screw")
     ap.add_argument("--workers", default="1,2", help="worker counts to measure, comma-separated")
     ap.add_argument("--against", metavar="REV", help="also measure this git revision, side by side")

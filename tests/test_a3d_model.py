@@ -8,8 +8,9 @@ import torch
 
 from a3d_bench.models.config import A3DConfig, ConfigError
 from a3d_bench.models.inputs import build_inputs
+from a3d_bench.point_sampling import farthest_point_sample
 from a3d_bench.models.networks import A3DModel
-from a3d_bench.models.pointnet2 import ball_query, compute_geometry, farthest_point_sample, fuse_batchnorm, \
+from a3d_bench.models.pointnet2 import ball_query, compute_geometry, fuse_batchnorm, \
     level_npoints, split_sizes, three_nn
 from a3d_bench.training.losses import affordance_target, topk_mean
 
@@ -154,6 +155,11 @@ def test_fps_and_interpolation():
     assert farthest_point_sample(xyz, 3).tolist() == [[0, 2, 3]]
     idx, w = three_nn(xyz, xyz[:, :2])
     assert torch.allclose(w.sum(-1), torch.ones(1, 4))
+    known = xyz[:, [0, 2, 3]]  # x = 0, 1, 0.5
+    idx, w = three_nn(xyz, known)
+    assert idx[0, 1].tolist() == [0, 2, 1], "0.1 is nearest 0, then 0.5, then 1"
+    d = torch.tensor([0.1, 0.4, 0.9])
+    assert torch.allclose(w[0, 1], (1 / d) / (1 / d).sum(), atol=1e-5), "inverse-distance weights"
     assert split_sizes(512, (768, 256)) == [384, 128] and sum(split_sizes(7, (5, 3))) == 7
 
 

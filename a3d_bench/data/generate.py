@@ -26,11 +26,11 @@ from tqdm.auto import tqdm
 from ..methods import list_methods, make_method
 from ..parts.catalog import SPLIT_NAMES
 from ..tasks import TASKS
+from .chunks import chunk_name, enough, finished_chunks
 from .schema import DatasetError
 
 SAMPLERS = ("random", "heuristic", "hybrid", "oracle")
 DATASET_SEED_OFFSET = 1_000_000_000  # evaluation seeds are base + 1_000_003 k + i, far below
-CHUNK_RE = re.compile(r"ep-(\d{7})-n(\d)-s(\d)\.h5$")
 
 
 @dataclass(frozen=True)
@@ -96,24 +96,6 @@ class GenerateConfig:
         return d
 
 
-def _chunks(chunk_dir: Path) -> dict[int, tuple[int, int, Path]]:
-    out = {}
-    for p in chunk_dir.glob("ep-*.h5"):
-        m = CHUNK_RE.search(p.name)
-        if m:
-            out[int(m.group(1))] = (int(m.group(2)), int(m.group(3)), p)
-    return out
-
-
-def _enough(done: dict, samples: int) -> bool:
-    """The consecutive finished episodes 0, 1, 2, ... already hold >= samples rows."""
-    total, j = 0, 0
-    while j in done and total < samples:
-        total += done[j][0]
-        j += 1
-    return total >= samples
-
-
 def _make_sampler(cfg: GenerateConfig):
     kwargs = {"seed": cfg.seed}
     if cfg.method_name == "hybrid":
@@ -138,13 +120,13 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     try:
         i = worker
         while True:
-            done = _chunks(chunk_dir)
-            if _enough(done, cfg.samples):
+            done = finished_chunks(chunk_dir)
+            if enough(done, cfg.samples):
                 return
             if i not in done:
                 rec = run_episode(env, method, cfg.episode_seed(i))
                 rows = [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts]
-                write_chunk(chunk_dir / f"ep-{i:07d}-n{len(rows)}-s{int(rec.success)}.h5", rows,
+                write_chunk(chunk_dir / chunk_name(i, len(rows), rec.success), rows,
                             u.cfg.points_per_part)
             i += n_workers
     finally:
@@ -203,7 +185,7 @@ def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
 
 
 def _update(bar, chunk_dir: Path, cfg: GenerateConfig, t0: float, start_n) -> None:
-    done = _chunks(chunk_dir)
+    done = finished_chunks(chunk_dir)
     n = min(cfg.samples, sum(v[0] for v in done.values()))
     eps = max(1, len(done))
     bar.n = n

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import __version__
 from ..parts.catalog import Catalog
+from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
 from .schema import FIELDS, SCHEMA_VERSION, STR, DatasetError, check_compatible
 
@@ -32,9 +33,7 @@ def sha256_file(path: Path) -> str:
 
 def finalize(cfg, chunk_dir: Path) -> Path:
     """Merge the chunks (episode order, exactly cfg.samples rows) into data.h5, then manifest and card."""
-    from .generate import _chunks
-
-    done = _chunks(chunk_dir)
+    done = finished_chunks(chunk_dir)
     cols: dict[str, list] = {f.name: [] for f in FIELDS}
     n, i = 0, 0
     while n < cfg.samples:

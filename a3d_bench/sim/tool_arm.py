@@ -24,7 +24,7 @@ import numpy as np
 import sapien
 import torch
 
-from ..geometry import mat_to_quat, quat_to_mat
+from ..geometry import mat_to_quat, quat_difference_rotvec, quat_to_mat
 
 TCP_LINK = "panda_hand_tcp"
 ARM_JOINTS = 7
@@ -44,39 +44,6 @@ IK_STALL, IK_STALL_GAIN = 10, 1e-4  # give up when 10 iterations gain < 0.1 mm
 # pi/2 away): the other is at least pi/2 away and the hand turns at most sum(|dq|), so it is not tried.
 TWIN_SKIP = np.pi / 2
 _DAMP6 = IK_DAMPING * np.eye(6)
-
-
-def skew(v) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def rotation_vector(R: np.ndarray) -> np.ndarray:
-    """Axis * angle of a rotation matrix (robust near 0; near pi the axis from the diagonal)."""
-    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    angle = float(np.arccos(c))
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if angle < 1e-6:
-        return 0.5 * w
-    if np.pi - angle < 1e-3:
-        axis = np.sqrt(np.clip((np.diag(R) + 1.0) / 2.0, 0.0, None))
-        axis *= np.where(w >= 0, 1.0, -1.0)
-        return angle * axis / max(np.linalg.norm(axis), 1e-9)
-    return angle * w / (2.0 * np.sin(angle))
-
-
-def _quat_error(tw, tx, ty, tz, cw, cx, cy, cz) -> np.ndarray:
-    """Rotation vector (axis * angle) of q_t * conj(q_c), both wxyz unit quaternions."""
-    w = tw * cw + tx * cx + ty * cy + tz * cz
-    x = -tw * cx + tx * cw - ty * cz + tz * cy
-    y = -tw * cy + tx * cz + ty * cw - tz * cx
-    z = -tw * cz - tx * cy + ty * cx + tz * cw
-    if w < 0.0:  # the shorter way round
-        w, x, y, z = -w, -x, -y, -z
-    s = math.sqrt(x * x + y * y + z * z)
-    if s < 1e-12:
-        return np.array([2.0 * x, 2.0 * y, 2.0 * z])
-    k = 2.0 * math.atan2(s, w) / s
-    return np.array([k * x, k * y, k * z])
 
 
 def _shapes(links):
@@ -196,7 +163,7 @@ class ToolArm:
         it numpy's per-call overhead)."""
         q = seed.copy()
         lo, hi = self._limits[:, 0], self._limits[:, 1]
-        tw, tx, ty, tz = (float(v) for v in target.q)
+        q_t = tuple(float(v) for v in target.q)
         p_t = np.asarray(target.p, dtype=np.float64)
         history = []
         for it in range(IK_ITERATIONS):
@@ -204,7 +171,7 @@ class ToolArm:
             cur = self._pin.get_link_pose(self._tcp)
             p = np.asarray(cur.p, dtype=np.float64)
             e_p = p_t - p
-            e_r = _quat_error(tw, tx, ty, tz, *(float(v) for v in cur.q))
+            e_r = quat_difference_rotvec(q_t, tuple(float(v) for v in cur.q))
             n_p, n_r = math.sqrt(float(e_p @ e_p)), math.sqrt(float(e_r @ e_r))
             if n_p < IK_POS_TOL and n_r < IK_ROT_TOL:
                 return q
