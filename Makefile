@@ -23,8 +23,11 @@ demo: setup
 	$(BIN)/a3d-bench report --runs $(DEMO_OUT)/eval
 	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-a3d.rrd (open with: $(BIN)/rerun FILE)"
 
+# speed figures (docs/results.md); AGAINST=REV also measures git revision REV side by side
 benchmark: setup
-	$(BIN)/python benchmarks/trials.py
+	$(BIN)/python benchmarks/trials.py $(if $(AGAINST),--against $(AGAINST))
+	$(BIN)/python benchmarks/render.py
+	$(BIN)/python benchmarks/generate.py $(if $(AGAINST),--against $(AGAINST))
 	$(BIN)/python benchmarks/a3d.py
 
 test: setup

@@ -165,6 +165,31 @@ def test_a_part_thrown_out_of_view_ends_the_episode_not_the_run():
         env.close()
 
 
+def test_mount_falls_back_to_the_next_candidate():
+    """A first mount distance out of reach: the arm stands at the next one (v0.2.1 crashed here
+    once, on cabinets, where the first candidate fails)."""
+    env = make_env("push", "train")
+    try:
+        u = env.unwrapped
+        env.reset(seed=1)
+        path = u.tool_path()
+        h = u.tool_standoff(path[0])
+        d_ok = float(np.linalg.norm(u.tool_arm.robot.pose.raw_pose[0, :2].numpy() - np.asarray(path[0].p)[:2]))
+        assert u.tool_arm.mount(path, h, [5.0, d_ok], [0.0, u.tool_arm.robot.pose.raw_pose[0, 2].item()])
+        base = u.tool_arm.robot.pose.raw_pose[0].numpy()
+        assert abs(np.linalg.norm(base[:2] - np.asarray(path[0].p)[:2]) - d_ok) < 1e-4
+        assert not u.tool_arm.mount(path, h, [5.0], [0.0]), "nothing within reach 5 m away"
+    finally:
+        env.close()
+    for seed in range(4):  # the cabinets' first candidate fails
+        test_env = make_env("push", "test")
+        try:
+            _, info = test_env.reset(seed=seed)
+            assert info["tool_mounted"]
+        finally:
+            test_env.close()
+
+
 def test_unreachable_target_is_counted_not_raised():
     env = make_env("push", "train")
     try:

@@ -111,13 +111,13 @@ class ToolArm:
                 first = first or pose
                 self.robot.set_root_pose(pose)
                 self._q = self._rest.copy()
-                q = None
+                sol = None
                 for w in waypoints[::-1]:  # the start last: its solution is where the arm stands
-                    q = self.solve(w)
-                    if q is None:
+                    sol = self.solve(w)
+                    if sol is None:
                         break
-                if q is not None:
-                    self._q = q  # what reach(start) would solve again from the same warm start
+                if sol is not None:
+                    self._q = sol  # what reach(start) would solve again from the same warm start
                     return True
         self.robot.set_root_pose(first)
         self._q = self._rest.copy()
