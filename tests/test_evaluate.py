@@ -73,6 +73,12 @@ def test_evaluate_bad_input_is_a_clear_error():
     assert res.exit_code == 2 and "valid: train, test" in res.output
     res = runner_invoke(["evaluate", "--method", "random", "--episodes", "1", "--set", "support_presload=3"])
     assert res.exit_code == 2 and "support_preload" in res.output
+    for bad, words in (("support_preload=NaN", ("support_preload", "finite", "nan")),
+                       ("support_preload=abc", ("support_preload", "finite", "'abc'")),
+                       ("camera_width=100.5", ("camera_width", "whole number", "100.5")),
+                       ("tool_arm_collisions=yes", ("tool_arm_collisions", "true or false"))):
+        res = runner_invoke(["evaluate", "--method", "random", "--episodes", "1", "--set", bad])
+        assert res.exit_code == 2 and all(w in res.output for w in words), (bad, res.output)
 
 
 def test_library_api_matches_cli_summary():

@@ -1,7 +1,11 @@
 """Typed, frozen task configuration, validated at construction (documented defaults per task)."""
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+import math
+import numbers
+from dataclasses import asdict, dataclass, field, fields, replace
+
+import numpy as np
 
 
 TOOL_ARM_MODES = ("posed", "parked")
@@ -58,6 +62,7 @@ class TaskConfig:
     extra: dict = field(default_factory=dict)
 
     def __post_init__(self):
+        self._check_types()
         positive = ("max_attempts", "sim_freq", "control_freq", "support_stiffness", "support_force_limit",
                     "support_clearance", "support_speed", "strength_scale", "max_translation", "max_rotation",
                     "camera_width", "camera_height", "points_per_part")
@@ -78,6 +83,27 @@ class TaskConfig:
             raise ConfigError(f"TaskConfig.robot_mesh_detail must be in (0, 1], got {self.robot_mesh_detail!r}")
         if not 0 <= self.yaw_range <= 180:
             raise ConfigError(f"yaw_range must be in [0, 180] deg, got {self.yaw_range}")
+
+    def _check_types(self) -> None:
+        """Every field against its declared type: integers must be whole numbers, numbers finite
+        (a NaN preload used to run a whole evaluation and report 0 %), flags true/false."""
+        for f in fields(self):
+            v = getattr(self, f.name)
+            kind = str(f.type)
+            if kind == "bool":
+                ok, want = isinstance(v, (bool, np.bool_)), "true or false"
+            elif kind == "int":
+                ok = isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+                want = "a whole number"
+            elif kind == "float":
+                ok = isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) and math.isfinite(v)
+                want = "a finite number"
+            elif kind == "str":
+                ok, want = isinstance(v, str), "a string"
+            else:
+                continue
+            if not ok:
+                raise ConfigError(f"TaskConfig.{f.name} must be {want}, got {v!r}")
 
     def with_(self, **changes) -> "TaskConfig":
         unknown = sorted(set(changes) - set(asdict(self)))
