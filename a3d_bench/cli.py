@@ -138,7 +138,7 @@ def evaluate(
 ) -> None:
     """Run the protocol for one method on one task and split; store results; print the summary."""
     from .eval.runner import EvalConfig, evaluate as run_eval, format_summary
-    from .methods.registry import UnknownMethod
+    from .methods.registry import MethodArgumentError, UnknownMethod
     from .training.checkpoint import CheckpointError
     from .tasks.config import ConfigError
 
@@ -147,7 +147,7 @@ def evaluate(
                          _parse_pairs(set_, "--set"))
         out = out or Path("runs/eval") / f"{task}-{split}-{method}"
         res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet)
-    except (ConfigError, CatalogError, UnknownMethod, TypeError, CheckpointError) as e:
+    except (ConfigError, CatalogError, UnknownMethod, MethodArgumentError, TypeError, CheckpointError) as e:
         _fail(str(e))
     typer.echo(format_summary(res["summary"]))
     typer.echo(f"results: {out}")

@@ -1,6 +1,8 @@
 """`evaluate` end to end at small size: results on disk, summary, the Rerun recording read back, report."""
 from __future__ import annotations
 
+import pytest
+
 import json
 import subprocess
 import sys
@@ -79,6 +81,24 @@ def test_evaluate_bad_input_is_a_clear_error():
                        ("tool_arm_collisions=yes", ("tool_arm_collisions", "true or false"))):
         res = runner_invoke(["evaluate", "--method", "random", "--episodes", "1", "--set", bad])
         assert res.exit_code == 2 and all(w in res.output for w in words), (bad, res.output)
+    for method, arg, words in (("heuristic", "avoid_radius=abc", ("avoid_radius", "finite number", "'abc'")),
+                               ("heuristic", "avoid_radus=0.1", ("avoid_radus", "accepted", "avoid_radius=0.05")),
+                               ("random", "max_tilt=NaN", ("max_tilt", "finite number")),
+                               ("a3d", "top_k=2.5", ("top_k", "whole number"))):
+        res = runner_invoke(["evaluate", "--method", method, "--episodes", "1", "--method-arg", arg])
+        assert res.exit_code == 2 and all(w in res.output for w in words), (arg, res.output)
+
+
+def test_method_arguments_are_checked_against_their_declared_types():
+    from a3d_bench.methods import make_method
+    from a3d_bench.methods.registry import MethodArgumentError
+
+    assert make_method("random", seed=3, max_tilt=10).max_tilt == 10  # an int is a number
+    assert make_method("a3d", top_k=None).top_k is None
+    for name, kw in (("random", {"max_tilt": float("inf")}), ("oracle", {"n_random": 1.5}),
+                     ("none", {"seeds": 1}), ("hybrid", {"random_weight": "half"})):
+        with pytest.raises(MethodArgumentError, match=next(iter(kw))):
+            make_method(name, **kw)
 
 
 def test_library_api_matches_cli_summary():

@@ -19,6 +19,7 @@ from tqdm.auto import tqdm
 
 from .. import __version__
 from ..methods import list_methods, make_method
+from ..methods.registry import check_method_args
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from ..tasks.config import ConfigError
@@ -43,6 +44,7 @@ class EvalConfig:
             raise ConfigError(f"unknown method {self.method!r}; valid: {', '.join(list_methods())}")
         if self.split not in SPLIT_NAMES:
             raise ConfigError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
+        check_method_args(self.method, self.method_kwargs)
         if self.episodes < 1 or self.rounds < 1:
             raise ConfigError(f"episodes and rounds must be >= 1, got {self.episodes} and {self.rounds}")
 
