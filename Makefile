@@ -14,11 +14,11 @@ demo: setup
 	$(BIN)/a3d-bench assets verify
 	$(BIN)/a3d-bench doctor
 	$(BIN)/a3d-bench assets render --out $(DEMO_OUT)/catalog-contact-sheet.png
-	$(BIN)/a3d-bench evaluate --method random --task screw --split train --episodes 5 --rounds 1 \
+	$(BIN)/a3d-bench evaluate --method random --task screw --split train --episodes 5 --rounds 1 --overwrite \
 		--out $(DEMO_OUT)/eval/screw-train-random --rerun $(DEMO_OUT)/screw-random.rrd
-	$(BIN)/a3d-bench evaluate --method heuristic --task screw --split train --episodes 5 --rounds 1 \
+	$(BIN)/a3d-bench evaluate --method heuristic --task screw --split train --episodes 5 --rounds 1 --overwrite \
 		--out $(DEMO_OUT)/eval/screw-train-heuristic --rerun $(DEMO_OUT)/screw-heuristic.rrd
-	$(BIN)/a3d-bench evaluate --method a3d --task screw --split train --episodes 5 --rounds 1 \
+	$(BIN)/a3d-bench evaluate --method a3d --task screw --split train --episodes 5 --rounds 1 --overwrite \
 		--out $(DEMO_OUT)/eval/screw-train-a3d --rerun $(DEMO_OUT)/screw-a3d.rrd
 	$(BIN)/a3d-bench report --runs $(DEMO_OUT)/eval
 	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-a3d.rrd (open with: $(BIN)/rerun FILE)"

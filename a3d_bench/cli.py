@@ -134,10 +134,14 @@ def evaluate(
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="write a Rerun recording (.rrd) here"),
     set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
     method_arg: list[str] = typer.Option([], "--method-arg", help="method option key=value (repeatable)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run stored in --out (same config)"),
+    overwrite: bool = typer.Option(False, "--overwrite", help="replace the results stored in --out"),
     quiet: bool = typer.Option(False, help="no progress bar"),
 ) -> None:
-    """Run the protocol for one method on one task and split; store results; print the summary."""
-    from .eval.runner import EvalConfig, evaluate as run_eval, format_summary
+    """Run the protocol for one method on one task and split; store results as each episode ends
+    (crash-safe; --resume continues a killed run); print the summary."""
+    from .eval.results_store import ResultsError
+    from .eval.runner import EvalConfig, EvaluationInterrupted, evaluate as run_eval, format_summary
     from .methods.registry import MethodArgumentError, UnknownMethod
     from .training.checkpoint import CheckpointError
     from .tasks.config import ConfigError
@@ -146,8 +150,12 @@ def evaluate(
         cfg = EvalConfig(task, method, split, episodes, rounds, seed, _parse_pairs(method_arg, "--method-arg"),
                          _parse_pairs(set_, "--set"))
         out = out or Path("runs/eval") / f"{task}-{split}-{method}"
-        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet)
-    except (ConfigError, CatalogError, UnknownMethod, MethodArgumentError, TypeError, CheckpointError) as e:
+        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet, resume=resume, overwrite=overwrite)
+    except EvaluationInterrupted as e:
+        typer.secho(str(e), fg="yellow", err=True)
+        raise typer.Exit(130)
+    except (ConfigError, CatalogError, UnknownMethod, MethodArgumentError, ResultsError, TypeError,
+            CheckpointError) as e:
         _fail(str(e))
     typer.echo(format_summary(res["summary"]))
     typer.echo(f"results: {out}")

@@ -17,6 +17,6 @@ for split in $SPLITS; do
     args=()
     case $m in a3d*) args=(--method-arg "checkpoint=$CHECKPOINT");; esac
     .venv/bin/a3d-bench evaluate --method "$m" --task screw --split "$split" --episodes "$EPISODES" \
-      --rounds "$ROUNDS" --seed 0 --out "$d" --quiet "${args[@]}"
+      --rounds "$ROUNDS" --seed 0 --out "$d" --resume --quiet "${args[@]}"
   done
 done

@@ -21,7 +21,7 @@ for task in "$@"; do
       [ -f "$dir/summary.json" ] && continue
       n=$episodes; [ "$method" = oracle ] && n=$oracle_episodes
       .venv/bin/a3d-bench evaluate --method "$method" --task "$task" --split "$split" \
-        --episodes "$n" --rounds 1 --seed 0 --out "$dir" --quiet "${extra[@]}"
+        --episodes "$n" --rounds 1 --seed 0 --out "$dir" --resume --quiet "${extra[@]}"
     done
   done
 done

@@ -1,7 +1,8 @@
 """`evaluate`: rounds x episodes of one method on one task and split; results, config and summary on disk.
 
-Output folder:
+Output folder (crash-safe and resumable: eval/results_store.py):
     config.json     the full evaluation config, task config, method config, versions, seeds
+    episodes/       one file per finished episode, written as it ends
     episodes.csv    one row per episode (seed, assembly, success, attempts, ...)
     attempts.csv    one row per attempt (outcome, m (12), reward, p_sp, direction, ...)
     summary.json    success mean +- std over rounds, first-attempt success, attempts, displacement
@@ -24,6 +25,7 @@ from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from ..tasks.config import ConfigError
 from .protocol import episode_seed, run_episode
+from .results_store import ResultsError, ResultsStore, to_plain, write_atomic
 
 
 @dataclass(frozen=True)
@@ -74,17 +76,40 @@ def summarize(episodes: pd.DataFrame, attempts: pd.DataFrame) -> dict:
     }
 
 
+class EvaluationInterrupted(RuntimeError):
+    """Ctrl-C during an evaluation; the message says what is stored and how to resume."""
+
+
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
-             catalog: Catalog | None = None) -> dict:
+             catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False) -> dict:
+    """Run the evaluation. With `out`, every finished episode is stored as it ends
+    (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
+    tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`."""
     env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
     u = env.unwrapped
-    method = make_method(cfg.method, **cfg.method_kwargs)
-    method.bind(cfg.task)
-    recorder = None
-    if rerun is not None:
-        from ..viz.rerun_log import EpisodeRecorder
+    try:
+        method = make_method(cfg.method, **cfg.method_kwargs)
+        method.bind(cfg.task)
+        seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
+        identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
+                    "catalog_version": u.catalog.catalog_version, "a3d_bench_version": __version__}
+        identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
+        store = None
+        if out is not None:
+            store = ResultsStore(Path(out), {**identity, "python": platform.python_version(), "seeds": seeds},
+                                 identity, resume=resume, overwrite=overwrite)
+        recorder = None
+        if rerun is not None:
+            from ..viz.rerun_log import EpisodeRecorder
 
-        recorder = EpisodeRecorder(rerun)
+            try:
+                recorder = EpisodeRecorder(rerun)
+            except Exception as e:  # noqa: BLE001 - any failure to open the recording, before any episode
+                raise ResultsError(f"cannot write the Rerun recording {rerun}: {e}") from e
+    except BaseException:
+        env.close()
+        raise
+    stored = store.done() if store is not None else {}
     ep_rows, at_rows = [], []
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
@@ -92,19 +117,29 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     try:
         for r in range(cfg.rounds):
             for i in range(cfg.episodes):
-                seed = episode_seed(cfg.seed, r, i)
-                rec = run_episode(env, method, seed)
-                ep_rows.append({"round": r, "episode": i, **rec.row()})
-                for a in rec.attempts:
-                    row = {"round": r, "episode": i, "assembly": rec.assembly,
-                           "furniture_type": rec.furniture_type, **a.row()}
-                    at_rows.append(row)
+                if (r, i) in stored:
+                    entry = stored[(r, i)]
+                else:
+                    rec = run_episode(env, method, episode_seed(cfg.seed, r, i))
+                    a_rows = [{"round": r, "episode": i, "assembly": rec.assembly,
+                               "furniture_type": rec.furniture_type, **a.row()} for a in rec.attempts]
+                    entry = json.loads(json.dumps({"episode": {"round": r, "episode": i, **rec.row()},
+                                                   "attempts": a_rows}, default=to_plain))
+                    if store is not None:
+                        store.write_episode(r, i, entry["episode"], entry["attempts"])
                     if recorder is not None:
-                        recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
-                successes += rec.success
+                        for a in rec.attempts:
+                            recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
+                ep_rows.append(entry["episode"])
+                at_rows.extend(entry["attempts"])
+                successes += entry["episode"]["success"]
                 done += 1
                 bar.update(1)
                 bar.set_postfix(success=f"{successes / done:.2f}")
+    except KeyboardInterrupt:
+        where = (f"{len(store.done())} of {total} episodes are stored in {out}; resume with the same command "
+                 f"and --resume") if store is not None else "nothing was stored (no --out)"
+        raise EvaluationInterrupted(f"interrupted: {where}") from None
     finally:
         bar.close()
         if recorder is not None:
@@ -113,17 +148,10 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
     summary = summarize(episodes, attempts)
     summary.update(task=cfg.task, method=cfg.method, split=cfg.split)
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        full = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
-                "catalog_version": u.catalog.catalog_version, "a3d_bench_version": __version__,
-                "python": platform.python_version(),
-                "seeds": [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]}
-        (out / "config.json").write_text(json.dumps(full, indent=1, default=str))
-        episodes.to_csv(out / "episodes.csv", index=False)
-        attempts.to_csv(out / "attempts.csv", index=False)
-        (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    if store is not None:
+        episodes.to_csv(store.out / "episodes.csv", index=False)
+        attempts.to_csv(store.out / "attempts.csv", index=False)
+        write_atomic(store.out / "summary.json", json.dumps(summary, indent=1))
     return {"summary": summary, "episodes": episodes, "attempts": attempts}
 
 

@@ -1,0 +1,112 @@
+"""Crash-safe, resumable evaluate on real processes and files: SIGKILL of the process group, then
+--resume, equals an uninterrupted run; SIGINT stops with a message saying what is stored and how
+to resume; an existing results folder is never overwritten silently; unwritable outputs are
+clear errors before the first episode."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from a3d_bench.eval.results_store import ResultsError
+from a3d_bench.eval.runner import EvalConfig, evaluate
+
+CLI = [sys.executable, "-m", "a3d_bench.cli"]
+ARGS = ["evaluate", "--method", "random", "--task", "push", "--episodes", "12", "--rounds", "1", "--seed", "5",
+        "--quiet"]
+VOLATILE = ["method_time"]  # wall-clock seconds of the method's decision
+
+
+def tables(d: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    e, a = pd.read_csv(d / "episodes.csv"), pd.read_csv(d / "attempts.csv")
+    return e, a.drop(columns=VOLATILE)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref") / "run"
+    done = subprocess.run(CLI + ARGS + ["--out", str(d)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return d
+
+
+def start_and_wait(out: Path, min_episodes: int) -> subprocess.Popen:
+    proc = subprocess.Popen(CLI + ARGS + ["--out", str(out)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while time.time() < deadline and len(list((out / "episodes").glob("*.json"))) < min_episodes:
+        time.sleep(0.05)
+    return proc
+
+
+def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path):
+    out = tmp_path / "run"
+    proc = start_and_wait(out, 2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    stored = len(list((out / "episodes").glob("*.json")))
+    assert 2 <= stored < 12, f"the kill should land mid-run ({stored} episodes stored)"
+    assert not (out / "summary.json").exists()
+    refused = subprocess.run(CLI + ARGS + ["--out", str(out)], capture_output=True, text=True)
+    assert refused.returncode == 2 and "--resume" in refused.stderr and "--overwrite" in refused.stderr
+    before = {p.name: p.stat().st_mtime_ns for p in (out / "episodes").glob("*.json")}
+    done = subprocess.run(CLI + ARGS + ["--out", str(out), "--resume"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    after = {p.name: p.stat().st_mtime_ns for p in (out / "episodes").glob("*.json")}
+    assert all(after[n] == t for n, t in before.items()), "finished episodes are skipped, not re-run"
+    assert len(after) == 12
+    for x, y in zip(tables(reference), tables(out)):
+        pd.testing.assert_frame_equal(x, y)
+
+
+def test_sigint_says_what_is_stored_and_how_to_resume(tmp_path):
+    out = tmp_path / "run"
+    proc = start_and_wait(out, 1)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err[-2000:]
+    n = len(list((out / "episodes").glob("*.json")))
+    assert f"{n} of 12 episodes are stored in {out}" in err and "--resume" in err
+    assert "Traceback" not in err
+
+
+def test_another_config_is_refused_and_overwrite_replaces(reference, tmp_path):
+    out = tmp_path / "run"
+    cfg = EvalConfig("push", "none", "train", episodes=1, rounds=1, seed=5)
+    evaluate(cfg, out=out, progress=False)
+    with pytest.raises(ResultsError, match="already holds results"):
+        evaluate(cfg, out=out, progress=False)
+    other = EvalConfig("push", "random", "train", episodes=1, rounds=1, seed=5)
+    with pytest.raises(ResultsError, match="another config .*eval"):
+        evaluate(other, out=out, progress=False, resume=True)
+    r = evaluate(other, out=out, progress=False, overwrite=True)
+    assert r["summary"]["method"] == "random" and len(list((out / "episodes").glob("*.json"))) == 1
+    resumed = evaluate(other, out=out, progress=False, resume=True)  # complete: nothing runs again
+    assert resumed["summary"] == r["summary"]
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    with pytest.raises(ResultsError, match="holds no a3d-bench results"):
+        evaluate(cfg, out=foreign, progress=False, overwrite=True)
+    assert (foreign / "notes.txt").read_text() == "keep me"
+
+
+def test_unwritable_outputs_fail_before_the_first_episode(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    cfg = EvalConfig("push", "none", "train", episodes=1, rounds=1)
+    t0 = time.time()
+    with pytest.raises(ResultsError, match="cannot write results"):
+        evaluate(cfg, out=blocker / "run", progress=False)
+    with pytest.raises(ResultsError, match="Rerun recording"):
+        evaluate(cfg, out=tmp_path / "run", rerun=blocker / "x.rrd", progress=False)
+    res = subprocess.run(CLI + ["evaluate", "--method", "none", "--task", "push", "--episodes", "1", "--out",
+                                str(blocker / "run")], capture_output=True, text=True)
+    assert res.returncode == 2 and "cannot write results" in res.stderr and "Traceback" not in res.stderr
+    assert time.time() - t0 < 120
