@@ -5,6 +5,7 @@ Output folder (crash-safe and resumable: eval/results_store.py):
     episodes/       one file per finished episode, written as it ends
     episodes.csv    one row per episode (seed, assembly, success, attempts, ...)
     attempts.csv    one row per attempt (outcome, m (12), reward, p_sp, direction, ...)
+    *.parquet       the same two tables with real list columns (a3d_bench.results.load)
     summary.json    success mean +- std over rounds, first-attempt success, attempts, displacement
 """
 from __future__ import annotations
@@ -19,6 +20,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .. import __version__
+from ..results import write_tables
 from ..methods import list_methods, make_method
 from ..methods.registry import check_method_args
 from ..parts.catalog import SPLIT_NAMES, Catalog
@@ -149,8 +151,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     summary = summarize(episodes, attempts)
     summary.update(task=cfg.task, method=cfg.method, split=cfg.split)
     if store is not None:
-        episodes.to_csv(store.out / "episodes.csv", index=False)
-        attempts.to_csv(store.out / "attempts.csv", index=False)
+        write_tables(store.out, episodes, attempts)
         write_atomic(store.out / "summary.json", json.dumps(summary, indent=1))
     return {"summary": summary, "episodes": episodes, "attempts": attempts}
 

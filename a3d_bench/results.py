@@ -1,0 +1,92 @@
+"""Evaluation results as pandas tables: the Python API for analysis.
+
+    from a3d_bench import results
+    episodes, attempts, config = results.load("runs/eval/screw-train-heuristic")
+    episodes.groupby("furniture_type")["success"].mean()
+    episodes, attempts = results.load_many("runs/v021")   # every results folder below, with a
+                                                          # `run` column naming its folder
+
+`evaluate` writes `episodes.parquet` and `attempts.parquet` (pyarrow) beside the CSVs: vectors are
+real list columns (`m` 12 floats, `p_sp`, `direction`, `p_op` 3, `rotation_matrix` 9; in the CSVs
+they are JSON strings). Folders written before the Parquet files existed are read from their CSVs
+with those columns parsed back into lists.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+VECTOR_COLUMNS = ("m", "p_sp", "direction", "rotation_matrix", "p_op")
+
+
+class ResultsFolderError(ValueError):
+    """A folder that holds no (complete) evaluation results."""
+
+
+def write_tables(out: Path, episodes: pd.DataFrame, attempts: pd.DataFrame) -> None:
+    """The tables of one evaluation as CSV (vectors as JSON strings) and Parquet (list columns)."""
+    out = Path(out)
+    episodes.to_parquet(out / "episodes.parquet", index=False)
+    attempts.to_parquet(out / "attempts.parquet", index=False)
+    episodes.to_csv(out / "episodes.csv", index=False)
+    csv = attempts.copy()
+    for c in VECTOR_COLUMNS:
+        if c in csv:
+            csv[c] = [json.dumps(v) if isinstance(v, list) else v for v in csv[c]]
+    csv.to_csv(out / "attempts.csv", index=False)
+
+
+def _parse_vector(v):
+    if isinstance(v, str) and v.startswith("["):
+        return json.loads(v)
+    return None if pd.isna(v) else v
+
+
+def load(folder: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """(episodes, attempts, config) of one results folder."""
+    d = Path(folder)
+    cfg_path = d / "config.json"
+    if not cfg_path.exists():
+        raise ResultsFolderError(f"{d} holds no evaluation results (no config.json)")
+    config = json.loads(cfg_path.read_text())
+    if (d / "episodes.parquet").exists() and (d / "attempts.parquet").exists():
+        episodes = pd.read_parquet(d / "episodes.parquet")
+        attempts = pd.read_parquet(d / "attempts.parquet")
+        for c in VECTOR_COLUMNS:  # pyarrow gives numpy arrays; lists match the CSV path
+            if c in attempts:
+                attempts[c] = [None if v is None else list(v) for v in attempts[c]]
+    elif (d / "episodes.csv").exists() and (d / "attempts.csv").exists():
+        episodes = pd.read_csv(d / "episodes.csv")
+        attempts = pd.read_csv(d / "attempts.csv")
+        for c in VECTOR_COLUMNS:
+            if c in attempts:
+                attempts[c] = [_parse_vector(v) for v in attempts[c]]
+    else:
+        raise ResultsFolderError(f"{d} holds an unfinished evaluation (no tables yet): finish it with "
+                                 f"`a3d-bench evaluate ... --out {d} --resume`")
+    return episodes, attempts, config
+
+
+def load_many(root: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Every finished results folder below `root`, concatenated, with `run` (the folder relative to
+    root), `method`, `task` and `split` columns."""
+    root = Path(root)
+    eps, ats = [], []
+    for cfg in sorted(root.rglob("config.json")):
+        d = cfg.parent
+        try:
+            e, a, config = load(d)
+        except (ResultsFolderError, ValueError, OSError):
+            continue
+        ev = config.get("eval", {})
+        for df in (e, a):
+            df.insert(0, "run", str(d.relative_to(root)))
+            for k in ("method", "task", "split"):
+                df[k] = ev.get(k)
+        eps.append(e)
+        ats.append(a)
+    if not eps:
+        raise ResultsFolderError(f"no finished evaluation results below {root}")
+    return pd.concat(eps, ignore_index=True), pd.concat(ats, ignore_index=True)

@@ -1,0 +1,52 @@
+"""Results as typed tables (a3d_bench.results): Parquet with list columns, the CSV fallback read
+back the same, many folders at once, and clear errors for folders without finished results."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from a3d_bench import results
+from a3d_bench.eval.runner import EvalConfig, evaluate
+
+
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("runs")
+    for method in ("none", "random"):
+        evaluate(EvalConfig("push", method, "train", episodes=2, rounds=1, seed=1), out=root / method, progress=False)
+    return root
+
+
+def test_load_gives_list_columns_and_matches_the_csv(two_runs):
+    episodes, attempts, config = results.load(two_runs / "random")
+    assert config["eval"]["method"] == "random" and len(episodes) == 2
+    assert episodes["success"].dtype == bool and attempts["reward"].dtype == np.float64
+    m = attempts["m"].iloc[0]
+    assert isinstance(m, list) and len(m) == 12 and all(isinstance(x, float) for x in m)
+    assert len(attempts["p_op"].iloc[0]) == 3 and len(attempts["rotation_matrix"].iloc[0]) == 9
+    for name in ("episodes.parquet", "attempts.parquet"):
+        (two_runs / "random" / name).rename(two_runs / "random" / (name + ".bak"))
+    try:
+        e2, a2, _ = results.load(two_runs / "random")  # the CSV path
+    finally:
+        for name in ("episodes.parquet", "attempts.parquet"):
+            (two_runs / "random" / (name + ".bak")).rename(two_runs / "random" / name)
+    assert list(a2["m"]) == list(attempts["m"]) and list(a2["p_sp"]) == list(attempts["p_sp"])
+    assert list(e2["success"]) == list(episodes["success"])
+
+
+def test_load_many_names_each_run(two_runs):
+    episodes, attempts = results.load_many(two_runs)
+    assert set(episodes["run"]) == {"none", "random"} and set(episodes["method"]) == {"none", "random"}
+    assert (episodes.groupby("method")["success"].mean()["none"]) == 0.0
+    assert len(attempts) >= len(episodes)
+
+
+def test_unfinished_or_foreign_folders_are_clear_errors(tmp_path):
+    with pytest.raises(results.ResultsFolderError, match="no config.json"):
+        results.load(tmp_path)
+    (tmp_path / "config.json").write_text("{}")
+    with pytest.raises(results.ResultsFolderError, match="--resume"):
+        results.load(tmp_path)
+    with pytest.raises(results.ResultsFolderError, match="no finished"):
+        results.load_many(tmp_path)
