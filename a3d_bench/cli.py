@@ -267,10 +267,13 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
     """Fill the paper-style results table (method x task x split success) from stored results."""
     from .report import ReportError, results_table, to_markdown
 
+    warnings: list[str] = []
     try:
-        table = results_table(runs, metric)
+        table = results_table(runs, metric, warnings)
     except ReportError as e:
         _fail(str(e))
+    for w in warnings:
+        typer.secho(f"warning: {w}", fg="yellow", err=True)
     if table.empty:
         _fail(f"no summary.json found under {runs}; run `a3d-bench evaluate` first")
     md = to_markdown(table, metric)

@@ -1,6 +1,7 @@
 """The paper-style results table (pandas): a metric (default success) per method x (split, task) from stored results."""
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -10,9 +11,64 @@ TASK_ORDER = ["screw", "push", "pull", "pickup"]
 METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle"]
 
 
-def load_summaries(root: Path) -> pd.DataFrame:
-    rows = [json.loads(p.read_text()) for p in sorted(Path(root).rglob("summary.json"))]
+SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def config_key(config: dict) -> dict:
+    """What makes two cells comparable: the task config's departures from its task's defaults (a
+    `--set`), the method config and the versions; not the episode count, rounds or seed of the
+    evaluation, which only change the sample."""
+    from .tasks import ENV_CLASSES
+
+    ident = config.get("identity", config)
+    task = (ident.get("eval") or {}).get("task")
+    cfg = ident.get("task_config") or {}
+    if task in ENV_CLASSES:
+        default = json.loads(json.dumps(ENV_CLASSES[task].default_config.to_dict(), default=str))
+        cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
+    return {"task_overrides": cfg, "method_config": ident.get("method_config"),
+            "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version")}
+
+
+def load_summaries(root: Path, warnings: list[str] | None = None) -> pd.DataFrame:
+    """One row per results folder below `root` with its summary and `config_id` (a short hash of
+    its config_key). Malformed or foreign summary.json files are skipped, each with a warning
+    naming the file (appended to `warnings`)."""
+    warnings = warnings if warnings is not None else []
+    rows = []
+    for p in sorted(Path(root).rglob("summary.json")):
+        try:
+            row = json.loads(p.read_text())
+            if not isinstance(row, dict) or any(k not in row for k in SUMMARY_KEYS):
+                raise ValueError("not an a3d-bench evaluation summary")
+        except (OSError, ValueError) as e:
+            warnings.append(f"skipped {p}: {e}")
+            continue
+        try:
+            key = config_key(json.loads((p.parent / "config.json").read_text()))
+        except (OSError, ValueError, AttributeError):
+            warnings.append(f"{p.parent}: no readable config.json; its cell cannot be checked against others")
+            key = {}
+        row["folder"] = str(p.parent)
+        row["config_key"] = key
+        row["config_id"] = hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:8]
+        rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _differences(a: dict, b: dict) -> list[str]:
+    fa, fb = _flat(a), _flat(b)
+    return sorted(k for k in set(fa) | set(fb) if fa.get(k) != fb.get(k))
 
 
 # metric -> (summary.json key, how a cell is written); success also shows the std over rounds
@@ -41,20 +97,42 @@ def _cell(metric: str, row) -> str:
     return f"{text} (n={row['episodes']})"
 
 
-def results_table(root: Path, metric: str = "success") -> pd.DataFrame:
+def results_table(root: Path, metric: str = "success", warnings: list[str] | None = None) -> pd.DataFrame:
     """Rows: methods; columns: (split, task); cells: `metric` (success: 'mean ± std' in percent over
-    rounds, or 'value (n=episodes)' for one round)."""
+    rounds, or 'value (n=episodes)' for one round). Cells are grouped by their full config: when a
+    method's folders ran under different configs (a `--set` override, another method argument or
+    benchmark version), each config gets its own row, `method @config_id`, and a warning names the
+    folders and the fields that differ; two folders of one config and cell also get a warning."""
+    warnings = warnings if warnings is not None else []
     if metric not in METRICS:
         raise ReportError(f"unknown metric {metric!r}; valid: {', '.join(METRICS)}")
-    df = load_summaries(root)
+    df = load_summaries(root, warnings)
     if df.empty:
         return df
     if METRICS[metric][0] not in df.columns:
         df[METRICS[metric][0]] = float("nan")
     df["cell"] = [_cell(metric, row) for _, row in df.iterrows()]
-    table = df.pivot_table(index="method", columns=["split", "task"], values="cell", aggfunc="last")
+    labels = {}
+    for method, g in df.groupby("method"):
+        ids = list(dict.fromkeys(g["config_id"]))
+        for cid in ids:
+            labels[(method, cid)] = method if len(ids) == 1 else f"{method} @{cid}"
+        if len(ids) > 1:
+            first = g[g["config_id"] == ids[0]].iloc[0]
+            for cid in ids[1:]:
+                other = g[g["config_id"] == cid].iloc[0]
+                warnings.append(f"{method}: {first['folder']} and {other['folder']} ran with different configs "
+                                f"(differ in {', '.join(_differences(first['config_key'], other['config_key']))}); "
+                                f"shown as separate rows")
+    df["row"] = [labels[(m, c)] for m, c in zip(df["method"], df["config_id"])]
+    for (row, sp, t), g in df.groupby(["row", "split", "task"]):
+        if len(g) > 1:
+            warnings.append(f"{row} on {t}/{sp}: {len(g)} folders with the same config "
+                            f"({', '.join(g['folder'])}); the table shows the last")
+    table = df.pivot_table(index="row", columns=["split", "task"], values="cell", aggfunc="last")
     cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
-    rows = [m for m in METHOD_ORDER if m in table.index] + sorted(set(table.index) - set(METHOD_ORDER))
+    order = {m: i for i, m in enumerate(METHOD_ORDER)}
+    rows = sorted(table.index, key=lambda r: (order.get(r.split(" @")[0], len(order)), r))
     return table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
 
 

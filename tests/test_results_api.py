@@ -50,3 +50,26 @@ def test_unfinished_or_foreign_folders_are_clear_errors(tmp_path):
         results.load(tmp_path)
     with pytest.raises(results.ResultsFolderError, match="no finished"):
         results.load_many(tmp_path)
+
+
+def test_report_keeps_configs_apart_and_skips_foreign_summaries(tmp_path):
+    from a3d_bench.report import results_table
+
+    root = tmp_path / "runs"
+    evaluate(EvalConfig("push", "none", "train", episodes=1, rounds=1), out=root / "a", progress=False)
+    evaluate(EvalConfig("push", "none", "train", episodes=1, rounds=1, task_overrides={"support_preload": 3.0}),
+             out=root / "b", progress=False)
+    evaluate(EvalConfig("pull", "none", "train", episodes=1, rounds=1), out=root / "c", progress=False)
+    (root / "broken").mkdir()
+    (root / "broken" / "summary.json").write_text("{not json")
+    (root / "foreign").mkdir()
+    (root / "foreign" / "summary.json").write_text('{"accuracy": 0.9}')
+    warnings: list[str] = []
+    table = results_table(root, "success", warnings)
+    rows = list(table.index)
+    assert len(rows) == 2 and all(r.startswith("none @") for r in rows), rows  # a and b apart, c with a
+    assert any("task_overrides.support_preload" in w and "separate rows" in w for w in warnings), warnings
+    assert any(str(root / "broken" / "summary.json") in w for w in warnings)
+    assert any(str(root / "foreign" / "summary.json") in w and "not an a3d-bench" in w for w in warnings)
+    filled = table.notna().sum(axis=1).sort_values()
+    assert list(filled) == [1, 2], "the default-config row holds push and pull, the override row push only"
