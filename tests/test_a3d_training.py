@@ -180,3 +180,27 @@ def test_shipped_screw_checkpoint_matches_its_card():
     assert m.model.cfg == model.cfg
     with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
         make_method("a3d").bind("push")
+
+
+def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_dataset, tmp_path):
+    import shutil
+
+    from a3d_bench.models.config import ConfigError
+
+    flipped = tmp_path / "flipped" / "a3d-screw-train" / "1.0.0"
+    shutil.copytree(tiny_dataset, flipped)
+    raw = bytearray((flipped / "data.h5").read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    (flipped / "data.h5").write_bytes(bytes(raw))
+    with pytest.raises(DatasetError, match="failed verification: .*sha256"):
+        train(A3DConfig(**SMALL), TrainConfig(str(flipped), str(tmp_path / "run1"), steps=(1, 1, 1)), progress=False)
+    card_only = tmp_path / "card" / "a3d-screw-train" / "1.0.0"
+    shutil.copytree(tiny_dataset, card_only)
+    (card_only / "data.h5").unlink()
+    with pytest.raises(DatasetError, match="no data.h5 .*rebuild it with the command"):
+        train(A3DConfig(**SMALL), TrainConfig(str(card_only), str(tmp_path / "run2"), steps=(1, 1, 1)), progress=False)
+    with pytest.raises(ConfigError, match="untrained model"):
+        TrainConfig(str(tiny_dataset), str(tmp_path / "run3"), steps=(0, 0, 0))
+    with pytest.raises(ConfigError, match="leaves no validation rows"):
+        train(A3DConfig(**SMALL), TrainConfig(str(tiny_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
+                                              val_fraction=0.01), progress=False)

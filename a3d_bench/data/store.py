@@ -119,6 +119,9 @@ def resolve(path: Path) -> Path:
     if p.is_file() and p.suffix == ".h5":
         p = p.parent
     if not (p / "data.h5").exists():
+        if (p / "manifest.json").exists():
+            raise DatasetError(f"no data.h5 in {p}: only its card and manifest are here (data files are not "
+                               f"committed); rebuild it with the command in {p / 'README.md'}")
         raise DatasetError(f"no data.h5 in {p}")
     return p
 

@@ -20,7 +20,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..data.schema import DatasetError, check_compatible
-from ..data.store import read_manifest, resolve
+from ..data.store import read_manifest, resolve, validate
 from ..models.config import A3DConfig
 from ..models.inputs import build_inputs, index_inputs
 
@@ -111,9 +111,29 @@ def _cache_key(ident: dict, cfg: A3DConfig) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def verify_dataset(ident: dict) -> None:
+    """Refuse a dataset whose data file is missing or differs from its manifest (sha256, schema,
+    shapes, NaNs, context references: store.validate) before anything trains on it; the prepared
+    cache is keyed by the manifest, so a damaged file would otherwise train on stale data or crash
+    halfway."""
+    d = Path(ident["path"])
+    if not (d / "data.h5").exists():
+        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} has no data.h5 (only its card and "
+                           f"manifest are committed): rebuild it with the command in {d / 'README.md'}")
+    try:
+        problems = validate(d)
+    except (OSError, DatasetError) as e:
+        problems = [str(e)]
+    if problems:
+        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} failed verification: "
+                           f"{'; '.join(problems)}. Rebuild it with the command in {d / 'README.md'}, or inspect "
+                           f"it with `a3d-bench dataset validate {d}`")
+
+
 def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64,
             progress: bool = True) -> PreparedData:
     ident = dataset_identity(path)
+    verify_dataset(ident)
     if ident["task"] != cfg.task:
         raise DatasetError(f"dataset {ident['name']} {ident['version']} is for task {ident['task']!r} but the "
                            f"model config is for {cfg.task!r}; pass a {cfg.task} dataset or --set task={ident['task']}")

@@ -48,6 +48,8 @@ class TrainConfig:
         errs = []
         if len(self.steps) != 3 or min(self.steps) < 0:
             errs.append(f"steps must be 3 non-negative numbers (scoring, proposal, affordance), got {self.steps}")
+        elif sum(self.steps) == 0:
+            errs.append("steps 0,0,0 would write an untrained model; give at least one stage > 0 updates")
         for k in ("batch_size", "lr_step", "val_every", "val_batches", "checkpoint_every"):
             if getattr(self, k) < 1:
                 errs.append(f"{k} must be >= 1, got {getattr(self, k)}")
@@ -111,6 +113,10 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
         state = {k: ck[k] for k in ("stage", "step", "history", "val")}
         state["optim"], state["sched"] = ck.get("optim"), ck.get("sched")
     train_rows, val_rows = data.split(cfg.val_fraction, cfg.seed)
+    if cfg.val_fraction > 0 and len(val_rows) == 0:
+        raise ConfigError(f"val_fraction {cfg.val_fraction} of the {len(data)} usable rows of {cfg.dataset} leaves no "
+                          f"validation rows: generate more samples, or pass --val-fraction 0 to train without "
+                          f"validation")
     for si, stage in enumerate(STAGES):
         if si < state["stage"]:
             continue
