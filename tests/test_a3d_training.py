@@ -86,6 +86,10 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
     with pytest.raises(CheckpointError, match="not an a3d checkpoint"):
         torch.save({"weights": 1}, tmp_path / "other.pt")
         load_model(tmp_path / "other.pt")
+    (tmp_path / "noise.pt").write_bytes(os.urandom(2000))
+    with pytest.raises(CheckpointError, match="not a readable a3d checkpoint") as err:
+        load_model(tmp_path / "noise.pt")
+    assert "weights_only" not in str(err.value), "never suggest unpickling an untrusted file"
     with pytest.raises(DatasetError, match="for task 'screw'"):
         prepare(tiny_dataset, A3DConfig(task="push"))
     with pytest.raises(CheckpointError, match="different model config"):  # resume with another architecture

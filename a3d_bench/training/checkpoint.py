@@ -38,7 +38,10 @@ def read_checkpoint(path: Path) -> dict:
     try:
         ck = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:  # noqa: BLE001 - any unreadable file gets the same clear error
-        raise CheckpointError(f"{path} is not a readable a3d checkpoint: {e}") from None
+        # never pass on torch's advice to retry with weights_only=False: that unpickles arbitrary code
+        raise CheckpointError(f"{path} is not a readable a3d checkpoint ({type(e).__name__}: not a torch "
+                              f"file, damaged, or holding objects other than tensors and plain data, which are "
+                              f"never unpickled)") from None
     if not isinstance(ck, dict) or ck.get("format") != FORMAT:
         raise CheckpointError(f"{path} is not an a3d checkpoint (no format {FORMAT!r})")
     if ck.get("format_version") != FORMAT_VERSION:

@@ -136,7 +136,8 @@ def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64
     verify_dataset(ident)
     if ident["task"] != cfg.task:
         raise DatasetError(f"dataset {ident['name']} {ident['version']} is for task {ident['task']!r} but the "
-                           f"model config is for {cfg.task!r}; pass a {cfg.task} dataset or --set task={ident['task']}")
+                           f"model is for {cfg.task!r}; use a {cfg.task} dataset (or, to train a {ident['task']} model: "
+                           f"`a3d-bench train --set task={ident['task']}`)")
     cache = None
     if cache_dir is not None:
         cache = Path(cache_dir) / f"prepared-{_cache_key(ident, cfg)}.pt"

@@ -197,6 +197,12 @@ def _check_resume(ck: dict, model_cfg: A3DConfig, cfg: TrainConfig, dataset: dic
         raise CheckpointError(f"{path} was started with a different training config (differs in {diff}); "
                               f"use another --out or the same settings")
     if ck["dataset"].get("sha256") != dataset["sha256"]:
-        raise CheckpointError(f"{path} was trained on dataset {ck['dataset'].get('name')} "
-                              f"{ck['dataset'].get('version')} (sha256 {ck['dataset'].get('sha256', '')[:12]}), not on "
-                              f"{dataset['name']} {dataset['version']} (sha256 {dataset['sha256'][:12]})")
+        was = f"{ck['dataset'].get('name')} {ck['dataset'].get('version')}"
+        now = f"{dataset['name']} {dataset['version']}"
+        old_sha, new_sha = ck["dataset"].get("sha256", "")[:12], dataset["sha256"][:12]
+        if was == now:
+            raise CheckpointError(f"{path} was started on {was} with sha256 {old_sha}; that dataset's data now has "
+                                  f"sha256 {new_sha} (regenerated or changed since): use another --out, or restore "
+                                  f"the original data")
+        raise CheckpointError(f"{path} was started on dataset {was} (sha256 {old_sha}), not on {now} "
+                              f"(sha256 {new_sha}): use another --out or the same dataset")
