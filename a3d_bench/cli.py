@@ -323,8 +323,10 @@ def dataset_list(root: Path = typer.Option(Path("datasets"), help="datasets root
     if not rows:
         typer.echo(f"no datasets under {root}")
     for r in rows:
+        where = r["path"] if r["has_data"] else (f"{r['path']}  [card only: no data.h5; rebuild with the command "
+                                                 f"in {r['path']}/README.md]")
         typer.echo(f"{r['name']:28s} {r['version']:8s} {r['task']:7s} {r['split']:5s} {r['samples']:7d} samples  "
-                   f"success {r['success_ratio']:.2f}  schema {r['schema_version']}  {r['path']}")
+                   f"success {r['success_ratio']:.2f}  schema {r['schema_version']}  {where}")
 
 
 @dataset_app.command("info")

@@ -31,3 +31,14 @@ def test_assets_render(tmp_path):
 
     img = Image.open(out)
     assert img.size[0] == 8 * 48
+
+
+def test_dataset_list_marks_card_only_datasets():
+    from typer.testing import CliRunner
+
+    from a3d_bench.cli import app
+
+    res = CliRunner().invoke(app, ["dataset", "list", "--root", "datasets"])
+    assert res.exit_code == 0, res.output
+    line = next(ln for ln in res.output.splitlines() if ln.startswith("a3d-screw-train"))
+    assert "3000 samples" in line and "card only" in line and "README.md" in line  # its data.h5 is not committed

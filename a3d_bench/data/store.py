@@ -196,7 +196,8 @@ def list_datasets(root: Path) -> list[dict]:
         man = json.loads(man_path.read_text())
         out.append({"name": man_path.parent.parent.name, "version": man_path.parent.name, "task": man["task"],
                     "split": man["split"], "samples": man["samples"], "success_ratio": man["success_ratio"],
-                    "schema_version": man["schema_version"], "path": str(man_path.parent)})
+                    "schema_version": man["schema_version"], "path": str(man_path.parent),
+                    "has_data": (man_path.parent / "data.h5").exists()})
     return out
 
 
