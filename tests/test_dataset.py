@@ -49,7 +49,10 @@ def test_round_trip_fields_context_and_rewards(reference):
         r = f["reward"][...]
         assert np.all((r >= 0) & (r <= 1))
         assert set(f["sampler"][...].astype(str)) <= {"random", "heuristic"}
-    assert (reference / "README.md").read_text().startswith("# a3d-screw-train 1.0.0")
+    card = (reference / "README.md").read_text()
+    assert card.startswith("# a3d-screw-train 1.0.0")
+    assert ("`a3d-bench generate --task screw --split train --samples 6 --sampler hybrid --random-weight 0.5 "
+            "--seed 4 --name a3d-screw-train --version 1.0.0`") in card
     ds = InteractionDataset(reference, horizon=3)
     assert len(ds) == 6
     for i in range(len(ds)):
@@ -63,6 +66,16 @@ def test_round_trip_fields_context_and_rewards(reference):
             assert np.array_equal(item["context_m"][j].numpy(), prev["m"].numpy())
         assert not item["context_mask"][min(k, 2):].any()
         assert item["points"].shape == (2, 2048, 6)
+
+
+def test_reproduce_command_carries_every_override():
+    from a3d_bench.data.store import reproduce_command
+
+    cfg = {"task": "push", "split": "test", "samples": 10, "sampler": "random", "random_weight": 0.5, "seed": 2,
+           "name": "", "task_overrides": {"support_preload": 5.0, "tool_arm": "parked"}}
+    assert reproduce_command(cfg, "a3d-push-test", "2.0.0") == (
+        "a3d-bench generate --task push --split test --samples 10 --sampler random --seed 2 --name a3d-push-test "
+        "--version 2.0.0 --set support_preload=5.0 --set tool_arm=parked")
 
 
 def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):

@@ -92,6 +92,19 @@ def write_manifest(d: Path) -> dict:
     return man
 
 
+def reproduce_command(config: dict, name: str, version: str) -> str:
+    """The `a3d-bench generate` command that rebuilds a dataset from its generate config, every
+    setting that changes the data included (sampler, its weight, seed, task overrides)."""
+    parts = ["a3d-bench generate", f"--task {config['task']}", f"--split {config['split']}",
+             f"--samples {config['samples']}", f"--sampler {config['sampler']}"]
+    if config["sampler"] == "hybrid":
+        parts.append(f"--random-weight {config['random_weight']}")
+    parts += [f"--seed {config['seed']}", f"--name {config.get('name') or name}", f"--version {version}"]
+    for k, v in sorted((config.get("task_overrides") or {}).items()):
+        parts.append(f"--set {k}={json.dumps(v) if not isinstance(v, str) else v}")
+    return " ".join(parts)
+
+
 def write_card(d: Path) -> None:
     man = json.loads((d / "manifest.json").read_text())
     c = man["config"]
@@ -106,10 +119,8 @@ def write_card(d: Path) -> None:
              f"- samples by sampler: {man['samples_by_sampler']}",
              f"- size: {man['bytes'] / 1e6:.2f} MB ({man['bytes_per_sample'] / 1e3:.1f} kB per sample); "
              f"sha256 {man['sha256']}", "",
-             "Format: docs/dataset.md. Reproduce: `a3d-bench generate --task {t} --split {s} --samples {n} "
-             "--sampler {sp} --seed {seed} --name {nm} --version {v}`.".format(
-                 t=man["task"], s=man["split"], n=man["samples"], sp=c["sampler"], seed=c["seed"],
-                 nm=c["name"] or d.parent.name, v=d.name)]
+             f"Format: docs/dataset.md. Reproduce (a3d-bench {man['code_version']}, any number of workers "
+             f"gives the same sha256): `{reproduce_command(c, d.parent.name, d.name)}`."]
     (d / "README.md").write_text("\n".join(lines) + "\n")
 
 
