@@ -331,14 +331,20 @@ def dataset_list(root: Path = typer.Option(Path("datasets"), help="datasets root
 
 @dataset_app.command("info")
 def dataset_info(path: Path) -> None:
-    """Print a dataset's manifest."""
+    """Print a dataset's manifest; exit 1 with a warning when the data file differs from it."""
     from .data.schema import DatasetError
-    from .data.store import read_manifest
+    from .data.store import read_manifest, resolve, sha256_file
 
     try:
-        typer.echo(json.dumps(read_manifest(path), indent=1, sort_keys=True))
+        man = read_manifest(path)
+        typer.echo(json.dumps(man, indent=1, sort_keys=True))
+        digest = sha256_file(resolve(path) / "data.h5")
     except DatasetError as e:
         _fail(str(e))
+    if digest != man["sha256"]:
+        typer.secho(f"warning: data.h5 has sha256 {digest[:12]}, the manifest says {man['sha256'][:12]}: the file "
+                    f"is damaged or was changed; run `a3d-bench dataset validate {path}`", fg="yellow", err=True)
+        raise typer.Exit(1)
 
 
 @dataset_app.command("validate")

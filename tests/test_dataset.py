@@ -112,9 +112,12 @@ def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
     (d / "data.h5").write_bytes(bytes(data))
     problems = validate(d)
     assert problems and "sha256" in problems[0]
-    # truncated -> cannot be opened, said clearly
+    info = subprocess.run(CLI + ["dataset", "info", str(d)], capture_output=True, text=True)
+    assert info.returncode == 1 and "damaged or was changed" in info.stderr, info.stderr[-500:]
+    # truncated -> cannot be opened, said clearly (besides the hash)
     (d / "data.h5").write_bytes(bytes(data[: len(data) // 3]))
-    assert any("cannot be opened" in p or "sha256" in p for p in validate(d))
+    problems = validate(d)
+    assert any("sha256" in p for p in problems) and any("cannot be opened" in p for p in problems), problems
     # wrong schema major -> refused with the versions named
     man = json.loads((other / "manifest.json").read_text())
     man["schema_version"] = "2.0"
