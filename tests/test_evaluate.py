@@ -96,7 +96,8 @@ def test_method_arguments_are_checked_against_their_declared_types():
     assert make_method("random", seed=3, max_tilt=10).max_tilt == 10  # an int is a number
     assert make_method("a3d", top_k=None).top_k is None
     for name, kw in (("random", {"max_tilt": float("inf")}), ("oracle", {"n_random": 1.5}),
-                     ("none", {"seeds": 1}), ("hybrid", {"random_weight": "half"})):
+                     ("none", {"seeds": 1}), ("hybrid", {"random_weight": "half"}),
+                     ("hybrid", {"random_weight": 1.5}), ("random", {"max_tilt": -5}), ("a3d", {"top_k": 0})):
         with pytest.raises(MethodArgumentError, match=next(iter(kw))):
             make_method(name, **kw)
 

@@ -32,6 +32,7 @@ def default_checkpoint(task: str) -> Path:
 @register_method("a3d")
 class A3DSupport(SupportMethod):
     name = "a3d"
+    arg_ranges = {"top_k": (1, None), "proposals": (1, None)}
     use_topk = True
     use_context = True
 

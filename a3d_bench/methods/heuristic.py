@@ -62,6 +62,7 @@ def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
 @register_method("heuristic")
 class HeuristicSupport(SupportMethod):
     name = "heuristic"
+    arg_ranges = {"avoid_radius": (0.0, None)}  # m
 
     def __init__(self, seed: int = 0, avoid_radius: float = 0.05):
         self.avoid_radius = avoid_radius

@@ -13,6 +13,7 @@ from .registry import register_method
 @register_method("hybrid")
 class HybridSampler(SupportMethod):
     name = "hybrid"
+    arg_ranges = {"random_weight": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, random_weight: float = 0.5):
         if not 0.0 <= random_weight <= 1.0:

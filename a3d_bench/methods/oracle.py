@@ -18,6 +18,7 @@ from .registry import register_method
 @register_method("oracle")
 class OracleSupport(SupportMethod):
     name = "oracle"
+    arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None)}
     needs_env = True
 
     def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8):

@@ -26,6 +26,7 @@ def perturb_direction(n: np.ndarray, max_tilt_deg: float, rng: np.random.Generat
 @register_method("random")
 class RandomSupport(SupportMethod):
     name = "random"
+    arg_ranges = {"max_tilt": (0.0, 90.0)}  # deg from the normal
 
     def __init__(self, seed: int = 0, max_tilt: float = 30.0):
         self.seed, self.max_tilt = seed, max_tilt

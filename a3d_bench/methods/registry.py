@@ -44,8 +44,9 @@ def _accepts(kind, v) -> tuple[bool, str]:
 
 def check_method_args(name: str, kwargs: dict) -> None:
     """Check `kwargs` against the arguments method `name` declares (its constructor's typed
-    signature): unknown names and wrong types are errors naming the argument, the value and what
-    is accepted, before anything runs."""
+    signature, and the class's `arg_ranges` = {argument: (low, high)}, inclusive, None = open):
+    unknown names, wrong types and values out of range are errors naming the argument, the value
+    and what is accepted, before anything runs."""
     if name not in _METHODS:
         raise UnknownMethod(f"unknown method {name!r}; valid: {', '.join(list_methods())}")
     factory = _METHODS[name]
@@ -60,6 +61,10 @@ def check_method_args(name: str, kwargs: dict) -> None:
         ok, want = _accepts(hints.get(k, Any), v)
         if not ok:
             raise MethodArgumentError(f"method {name!r} argument {k!r} must be {want}, got {v!r}")
+        lo, hi = getattr(factory, "arg_ranges", {}).get(k, (None, None))
+        if v is not None and ((lo is not None and v < lo) or (hi is not None and v > hi)):
+            bounds = f"[{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}]"
+            raise MethodArgumentError(f"method {name!r} argument {k!r} must be in {bounds}, got {v!r}")
 
 
 def register_method(name: str):
