@@ -37,8 +37,11 @@ def reference(tmp_path_factory):
 
 
 def start_and_wait(out: Path, min_episodes: int) -> subprocess.Popen:
+    # SIGINT back to its default in the child: a shell runs background jobs (a CI script's `&`) with
+    # SIGINT ignored, which the child would inherit, and Python then installs no Ctrl-C handler
     proc = subprocess.Popen(CLI + ARGS + ["--out", str(out)], start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 300
     while time.time() < deadline and len(list((out / "episodes").glob("*.json"))) < min_episodes:
         time.sleep(0.05)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import json
 import platform
+import signal
+import threading
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -82,6 +84,30 @@ class EvaluationInterrupted(RuntimeError):
     """Ctrl-C during an evaluation; the message says what is stored and how to resume."""
 
 
+class _GracefulInterrupt:
+    """Ctrl-C stops the evaluation after the episode in flight (a KeyboardInterrupt raised inside a
+    SAPIEN call can surface as a misleading TypeError from its bindings, measured); a second Ctrl-C
+    stops at once. Installed only in the main thread and only where SIGINT is not ignored (a
+    shell's background job keeps ignoring it)."""
+
+    def __init__(self):
+        self.requested = False
+        self._previous = None
+        if threading.current_thread() is threading.main_thread() and \
+                signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+            self._previous = signal.signal(signal.SIGINT, self._on_sigint)
+
+    def _on_sigint(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def restore(self) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+            self._previous = None
+
+
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
@@ -112,6 +138,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         env.close()
         raise
     stored = store.done() if store is not None else {}
+    interrupts = _GracefulInterrupt()
     ep_rows, at_rows = [], []
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
@@ -138,11 +165,14 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 done += 1
                 bar.update(1)
                 bar.set_postfix(success=f"{successes / done:.2f}")
+                if interrupts.requested:
+                    raise KeyboardInterrupt
     except KeyboardInterrupt:
         where = (f"{len(store.done())} of {total} episodes are stored in {out}; resume with the same command "
                  f"and --resume") if store is not None else "nothing was stored (no --out)"
         raise EvaluationInterrupted(f"interrupted: {where}") from None
     finally:
+        interrupts.restore()
         bar.close()
         if recorder is not None:
             recorder.close()
