@@ -52,7 +52,7 @@ def test_round_trip_fields_context_and_rewards(reference):
     card = (reference / "README.md").read_text()
     assert card.startswith("# a3d-screw-train 1.0.0")
     assert ("`a3d-bench generate --task screw --split train --samples 6 --sampler hybrid --random-weight 0.5 "
-            "--seed 4 --name a3d-screw-train --version 1.0.0`") in card
+            "--seed 4 --version 1.0.0`") in card
     ds = InteractionDataset(reference, horizon=3)
     assert len(ds) == 6
     for i in range(len(ds)):
@@ -74,8 +74,10 @@ def test_reproduce_command_carries_every_override():
     cfg = {"task": "push", "split": "test", "samples": 10, "sampler": "random", "random_weight": 0.5, "seed": 2,
            "name": "", "task_overrides": {"support_preload": 5.0, "tool_arm": "parked"}}
     assert reproduce_command(cfg, "a3d-push-test", "2.0.0") == (
-        "a3d-bench generate --task push --split test --samples 10 --sampler random --seed 2 --name a3d-push-test "
+        "a3d-bench generate --task push --split test --samples 10 --sampler random --seed 2 "
         "--version 2.0.0 --set support_preload=5.0 --set tool_arm=parked")
+    # an explicit --name is recorded in the file, so it is part of the command; the default is not
+    assert "--name mine " in reproduce_command({**cfg, "name": "mine"}, "mine", "2.0.0")
 
 
 def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):

@@ -92,14 +92,17 @@ def write_manifest(d: Path) -> dict:
     return man
 
 
-def reproduce_command(config: dict, name: str, version: str) -> str:
+def reproduce_command(config: dict, name: str, version: str) -> str:  # noqa: ARG001 - name kept for callers
     """The `a3d-bench generate` command that rebuilds a dataset from its generate config, every
     setting that changes the data included (sampler, its weight, seed, task overrides)."""
     parts = ["a3d-bench generate", f"--task {config['task']}", f"--split {config['split']}",
              f"--samples {config['samples']}", f"--sampler {config['sampler']}"]
     if config["sampler"] == "hybrid":
         parts.append(f"--random-weight {config['random_weight']}")
-    parts += [f"--seed {config['seed']}", f"--name {config.get('name') or name}", f"--version {version}"]
+    parts.append(f"--seed {config['seed']}")
+    if config.get("name"):  # the name is recorded in the file: passing a default name changes its bytes
+        parts.append(f"--name {config['name']}")
+    parts.append(f"--version {version}")
     for k, v in sorted((config.get("task_overrides") or {}).items()):
         parts.append(f"--set {k}={json.dumps(v) if not isinstance(v, str) else v}")
     return " ".join(parts)
