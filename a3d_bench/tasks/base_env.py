@@ -95,7 +95,6 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     task_category = ""
     default_config = TaskConfig()
     default_op_speed = 1.0
-    _shader_pack = "default"
 
     def __init__(self, *args, split: str = "train", config: TaskConfig | None = None,
                  catalog: Catalog | None = None, assemblies: list[str] | None = None, **kwargs):
@@ -144,7 +143,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             pose = sapien_utils.look_at([x, y, 0.67], target)
             # 50 deg vertical field of view frames the ~0.8 m work area from ~1 m away
             cams.append(CameraConfig(name, pose, self.cfg.camera_width, self.cfg.camera_height, np.deg2rad(50.0),
-                                     0.05, 3.0, shader_pack=self._shader_pack))
+                                     0.05, 3.0, shader_pack="default"))
         return cams
 
     @property
