@@ -229,7 +229,7 @@ def adapt(
         cfg = AdaptConfig(str(checkpoint), str(dataset), str(out), rounds, episodes, updates, fresh_batch,
                           offline_batch, lr, seed=seed)
         path = run_adapt(cfg, progress=not quiet)
-    except (ConfigError, DatasetError, CheckpointError) as e:
+    except (ConfigError, DatasetError, CheckpointError, CatalogError) as e:
         _fail(str(e))
     log = json.loads((out / "adapt.json").read_text())["rounds"]
     for r in log:

@@ -17,7 +17,7 @@ def test_counts_and_roles(catalog):
     assert len(catalog.parts) >= 50
     assert len(catalog.furniture_types()) >= 8
     for need in ("desk", "square_table", "round_table", "stool", "chair", "lamp", "drawer", "cabinet",
-                 "basket", "bucket", "box", "cask"):
+                 "dresser", "wardrobe", "peg_block", "basket", "bucket", "box", "cask"):
         assert need in catalog.furniture_types()
     roles = {p.role for p in catalog.parts.values()}
     assert roles == {"base", "operated"}
@@ -36,6 +36,59 @@ def test_every_task_has_train_and_test_and_splits_are_disjoint(catalog):
         assert not {a.furniture_type for a in train} & {a.furniture_type for a in test}
     assert {a.furniture_type for a in catalog.split_assemblies("screw", "train")} == {"desk"}
     assert {a.furniture_type for a in catalog.split_assemblies("pickup", "train")} == {"basket"}
+
+
+def test_every_task_has_enough_train_variants_and_unseen_test_types(catalog):
+    """Catalog 1.1: >= 15 training assemblies per task, >= 3 unseen test types of >= 3 assemblies each."""
+    for task in SPLITS:
+        train = catalog.split_assemblies(task, "train")
+        assert len(train) >= 15, (task, len(train))
+        per_type = {}
+        for a in catalog.split_assemblies(task, "test"):
+            per_type[a.furniture_type] = per_type.get(a.furniture_type, 0) + 1
+        assert sum(n >= 3 for n in per_type.values()) >= 3, (task, per_type)
+
+
+def test_training_variants_differ_in_shape_not_only_name(catalog):
+    """Distinct geometry per training assembly: no two drawers or baskets share their primitives
+    (base and operated part together: two drawers may share a body and differ in the handle)."""
+    for ftype in ("drawer", "basket"):
+        asms = [a for a in catalog.assemblies.values() if a.furniture_type == ftype]
+        shapes = {tuple((q.kind, q.size, q.pos) for pid in (a.base_part, a.operated_part) if pid
+                        for q in catalog.part(pid).primitives) for a in asms}
+        assert len(shapes) == len(asms) >= 15, ftype
+    assert len({len(catalog.part(a.base_part).primitives) for a in catalog.assemblies.values()
+                if a.furniture_type == "basket"}) >= 4  # rims and 0-3 dividers
+
+
+def test_task_digest_tracks_task_content_only(catalog, built_catalog):
+    """Catalog 1.1.0 left screw as in 1.0.0 (same digest) and changed the others; a geometry change
+    to one push part changes push's digest and not screw's."""
+    from a3d_bench.parts.catalog import CATALOG_HISTORY
+
+    assert catalog.task_digest("screw") == CATALOG_HISTORY["1.0.0"]["screw"]
+    for task in ("push", "pull", "pickup"):
+        assert catalog.task_digest(task) != CATALOG_HISTORY["1.0.0"][task]
+    path = built_catalog.root / "catalog.json"
+    doc = json.loads(path.read_text())
+    part = next(p for p in doc["parts"] if p["id"] == "drawer-std-centre-body")
+    part["primitives"][0]["size"][0] += 0.001
+    path.write_text(json.dumps(doc))
+    changed = Catalog.load(built_catalog.root)
+    assert changed.task_digest("push") != catalog.task_digest("push")
+    assert changed.task_digest("screw") == catalog.task_digest("screw")
+
+
+def test_records_of_another_catalog_are_refused(catalog):
+    from a3d_bench.parts.catalog import CatalogMismatch
+
+    catalog.check_record("screw", "1.0.0", None, "dataset x")  # same screw content: accepted
+    catalog.check_record("push", catalog.catalog_version, catalog.task_digest("push"), "dataset x")
+    with pytest.raises(CatalogMismatch, match=r"dataset x was made on catalog 1.0.0 whose push furniture differs "
+                                              r"from this catalog 1.1.0"):
+        catalog.check_record("push", "1.0.0", None, "dataset x")
+    with pytest.raises(CatalogMismatch, match="records catalog '0.9' and no digest"):
+        catalog.check_record("pull", "0.9", None, "run y")
 
 
 def test_variants_really_differ_in_geometry(catalog):

@@ -30,7 +30,7 @@ def test_assets_render(tmp_path):
     from PIL import Image
 
     img = Image.open(out)
-    assert img.size[0] == 8 * 48
+    assert img.size[0] == 12 * 48
 
 
 def test_dataset_list_marks_card_only_datasets():

@@ -24,7 +24,7 @@ from pathlib import Path
 from tqdm.auto import tqdm
 
 from ..methods import list_methods, make_method
-from ..parts.catalog import SPLIT_NAMES
+from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from .chunks import chunk_name, enough, finished_chunks
 from .schema import DatasetError
@@ -93,6 +93,7 @@ class GenerateConfig:
         d.pop("workers")
         d.pop("out")
         d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
+        d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d
 
 

@@ -1,7 +1,8 @@
 """The finished dataset on disk: merging chunks into data.h5, the manifest, the card, validation.
 
 data.h5: one dataset per schema field, first axis = sample, chunked (64 samples) and gzip
-compressed; attributes: schema_version, config (json), code_version, catalog_version, task, split.
+compressed; attributes: schema_version, config (json), code_version, catalog_version, catalog_digest
+(the task's content in the catalog: Catalog.task_digest), task, split.
 manifest.json: counts, success ratio, sizes and the sha256 of data.h5.
 """
 from __future__ import annotations
@@ -58,7 +59,9 @@ def finalize(cfg, chunk_dir: Path) -> Path:
         f.attrs["schema_version"] = SCHEMA_VERSION
         f.attrs["config"] = json.dumps(cfg.identity(), sort_keys=True)
         f.attrs["code_version"] = __version__
-        f.attrs["catalog_version"] = Catalog.load().catalog_version
+        catalog = Catalog.load()
+        f.attrs["catalog_version"] = catalog.catalog_version
+        f.attrs["catalog_digest"] = catalog.task_digest(cfg.task)
         f.attrs["task"], f.attrs["split"] = cfg.task, cfg.split
     os.replace(tmp, d / "data.h5")
     write_manifest(d)
@@ -84,6 +87,8 @@ def write_manifest(d: Path) -> dict:
                "catalog_version": str(f.attrs["catalog_version"]), "task": str(f.attrs["task"]),
                "split": str(f.attrs["split"]), "config": json.loads(f.attrs["config"]), **_counts(f),
                "points_per_part": int(f["points"].shape[2])}
+        if "catalog_digest" in f.attrs:  # datasets before catalog 1.1.0 name only the version
+            man["catalog_digest"] = str(f.attrs["catalog_digest"])
     man.update(bytes=path.stat().st_size, bytes_per_sample=path.stat().st_size / max(1, man["samples"]),
                sha256=sha256_file(path), file="data.h5")
     tmp = d / "manifest.json.tmp"

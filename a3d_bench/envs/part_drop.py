@@ -27,13 +27,14 @@ class PartDropEnv(UnscoredEnv):
     SUPPORTED_ROBOTS = ["a3d_support_gripper"]
 
     def __init__(self, *args, part_ids: list[str], catalog: Catalog | None = None, drop_height: float = 0.01,
-                 spacing: float = 1.5, camera_size: int = 160, **kwargs):
+                 spacing: float = 1.5, camera_size: int = 160, table_margin: float = 0.5, **kwargs):
         self.catalog = catalog or Catalog.load()
         self.part_specs = [self.catalog.part(p) for p in part_ids]
         self.drop_height = drop_height
         self.spacing = spacing
         self.cols = max(1, math.ceil(math.sqrt(len(part_ids))))
         self.camera_size = camera_size
+        self.table_margin = table_margin  # beyond the grid; the contact sheet widens it to fill every view
         super().__init__(*args, robot_uids="a3d_support_gripper", **kwargs)
 
     def cell(self, i: int) -> np.ndarray:
@@ -61,7 +62,7 @@ class PartDropEnv(UnscoredEnv):
 
     def _load_scene(self, options: dict):
         rows = math.ceil(len(self.part_specs) / self.cols)
-        half = (self.cols * self.spacing / 2 + 0.5, rows * self.spacing / 2 + 0.5)
+        half = (self.cols * self.spacing / 2 + self.table_margin, rows * self.spacing / 2 + self.table_margin)
         build_table(self.scene, center=((self.cols - 1) * self.spacing / 2, (rows - 1) * self.spacing / 2),
                     half_xy=half)
         self.parts = [build_part(self.scene, self.catalog, s.id, f"part{i}", self._start_pose(i))
@@ -75,6 +76,18 @@ class PartDropEnv(UnscoredEnv):
             part.set_pose(self._start_pose(i))
             part.set_linear_velocity(torch.zeros(3))
             part.set_angular_velocity(torch.zeros(3))
+
+    def render_alone(self, i: int) -> np.ndarray:
+        """RGB (size, size, 3) uint8 of camera `view{i}` with every other part hidden."""
+        for j, part in enumerate(self.parts):
+            for obj in part._objs:
+                body = obj.find_component_by_type(sapien.render.RenderBodyComponent)
+                if body is not None:
+                    body.visibility = 1.0 if j == i else 0.0
+        self.scene.update_render(update_sensors=True, update_human_render_cameras=False)
+        cam = self._sensors[f"view{i}"]
+        cam.capture()
+        return cam.get_obs(rgb=True, depth=False, position=False, segmentation=False)["rgb"][0].numpy().astype(np.uint8)
 
     def part_poses(self) -> np.ndarray:
         return np.stack([p.pose.raw_pose[0].numpy() for p in self.parts])

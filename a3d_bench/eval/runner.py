@@ -120,7 +120,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         method.bind(cfg.task)
         seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
         identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
-                    "catalog_version": u.catalog.catalog_version, "a3d_bench_version": __version__}
+                    "catalog_version": u.catalog.catalog_version,
+                    "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__}
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
         store = None
         if out is not None:

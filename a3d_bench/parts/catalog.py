@@ -18,15 +18,25 @@ from .meshes import obj_bytes, part_mesh, prism_mesh
 from .spec import TASK_CATEGORIES, AssemblySpec, CatalogError, PartSpec, Primitive
 
 SCHEMA_VERSION = "1.0"
-CATALOG_VERSION = "1.0.0"
+CATALOG_VERSION = "1.1.0"
 DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "assets"
 SPLITS: dict[str, dict[str, list[str]]] = {
     "screw": {"train": ["desk"], "test": ["square_table", "round_table", "stool", "chair", "lamp"]},
-    "push": {"train": ["drawer"], "test": ["cabinet"]},
-    "pull": {"train": ["drawer"], "test": ["cabinet"]},
+    "push": {"train": ["drawer"], "test": ["cabinet", "dresser", "wardrobe"]},
+    "pull": {"train": ["drawer"], "test": ["cabinet", "dresser", "peg_block", "wardrobe"]},
     "pickup": {"train": ["basket"], "test": ["bucket", "box", "cask"]},
 }
 SPLIT_NAMES = ("train", "test")
+# task_digest() of every earlier catalog release (computed from its catalog.json), so a record that
+# names only a catalog version (datasets and checkpoints made before catalog 1.1.0) can be checked
+CATALOG_HISTORY: dict[str, dict[str, str]] = {
+    "1.0.0": {"screw": "3899dd24d836236a", "push": "c0ed9555dbc169b7", "pull": "c0ed9555dbc169b7",
+              "pickup": "af7b4699edc76ba7"},
+}
+
+
+class CatalogMismatch(CatalogError):
+    """A dataset, checkpoint or run made on other catalog content than the one loaded."""
 
 
 def sha256(path: Path) -> str:
@@ -141,6 +151,39 @@ class Catalog:
         types = set(self.splits[task][split])
         return sorted((a for a in self.assemblies.values() if task in a.tasks and a.furniture_type in types),
                       key=lambda a: a.id)
+
+    def task_digest(self, task: str) -> str:
+        """A short sha256 of everything in this catalog that a `task` episode can depend on: the task's
+        splits, its assemblies (couplings, poses) and their parts' geometry and materials. It is equal
+        across catalog versions that left the task alone (catalog 1.1.0 added push/pull/pick-up
+        furniture and left screw as in 1.0.0), so a screw dataset stays usable, a push one does not."""
+        if task not in self.splits:
+            raise CatalogError(f"unknown task category {task!r}; valid: {', '.join(TASK_CATEGORIES)}")
+        assemblies = [a for s in SPLIT_NAMES for a in self.split_assemblies(task, s)]
+        part_ids = sorted({p for a in assemblies for p in (a.base_part, a.operated_part) if p is not None})
+        parts = [{"id": p.id, "furniture_type": p.furniture_type, "role": p.role, "density": p.density,
+                  "friction": p.friction, "primitives": [q.to_json() for q in p.primitives]}
+                 for p in (self.parts[i] for i in part_ids)]
+        doc = {"splits": self.splits[task], "assemblies": [a.to_json() for a in assemblies], "parts": parts}
+        return hashlib.sha256(json.dumps(doc, sort_keys=True, default=float).encode()).hexdigest()[:16]
+
+    def check_record(self, task: str, catalog_version: str | None, catalog_digest: str | None,
+                     what: str) -> None:
+        """Refuse `what` (a dataset, checkpoint, run) made on other `task` content than this catalog's.
+        Records before catalog 1.1.0 name only a version: its digest comes from CATALOG_HISTORY."""
+        digest = catalog_digest or CATALOG_HISTORY.get(str(catalog_version), {}).get(task)
+        if digest is None and catalog_version == self.catalog_version:
+            return
+        here = self.task_digest(task)
+        if digest is None:
+            raise CatalogMismatch(f"{what} records catalog {catalog_version!r} and no digest of its {task} "
+                                  f"content, so it cannot be checked against catalog {self.catalog_version}; "
+                                  f"regenerate it with this catalog")
+        if digest != here:
+            raise CatalogMismatch(f"{what} was made on catalog {catalog_version} whose {task} furniture differs "
+                                  f"from this catalog {self.catalog_version} ({task} digest {digest} vs {here}): "
+                                  f"its episodes are other assemblies. Regenerate it with this catalog, or use "
+                                  f"the a3d-bench release that ships catalog {catalog_version}")
 
     def verify(self) -> list[str]:
         """Problems found: missing files or files whose sha256 differs from the catalog."""

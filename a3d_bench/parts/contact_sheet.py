@@ -1,4 +1,4 @@
-"""The contact sheet: every catalog part rendered by SAPIEN (CPU renderer) and labelled, as one PNG."""
+"""The contact sheet: every catalog part rendered alone by SAPIEN (CPU renderer) and labelled, as one PNG."""
 from __future__ import annotations
 
 import math
@@ -11,21 +11,23 @@ from .catalog import Catalog
 
 
 def render_parts(catalog: Catalog, part_ids: list[str], size: int = 160) -> list[np.ndarray]:
-    """One RGB image (size x size x 3, uint8) per part, rendered in a ManiSkill scene."""
+    """One RGB image (size x size x 3, uint8) per part, rendered in a ManiSkill scene with the
+    other parts hidden, on a table wide enough to fill every view (no background wedges)."""
     import gymnasium as gym
 
     from ..envs.part_drop import PartDropEnv  # noqa: F401  (registers the env)
 
     env = gym.make("A3D-PartDrop-v1", part_ids=part_ids, catalog=catalog, camera_size=size, drop_height=0.0,
-                   obs_mode="rgb", render_mode=None, sim_backend="physx_cpu", render_backend="cpu")
+                   table_margin=6.0, obs_mode="none", render_mode=None, sim_backend="physx_cpu",
+                   render_backend="cpu")
     try:
-        obs, _ = env.reset(seed=0)
-        return [obs["sensor_data"][f"view{i}"]["rgb"][0].numpy().astype(np.uint8) for i in range(len(part_ids))]
+        env.reset(seed=0)
+        return [env.unwrapped.render_alone(i) for i in range(len(part_ids))]
     finally:
         env.close()
 
 
-def contact_sheet(catalog: Catalog, out: Path, size: int = 160, cols: int = 8) -> Path:
+def contact_sheet(catalog: Catalog, out: Path, size: int = 160, cols: int = 12) -> Path:
     ids = sorted(catalog.parts, key=lambda p: (catalog.parts[p].furniture_type, p))
     images = render_parts(catalog, ids, size)
     label_h = 26

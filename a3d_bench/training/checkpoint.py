@@ -75,4 +75,12 @@ def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = N
     except RuntimeError as e:
         raise CheckpointError(f"checkpoint {path} does not match the A3D network of this code: {e}") from None
     model.eval()
+    from ..parts.catalog import Catalog, CatalogMismatch
+
+    ds = ck.get("dataset", {})
+    try:
+        Catalog.load().check_record(cfg.task, ds.get("catalog_version"), ds.get("catalog_digest"),
+                                    f"checkpoint {path} (trained on dataset {ds.get('name')} {ds.get('version')})")
+    except CatalogMismatch as e:
+        raise CheckpointError(str(e)) from None
     return model, ck

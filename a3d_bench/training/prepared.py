@@ -22,6 +22,7 @@ from tqdm.auto import tqdm
 from ..data.schema import DatasetError, check_compatible
 from ..data.store import read_manifest, resolve, validate
 from ..models.config import A3DConfig
+from ..parts.catalog import Catalog
 from ..models.inputs import build_inputs, index_inputs
 
 PREP_VERSION = 1
@@ -62,7 +63,8 @@ def dataset_identity(path) -> dict:
     cfg = man.get("config", {})
     return {"name": cfg.get("name") or f"a3d-{man['task']}-{man['split']}", "version": cfg.get("version", ""),
             "sha256": man["sha256"], "schema_version": man["schema_version"], "task": man["task"],
-            "split": man["split"], "samples": man["samples"], "path": str(d)}
+            "split": man["split"], "samples": man["samples"], "catalog_version": man.get("catalog_version"),
+            "catalog_digest": man.get("catalog_digest"), "path": str(d)}
 
 
 def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.ndarray, sp: np.ndarray,
@@ -134,6 +136,8 @@ def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64
             progress: bool = True) -> PreparedData:
     ident = dataset_identity(path)
     verify_dataset(ident)
+    Catalog.load().check_record(ident["task"], ident["catalog_version"], ident["catalog_digest"],
+                                f"dataset {ident['name']} {ident['version']}")
     if ident["task"] != cfg.task:
         raise DatasetError(f"dataset {ident['name']} {ident['version']} is for task {ident['task']!r} but the "
                            f"model is for {cfg.task!r}; use a {cfg.task} dataset (or, to train a {ident['task']} model: "

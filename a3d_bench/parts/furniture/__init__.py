@@ -95,5 +95,5 @@ def furniture_types() -> list[str]:
 
 
 def _load_builtin() -> None:
-    from . import (basket, box, bucket, cabinet, cask, chair, desk, drawer, lamp,  # noqa: F401
-                   round_table, square_table, stool)
+    from . import (basket, box, bucket, cabinet, cask, chair, desk, drawer, dresser, lamp,  # noqa: F401
+                   peg_block, round_table, square_table, stool, wardrobe)

@@ -98,6 +98,16 @@ def open_box(w: float, d: float, h: float, wall: float, open_side: str = "top") 
     return tuple(plates)
 
 
+def shifted(prims: tuple[Primitive, ...], dx: float = 0.0, dy: float = 0.0, dz: float = 0.0) -> tuple[Primitive, ...]:
+    """The same primitives translated by (dx, dy, dz) in the part frame."""
+    return tuple(Primitive(p.kind, p.size, (p.pos[0] + dx, p.pos[1] + dy, p.pos[2] + dz), p.polygon) for p in prims)
+
+
+def rail_strength(base: PartSpec, table_friction: float = 0.3) -> float:
+    """Rail friction (N): 3x the base's table friction force, so an unsupported base always slides."""
+    return round(3.0 * table_friction * base.mass * G, 3)
+
+
 def lift_assembly(ftype: str, variant: str, base: PartSpec, lift: float = 0.12) -> AssemblySpec:
     """Pick-up: the tool grasps the +x side at the top of the object and lifts by `lift` metres."""
     lo, hi = base.bounds()

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from ..spec import AssemblySpec, Coupling, PartSpec, Primitive
 from . import Param, register_furniture
-from ._shapes import G, WOOD, open_box
+from ._shapes import WOOD, open_box, rail_strength
 
 SCHEMA = {
     "width": Param(0.5, 0.3, 0.8),
@@ -36,6 +36,6 @@ def generate(variant: str, p: dict):
     travel = round(w - dw - 0.02, 4)
     asm = AssemblySpec(f"cabinet-{variant}", "cabinet", ("push", "pull"), frame.id, door.id, origin,
                        Coupling("rail", (0, 1, 0), (origin[0] + dt / 2 + 0.024, origin[1] + dw / 2 - 0.03,
-                                                    origin[2] + hz), travel, round(3.0 * 0.3 * frame.mass * G, 3)),
+                                                    origin[2] + hz), travel, rail_strength(frame)),
                        {"variant": variant})
     return [frame, door], [asm]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..spec import AssemblySpec, Coupling, PartSpec, Primitive
 from . import Param, register_furniture
-from ._shapes import G, WOOD, open_box
+from ._shapes import WOOD, open_box, rail_strength
 
 SCHEMA = {
     "width": Param(0.36, 0.2, 0.6),
@@ -21,6 +21,17 @@ VARIANTS = [
     {"name": "wide-right", "width": 0.5, "depth": 0.34, "handle": "right"},
     {"name": "tall-high", "height": 0.28, "handle": "high", "rail": 0.05},
     {"name": "shallow-low", "depth": 0.24, "height": 0.15, "handle": "low", "travel_fraction": 0.55},
+    {"name": "narrow-centre", "width": 0.24, "depth": 0.3, "height": 0.16},
+    {"name": "narrow-high", "width": 0.26, "depth": 0.28, "height": 0.24, "handle": "high", "rail": 0.03},
+    {"name": "deep-left", "width": 0.4, "depth": 0.45, "handle": "left", "travel_fraction": 0.35},
+    {"name": "deep-right", "width": 0.32, "depth": 0.42, "height": 0.22, "handle": "right"},
+    {"name": "wide-low", "width": 0.56, "depth": 0.3, "height": 0.22, "handle": "low"},
+    {"name": "thick-centre", "width": 0.38, "wall": 0.025, "rail": 0.06, "height": 0.26},
+    {"name": "thin-left", "width": 0.3, "wall": 0.01, "rail": 0.025, "height": 0.13, "handle": "left"},
+    {"name": "square-high", "width": 0.34, "depth": 0.34, "height": 0.3, "handle": "high", "rail": 0.045},
+    {"name": "long-travel", "depth": 0.36, "height": 0.18, "travel_fraction": 0.65},
+    {"name": "short-right", "width": 0.44, "depth": 0.26, "handle": "right", "travel_fraction": 0.25},
+    {"name": "low-wide-centre", "width": 0.5, "depth": 0.28, "height": 0.12, "rail": 0.03},
 ]
 
 
@@ -47,6 +58,6 @@ def generate(variant: str, p: dict):
     travel = round(p["travel_fraction"] * bd, 4)
     asm = AssemblySpec(f"drawer-{variant}", "drawer", ("push", "pull"), body.id, box.id, origin,
                        Coupling("rail", (1, 0, 0), (origin[0] + bd / 2 + 0.03, hy, origin[2] + bh / 2 + hz), travel,
-                                round(3.0 * 0.3 * body.mass * G, 3)),
+                                rail_strength(body)),
                        {"variant": variant, "handle": p["handle"]})
     return [body, box], [asm]
