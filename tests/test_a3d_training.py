@@ -176,11 +176,17 @@ def test_shipped_screw_checkpoint_matches_its_card():
     path = default_checkpoint("screw")
     card = json.loads(path.with_suffix(".json").read_text())
     assert path.stat().st_size < 50e6
-    model, ck = load_model(path, task="screw")
+    # trained on benchmark 0.1 data: refused on benchmark 0.3 unless asked for explicitly
+    with pytest.raises(CheckpointError, match=r"benchmark version 0.1, this is benchmark 0.3.*allow_other_benchmark=true"):
+        load_model(path, task="screw")
+    with pytest.raises(CheckpointError, match="benchmark version 0.1"):
+        make_method("a3d").bind("screw")
+    model, ck = load_model(path, task="screw", allow_other_benchmark=True)
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
     assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
-    m = make_method("a3d")
+    m = make_method("a3d", allow_other_benchmark=True)
     m.bind("screw")
+    assert m.config()["trained_on_benchmark"] == "0.1" and m.config()["allow_other_benchmark"]
     assert m.model.cfg == model.cfg
     with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
         make_method("a3d").bind("push")

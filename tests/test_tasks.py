@@ -38,9 +38,18 @@ def test_unsupported_base_fails_and_moves(task_env):
         assert first.max_translation > u.cfg.max_translation or first.max_rotation > u.cfg.max_rotation
 
 
-def test_heuristic_succeeds_in_a_majority(task_env):
-    task, env = task_env
-    assert rate(env, make_method("heuristic"), SEEDS) >= 0.5, task
+def test_heuristic_succeeds_in_a_majority_with_nominal_physics(task_env):
+    """The geometry works: with every hidden parameter at its nominal value (a v0.2-like episode)
+    the heuristic's static rule holds in most episodes (with the hidden draws it is meant to fail
+    often: docs/results.md)."""
+    task, _ = task_env
+    # at its nominal torque the v0.3 screw needs more than the 8 N press (by design: pressing alone
+    # must not win across the torque range); on a loose thread the press holds
+    env = make_env(task, "train", {"hidden": "none", **({"strength_scale": 0.6} if task == "screw" else {})})
+    try:
+        assert rate(env, make_method("heuristic"), SEEDS) >= 0.5, task
+    finally:
+        env.close()
 
 
 def test_support_next_to_the_operation_point_fails(task_env):
@@ -86,7 +95,8 @@ def test_observation_contract(task_env):
     local = obs.base_points[:, :3] @ T[:3, :3].T + T[:3, 3]
     assert np.all(local >= lo - 0.01) and np.all(local <= hi + 0.01)
     assert obs.p_op.shape == (3,) and obs.tool_state.shape == (7,)
-    assert abs(np.linalg.norm(obs.op_direction) - 1) < 1e-6
+    assert obs.tool_grasp.shape == (7,) and abs(np.linalg.norm(obs.tool_grasp[3:]) - 1) < 1e-6
+    assert set(obs) == {"points", "p_op", "tool_state", "tool_grasp"}
 
 
 class Garbage(SupportMethod):

@@ -21,7 +21,7 @@ def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg)
     has = isinstance(act, SupportAction)
     g_d = max(res.max_translation / cfg.max_translation, res.max_rotation / cfg.max_rotation)
     return {
-        "points": pts, "n_parts": len(obs.points), "p_op": obs.p_op, "op_direction": obs.op_direction,
+        "points": pts, "n_parts": len(obs.points), "p_op": obs.p_op, "op_direction": attempt.op_direction,
         "tool_state": obs.tool_state, "has_support": has,
         "support_point": act.point if has else np.zeros(3),
         "support_rotation": act.rotation.reshape(-1) if has else np.zeros(9),

@@ -30,7 +30,8 @@ FIELDS: tuple[Field, ...] = (
     Field("points", (2, "N", 6), "float32", "per-part world-frame xyz + unit normal before the attempt (base, operated)"),
     Field("n_parts", (), "int8", "1 (pick-up: base only) or 2"),
     Field("p_op", (3,), "float32", "operation point (world, m)"),
-    Field("op_direction", (3,), "float32", "unit direction of the tool's motion"),
+    Field("op_direction", (3,), "float32", "label (privileged, not in the observation since v0.3): unit direction of "
+                                           "the tool's motion"),
     Field("tool_state", (7,), "float32", "pose of what the tool holds [xyz, qw qx qy qz]"),
     Field("has_support", (), "bool", "false when the sampler chose no support"),
     Field("support_point", (3,), "float32", "p_sp (world, m); zeros without support"),

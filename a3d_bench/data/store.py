@@ -15,7 +15,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .. import __version__
+from .. import BENCHMARK_VERSION, __version__, benchmark_of
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
@@ -59,6 +59,7 @@ def finalize(cfg, chunk_dir: Path) -> Path:
         f.attrs["schema_version"] = SCHEMA_VERSION
         f.attrs["config"] = json.dumps(cfg.identity(), sort_keys=True)
         f.attrs["code_version"] = __version__
+        f.attrs["benchmark_version"] = BENCHMARK_VERSION
         catalog = Catalog.load()
         f.attrs["catalog_version"] = catalog.catalog_version
         f.attrs["catalog_digest"] = catalog.task_digest(cfg.task)
@@ -87,6 +88,7 @@ def write_manifest(d: Path) -> dict:
                "catalog_version": str(f.attrs["catalog_version"]), "task": str(f.attrs["task"]),
                "split": str(f.attrs["split"]), "config": json.loads(f.attrs["config"]), **_counts(f),
                "points_per_part": int(f["points"].shape[2])}
+        man["benchmark_version"] = str(f.attrs.get("benchmark_version", benchmark_of(man["code_version"])))
         if "catalog_digest" in f.attrs:  # datasets before catalog 1.1.0 name only the version
             man["catalog_digest"] = str(f.attrs["catalog_digest"])
     man.update(bytes=path.stat().st_size, bytes_per_sample=path.stat().st_size / max(1, man["samples"]),

@@ -24,6 +24,7 @@ class AttemptRecord:
     result: object  # AttemptResult
     method_time: float
     source: str = ""  # which sampler chose the action (a hybrid sampler's `last_source`, else the method)
+    op_direction: np.ndarray | None = None  # privileged label: the operation's true direction
 
     def row(self) -> dict:
         r = self.result.summary()
@@ -42,6 +43,7 @@ class EpisodeRecord:
     assembly: str
     furniture_type: str
     attempts: list[AttemptRecord] = field(default_factory=list)
+    hidden: dict = field(default_factory=dict)  # the episode's hidden draw (labels, never observed)
 
     @property
     def success(self) -> bool:
@@ -54,7 +56,8 @@ class EpisodeRecord:
                 "attempts": len(self.attempts),
                 "final_reason": self.attempts[-1].result.reason if self.attempts else "",
                 "max_translation": max((a.result.max_translation for a in self.attempts), default=0.0),
-                "max_rotation": max((a.result.max_rotation for a in self.attempts), default=0.0)}
+                "max_rotation": max((a.result.max_rotation for a in self.attempts), default=0.0),
+                **{f"hidden_{k}": v for k, v in sorted(self.hidden.items())}}
 
 
 def episode_seed(base_seed: int, round_index: int, episode_index: int) -> int:
@@ -66,7 +69,8 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
     u = env.unwrapped
     obs, info = env.reset(seed=seed)
     method.reset(seed)
-    rec = EpisodeRecord(seed, info["assembly"], info["furniture_type"])
+    rec = EpisodeRecord(seed, info["assembly"], info["furniture_type"], hidden=dict(info.get("hidden", {})))
+    op_direction = info.get("op_direction")
     context: list[ContextEntry] = []
     for k in range(u.cfg.max_attempts):
         t0 = time.perf_counter()
@@ -81,7 +85,8 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
         next_obs, _, done, _, info = env.step(decision.action)
         res = info["result"]
         source = getattr(method, "last_source", "") or method.name
-        rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt, source))
+        rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt, source, op_direction))
+        op_direction = info.get("op_direction")
         if res.success or done:
             break
         action = decision.action if isinstance(decision.action, SupportAction) else None

@@ -21,7 +21,7 @@ import gymnasium as gym
 import pandas as pd
 from tqdm.auto import tqdm
 
-from .. import __version__
+from .. import BENCHMARK_VERSION, __version__
 from ..results import write_tables
 from ..methods import list_methods, make_method
 from ..methods.registry import check_method_args
@@ -121,7 +121,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
         identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
                     "catalog_version": u.catalog.catalog_version,
-                    "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__}
+                    "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
+                    "benchmark_version": BENCHMARK_VERSION}
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
         store = None
         if out is not None:

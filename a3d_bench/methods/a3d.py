@@ -37,8 +37,9 @@ class A3DSupport(SupportMethod):
     use_context = True
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
-                 proposals: int | None = None):
+                 proposals: int | None = None, allow_other_benchmark: bool = False):
         self.checkpoint = checkpoint
+        self.allow_other_benchmark = bool(allow_other_benchmark)
         self.seed = int(seed)
         self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
         self.model = None
@@ -55,7 +56,7 @@ class A3DSupport(SupportMethod):
             raise CheckpointError(f"no A3D checkpoint for task {task!r} at {path}; shipped: "
                                     f"{', '.join(shipped) or 'none'}; train one with `a3d-bench train` and pass "
                                     f"--method-arg checkpoint=PATH")
-        self.model, self.meta = load_model(path, task=task)
+        self.model, self.meta = load_model(path, task=task, allow_other_benchmark=self.allow_other_benchmark)
         self.task = task
         self.path = path
 
@@ -97,7 +98,12 @@ class A3DSupport(SupportMethod):
              "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
              "use_topk": self.use_topk, "use_context": self.use_context}
         if self.meta:
+            from ..training.checkpoint import checkpoint_benchmark
+
             c["dataset"] = self.meta.get("dataset")
+            c["trained_on_benchmark"] = checkpoint_benchmark(self.meta)
+        if self.allow_other_benchmark:
+            c["allow_other_benchmark"] = True
         return c
 
 

@@ -7,11 +7,15 @@ push/pull: block the base on the face it is dragged toward (outward normal along
 pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp,
          fingers opening along the radial direction (across the wall).
 Points within `avoid_radius` of an earlier failed support are skipped (simple use of context).
+The axes come from what the robot knows about its own tool (the observation's tool grasp pose,
+whose approach axis is the screw axis / the rail axis): never the hidden state (the thread's
+hand, a rail's asymmetry, a load's centre of mass), which a static rule cannot know.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from ..geometry import quat_to_mat
 from ..tasks.support import SupportAction, make_action, rotation_from_axes
 from .base import Decision, SupportMethod
 from .registry import register_method
@@ -30,11 +34,23 @@ def tilt_up(n: np.ndarray, elevation_deg: float) -> np.ndarray:
     return out
 
 
+def tool_motion_axis(obs) -> np.ndarray:
+    """The operation's axis as the tool knows it: screw: the leg axis (sign unknown: the thread's
+    hand is hidden); push / pull: the direction the tool moves the part (pull: out of the base, the
+    way the hand faces from; push: in); pick-up: up."""
+    if obs.task == "pickup":
+        return UP.copy()
+    approach = quat_to_mat(np.asarray(obs.tool_grasp[3:], dtype=np.float64))[:, 2]  # the TCP's z
+    if obs.task == "push":
+        return approach
+    return -approach  # pull: back along the approach; screw: the axis the hand came down along
+
+
 def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
     """Per-point score (higher = better, -inf = not allowed) and per-point direction, for obs.task."""
     pts = obs.base_points.astype(np.float64)
     xyz, nrm = pts[:, :3], pts[:, 3:6]
-    f = np.asarray(obs.op_direction, dtype=np.float64)
+    f = tool_motion_axis(obs)
     rel = xyz - obs.p_op
     dirs = nrm.copy()
     if obs.task == "screw":

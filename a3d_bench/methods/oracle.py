@@ -1,7 +1,9 @@
 """`oracle`: tries many candidate supports from the saved simulator state and executes the best.
 
-Candidates: `n_random` random supports plus the heuristic's top points with jittered
-directions. Each is simulated from a snapshot of the env and scored by its reward (ties:
+Candidates: `n_random` random supports, the heuristic's top points with jittered
+directions, and `n_spread` points spread over the base (the cloud's farthest-point prefix), each
+approached along its normal raised to 45 deg: blocks from every side (rims, faces, both turning
+senses), which random draws reach only by luck. Each is simulated from a snapshot of the env and scored by its reward (ties:
 smaller base motion). The headroom ceiling of the benchmark, and later a data source.
 """
 from __future__ import annotations
@@ -10,7 +12,7 @@ import numpy as np
 
 from ..tasks.support import make_action
 from .base import Decision, SupportMethod
-from .heuristic import heuristic_scores
+from .heuristic import heuristic_scores, tilt_up
 from .random import perturb_direction
 from .registry import register_method
 
@@ -18,11 +20,11 @@ from .registry import register_method
 @register_method("oracle")
 class OracleSupport(SupportMethod):
     name = "oracle"
-    arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None)}
+    arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None)}
     needs_env = True
 
-    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8):
-        self.seed, self.n_random, self.n_heuristic = seed, n_random, n_heuristic
+    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16):
+        self.seed, self.n_random, self.n_heuristic, self.n_spread = seed, n_random, n_heuristic, n_spread
         self.rng = np.random.default_rng(seed)
 
     def reset(self, episode_seed: int) -> None:
@@ -39,6 +41,9 @@ class OracleSupport(SupportMethod):
         for k, i in enumerate(top[:: max(1, len(top) // max(1, self.n_heuristic))][: self.n_heuristic]):
             d = dirs[i] if k == 0 else perturb_direction(dirs[i], 20.0, self.rng)
             out.append(make_action(pts[i, :3], d))
+        spread = pts[: self.n_spread]  # the cloud is in farthest-point order: a prefix is spread out
+        for p, d in zip(spread[:, :3], tilt_up(spread[:, 3:6], 45.0)):
+            out.append(make_action(p, d))
         return out
 
     def act(self, obs, context, env=None) -> Decision:
@@ -57,4 +62,5 @@ class OracleSupport(SupportMethod):
         return Decision(best, candidates=np.asarray(pts))
 
     def config(self) -> dict:
-        return {"seed": self.seed, "n_random": self.n_random, "n_heuristic": self.n_heuristic}
+        return {"seed": self.seed, "n_random": self.n_random, "n_heuristic": self.n_heuristic,
+                "n_spread": self.n_spread}

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sapien
 import torch
+from gymnasium.utils import seeding
 from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
@@ -43,7 +44,9 @@ from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
 from .config import TaskConfig
+from .hidden_physics import HiddenDynamics
 from .observation import Observation, PartNotVisible, fuse_camera_points
+from .spaces import action_space, observation_space
 from .support import InvalidAction, validate_action
 from .support_execution import GRIPPER_PARK, SupportGripperExecution
 from .tool_mount import ToolArmMount
@@ -53,7 +56,7 @@ TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
 FINGER_PAIR_BIT = 30  # PhysX group-2 bit: shapes sharing it never collide (the support's two fingers)  # load pose only: every episode mounts the arm at its operation
 
 
-@dataclass
+@dataclass(eq=False)
 class AttemptResult:
     """The outcome of one support attempt (what the protocol records)."""
 
@@ -77,6 +80,9 @@ class AttemptResult:
         d["m"] = self.m.reshape(-1).tolist()
         return d
 
+    def __eq__(self, other) -> bool:  # field by field, the (3, 4) array `m` included
+        return isinstance(other, AttemptResult) and self.summary() == other.summary()
+
 
 @dataclass
 class Assembly:
@@ -88,7 +94,7 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
-class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
+class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -101,6 +107,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         self.cfg = config or self.default_config
         if not isinstance(self.cfg, TaskConfig):
             raise TypeError(f"config must be a TaskConfig, got {type(self.cfg).__name__}")
+        self._check_hidden_config()
         self.catalog = catalog or Catalog.load()
         self.split = split
         specs = self.catalog.split_assemblies(self.task_category, split)
@@ -127,8 +134,20 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         kwargs.setdefault("sim_backend", "physx_cpu")
         self.SUPPORTED_ROBOTS = [("panda", support)]  # this instance's support-gripper class
         self._constructed = False  # BaseEnv.__init__ calls reset() and wants its own obs format
+        n_parts = 1 if self.task_category == "pickup" else 2
+        self._observation_space = observation_space(n_parts, self.cfg.points_per_part)
         super().__init__(*args, robot_uids=("panda", support), **kwargs)
         self._constructed = True
+        self.action_space = self.single_action_space = action_space()
+
+    @property
+    def observation_space(self):
+        """The Gymnasium space of what reset() and step() return (an `Observation` dict)."""
+        return self._observation_space
+
+    @property
+    def single_observation_space(self):
+        return self._observation_space
 
     # ------------------------------------------------------------------ scene
     @property
@@ -185,6 +204,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
             spec = self.specs[ids.index(options["assembly"])]
         else:
             spec = self.specs[int(self._rng.integers(len(self.specs)))]
+        self._draw_hidden()
         base = build_part(self.scene, self.catalog, spec.base_part, "base", HOLD_POSE)
         operated = None
         if spec.operated_part is not None:
@@ -199,6 +219,7 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     def _after_reconfigure(self, options):
         super()._after_reconfigure(options)
         self.active.joint = self._make_coupling(self.active)
+        self._record_nominal_physics()
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
@@ -225,10 +246,12 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     def reset(self, seed=None, options=None):
         if isinstance(seed, (list, tuple)):  # ManiSkill passes a list (one per parallel env)
             seed = seed[0]
-        if seed is None:
-            seed = int(np.random.SeedSequence().entropy % (2**31))
+        if seed is None:  # as Gymnasium: continue the generator of the last seeded reset, if any
+            gen = getattr(self, "_np_random", None)
+            seed = int(gen.integers(2**31)) if gen is not None else int(np.random.SeedSequence().entropy % (2**31))
         self._a3d_seed = int(seed)
         self._rng = np.random.default_rng(self._a3d_seed)
+        self._np_random, _ = seeding.np_random(self._a3d_seed)  # Gymnasium's env.np_random, as gym.Env.reset sets it
         out = super().reset(seed=seed, options=options)
         if not self._constructed:
             return out
@@ -253,6 +276,9 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         self._mount_tool_arm()
         for _ in range(int(0.2 * self.cfg.sim_freq)):  # let contacts settle
             self.scene.step()
+        # the hidden draw acts from here on: the parts settled with nominal physics, so nothing of
+        # the draw shows in the first observation (a heavier base would sink a micrometre deeper)
+        self.set_hidden(self.hidden)
 
     def _place(self, a: Assembly, base_pose: sapien.Pose):
         a.base.set_pose(base_pose)
@@ -282,7 +308,8 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         points = fuse_camera_points(frames, ids, self.cfg.points_per_part, seed)
         names = tuple(s for s in (self.active.spec.base_part, self.active.spec.operated_part) if s)
         self._cached_obs = ((self._a3d_seed, self.attempt_index), points[0])
-        return Observation(points, self.operation_point(), self.tool_state(), self.operation_direction(), names,
+        g = self.tool_grasp()
+        return Observation(points, self.operation_point(), self.tool_state(), np.r_[g.p, g.q], names,
                            self.task_category, self.tool_arm_chain())
 
     def get_rgb_views(self) -> dict[str, np.ndarray]:
@@ -320,13 +347,15 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
     def snapshot(self) -> dict:
         """Everything needed to re-run an attempt from here (the oracle's what-if)."""
         return {"sim": self.get_state_dict(), "progress": self.progress, "attempt": self.attempt_index,
-                "done": self.episode_done, "cache": getattr(self, "_cached_obs", None), "task": self._task_state()}
+                "done": self.episode_done, "cache": getattr(self, "_cached_obs", None), "task": self._task_state(),
+                "hidden": dict(self.hidden)}
 
     def restore(self, snap: dict) -> None:
         self.set_state_dict(snap["sim"])
         self.progress, self.attempt_index, self.episode_done = snap["progress"], snap["attempt"], snap["done"]
         self._cached_obs = snap["cache"]
         self._restore_task_state(snap["task"])
+        self.set_hidden(snap["hidden"])
 
     def _task_state(self):
         return None
@@ -350,14 +379,18 @@ class A3DSupportEnv(SupportGripperExecution, ToolArmMount, UnscoredEnv):
         try:
             obs = self.observe()
         except PartNotVisible as e:  # the attempt threw a part out of every camera: the episode ends
-            obs, self.episode_done = None, True
+            # with an all-zero cloud (still an element of the observation space)
+            self.episode_done = True
             info["observation_error"] = str(e)
+            g = self.tool_grasp()
+            obs = Observation(np.zeros(self._observation_space["points"].shape, np.float32), self.operation_point(),
+                              self.tool_state(), np.r_[g.p, g.q], (), self.task_category)
         return obs, result.reward, self.episode_done, False, info
 
     def _info(self, result: AttemptResult | None = None) -> dict:
         return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
                 "attempt": self.attempt_index, "seed": self._a3d_seed, "result": result,
-                "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted,
+                "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted, **self.privileged(),
                 "tool_ik_failures": self.tool_arm.ik_failures if self.tool_arm is not None else 0}
 
     def run_attempt(self, action) -> AttemptResult:

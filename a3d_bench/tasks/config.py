@@ -59,6 +59,9 @@ class TaskConfig:
     yaw_range: float = 180.0            # deg, uniform in [-yaw_range, yaw_range]
     reward_alpha: float = 1.0
     reward_beta: float = 1.0
+    # hidden episode parameters (tasks/hidden.py): "all" drawn from the task's prior (the benchmark),
+    # "none" all nominal, or comma-separated names drawn (the rest nominal)
+    hidden: str = "all"
     extra: dict = field(default_factory=dict)
 
     def __post_init__(self):

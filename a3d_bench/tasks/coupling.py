@@ -55,14 +55,38 @@ def screw_joint(scene, base, operated, anchor, axis, operated_pos, torque: float
     return j
 
 
-def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: float):
-    """Operated part on rails along `axis` (base frame) with rail friction `force`."""
-    q = frame_with_x_along(axis)
+def set_twist_friction(joint, torque: float, dt: float) -> None:
+    """Change a screw joint's thread friction (N m) in a live scene."""
+    joint.set_drive_property_twist(0.0, BIG, torque * dt)
+
+
+def rail_frame(axis) -> list[float]:
+    """Quaternion (wxyz) of a rail joint frame: x up (the D6 twist = the base's yaw about the rail
+    carriage), z along the horizontal rail `axis` (the free, friction-driven slide)."""
+    z = np.asarray(axis, dtype=float)
+    z /= np.linalg.norm(z)
+    x = np.array([0.0, 0.0, 1.0])
+    if abs(z @ x) > 1e-6:
+        raise ValueError(f"rail axis {axis} is not horizontal")
+    return mat_to_quat(np.stack([x, np.cross(z, x), z], axis=1)).tolist()
+
+
+def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: float, yaw_stiffness: float):
+    """Operated part on rails along `axis` (base frame) with rail friction `force`; the base may yaw
+    about the carriage against `yaw_stiffness` (N m / rad: the rails' play), every other relative
+    motion is locked."""
+    q = rail_frame(axis)
     j = make_d6(scene, base, sapien.Pose(p=list(operated_pos), q=q), operated, sapien.Pose(q=q))
-    j.set_limit_x(-BIG, BIG)
-    j.set_drive_property_x(0.0, BIG, force * dt)
+    j.set_limit_z(-BIG, BIG)
+    set_rail_friction(j, force, dt)
+    j.set_drive_property_twist(yaw_stiffness, 0.1 * yaw_stiffness + 0.05)
     j.set_drive_velocity_target(np.zeros(3, dtype=np.float32), np.zeros(3, dtype=np.float32))
     return j
+
+
+def set_rail_friction(joint, force: float, dt: float) -> None:
+    """Change a rail joint's friction (N) in a live scene."""
+    joint.set_drive_property_z(0.0, BIG, force * dt)
 
 
 def set_kinematic_target(actor, pose: sapien.Pose) -> None:

@@ -17,10 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .config import ConfigError
+
 HIDDEN_STREAM = 0x48494444  # the hidden draw's own stream: np.random.default_rng([seed, HIDDEN_STREAM])
 
 
-class HiddenConfigError(ValueError):
+class HiddenConfigError(ConfigError):
     """A `hidden` selection naming parameters the task does not have."""
 
 
@@ -50,6 +52,13 @@ class HiddenParam:
     def describe(self) -> str:
         dist = (f"one of {list(self.choices)}" if self.choices else f"uniform [{self.lo:g}, {self.hi:g}]")
         return f"{self.name}: {dist}, nominal {self.nominal:g}. {self.doc}"
+
+
+# applied to every task's base part and the table (tasks/hidden_physics.py)
+BASE_HIDDEN = (
+    HiddenParam("mass_scale", 1.0, 0.7, 1.4, doc="the base's mass and inertia / the catalog's"),
+    HiddenParam("friction_scale", 1.0, 0.7, 1.3, doc="the base's and the table's friction / nominal"),
+)
 
 
 def selected(prior: tuple[HiddenParam, ...], hidden: str) -> set[str]:

@@ -1,37 +1,44 @@
 """Fusing the four cameras into one world-frame, per-part, farthest-point-ordered point cloud."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..point_sampling import farthest_point_order
 
 
-@dataclass(frozen=True)
-class Observation:
-    """What a method sees before an attempt (all world frame, metres).
+OBSERVATION_KEYS = ("points", "p_op", "tool_state", "tool_grasp")
 
-    points: (P, N, 6) xyz + unit normal per part, part 0 = base, part 1 = operated (if any);
-    p_op: (3,) operation point; tool_state: (7,) tool (operated part) pose [xyz, wxyz quaternion];
-    op_direction: (3,) unit vector of the tool's motion at p_op (rail: travel direction; lift: up;
-    screw: the angular velocity's direction, i.e. -axis when tightening clockwise about +axis);
-    part_names: the catalog part ids in the order of `points`; task: the task category;
-    tool_arm: (L, 3) the tool arm's joint chain (link origins from its base to the TCP), for
-    visualisation; not stored in datasets (docs/dataset.md), so learned methods do not see it.
+
+class Observation(dict):
+    """What a method sees before an attempt (all world frame, metres): a dict of arrays, so it
+    is an element of the env's Gymnasium `observation_space`, with attribute access.
+
+    points: (P, N, 6) float32 xyz + unit normal per part, part 0 = base, part 1 = operated (if any);
+    p_op: (3,) operation point; tool_state: (7,) pose of what the tool holds [xyz, wxyz];
+    tool_grasp: (7,) the tool hand's grasp pose (TCP [xyz, wxyz]; its z axis is the approach):
+    what a real robot knows about its own tool. Not in it (benchmark v0.3): the direction of the
+    operation and every hidden parameter (env.privileged() has them, for the oracle and labels).
+    Attributes outside the space: part_names (catalog ids in the order of `points`), task (the
+    category), tool_arm ((L, 3) the tool arm's joint chain, for visualisation; not in datasets).
     """
 
-    points: np.ndarray
-    p_op: np.ndarray
-    tool_state: np.ndarray
-    op_direction: np.ndarray
-    part_names: tuple[str, ...]
-    task: str
-    tool_arm: np.ndarray | None = None
+    def __init__(self, points, p_op, tool_state, tool_grasp, part_names: tuple[str, ...] = (), task: str = "",
+                 tool_arm: np.ndarray | None = None):
+        super().__init__(points=np.asarray(points, dtype=np.float32), p_op=np.asarray(p_op, dtype=np.float64),
+                         tool_state=np.asarray(tool_state, dtype=np.float64),
+                         tool_grasp=np.asarray(tool_grasp, dtype=np.float64))
+        self.part_names = tuple(part_names)
+        self.task = task
+        self.tool_arm = tool_arm
+
+    points = property(lambda self: self["points"])
+    p_op = property(lambda self: self["p_op"])
+    tool_state = property(lambda self: self["tool_state"])
+    tool_grasp = property(lambda self: self["tool_grasp"])
 
     @property
     def base_points(self) -> np.ndarray:
-        return self.points[0]
+        return self["points"][0]
 
 
 class PartNotVisible(RuntimeError):

@@ -1,5 +1,11 @@
-"""`A3D-PickUp-v1`: the tool grasps one side of an object and lifts; the support gripper must grasp
+"""`A3D-PickUp-v2`: the tool grasps one side of an object and lifts; the support gripper must grasp
 another point and lift with it so the object rises level.
+
+Hidden (benchmark v0.3, per episode, never observed; docs/protocol.md): a load inside the object:
+  com_offset  its centre of mass moved horizontally by this fraction of the half-extent,
+  com_angle   in this direction (deg, base frame), so a two-point lift tilts toward a side the
+              cloud does not show unless the support is on the load's side of the tool's grasp;
+  mass_scale  the object's mass (and inertia); friction_scale  the object's and the table's friction.
 
 The tool's grasp is idealised as a ball joint (translations locked, rotations free) at the
 coupling anchor, driven up at `op_speed` m/s by `amount` m. The support gripper approaches with
@@ -18,18 +24,34 @@ from ..geometry import pose_to_mat, quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv
 from .config import TaskConfig
+from ..sim.builders import rigid_component
 from .coupling import ball_joint, remove_joint, set_kinematic_target
+from .hidden import BASE_HIDDEN, HiddenParam
 
 
 OPEN, CLOSED = 0.04, -0.01
 
 
-@register_env("A3D-PickUp-v1", max_episode_steps=3)
+@register_env("A3D-PickUp-v2")  # no TimeLimit wrapper: an episode ends by its attempts (terminated)
 class PickUpEnv(A3DSupportEnv):
     task_category = "pickup"
-    env_id = "A3D-PickUp-v1"
+    env_id = "A3D-PickUp-v2"
     default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
     default_op_speed = 0.1  # m/s
+    hidden_prior = (
+        HiddenParam("com_offset", 0.0, 0.0, 0.6, doc="horizontal centre-of-mass shift / half-extent"),
+        HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),
+        HiddenParam("mass_scale", 1.0, 0.7, 2.0, doc="the object's mass and inertia / the catalog's"),
+        BASE_HIDDEN[1],
+    )
+
+    def _apply_task_hidden(self, hidden: dict) -> None:
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        half = (hi - lo)[:2] / 2
+        a = np.deg2rad(hidden["com_angle"])
+        shift = hidden["com_offset"] * np.array([half[0] * np.cos(a), half[1] * np.sin(a), 0.0])
+        nominal = self._nominal_mass[2]
+        rigid_component(self.active.base).cmass_local_pose = sapien.Pose(p=(nominal.p + shift).tolist(), q=nominal.q)
 
     def _load_task_objects(self):
         b = self.scene.create_actor_builder()

@@ -1,9 +1,18 @@
 """Shared mechanics of push and pull: the operated part (drawer box, sliding door) runs on rails.
 
 The operated part is kinematic (held by the tool) and moves along the rail axis at
-`op_speed` m/s. A D6 joint locks it to the base in every direction but the rail; the rail
-axis has a velocity drive whose force limit is the rail friction, so the moving part drags
-the free base along until something (the support) holds it.
+`op_speed` m/s. A D6 joint locks it to the base in every direction but the rail and the base's
+yaw about the carriage (the rails' play, a stiff spring); the rail axis has a velocity drive
+whose force limit is the rail friction, so the moving part drags the free base along until
+something (the support) holds it.
+
+Hidden (benchmark v0.3, per episode, never observed; docs/protocol.md):
+  rail_friction_scale  the rail friction relative to the catalog's;
+  rail_asymmetry       signed: one rail drags harder than the other, a yaw torque on the base of
+                       rail_asymmetry x rail friction x the base's half-width, its side (sign) unknown;
+                       a support on the wrong side lets the base turn about it;
+  mass_scale, friction_scale  the base's mass and the base/table friction.
+The operated part's mass has no effect here (the tool drives it kinematically), so it is not drawn.
 """
 from __future__ import annotations
 
@@ -14,18 +23,39 @@ from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv, Assembly
-from .coupling import rail_joint, set_kinematic_target
+from ..sim.builders import rigid_component
+from .coupling import rail_joint, set_kinematic_target, set_rail_friction
+from .hidden import BASE_HIDDEN, HiddenParam
+
+RAIL_YAW_STIFFNESS = 20.0  # N m / rad: the base's yaw play about the carriage
 
 
 class RailEnv(A3DSupportEnv):
     default_op_speed = 0.1  # m/s
     sign = 1.0              # +1: pull (out along the axis), -1: push (in)
     start_open = False      # push starts with the part pulled out by its travel
+    hidden_prior = (
+        HiddenParam("rail_friction_scale", 1.0, 0.7, 1.5, doc="rail friction / the catalog's"),
+        HiddenParam("rail_asymmetry", 0.0, -0.8, 0.8,
+                    doc="signed yaw torque on the base / (rail friction x half-width); sign = side"),
+    ) + BASE_HIDDEN
 
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling
         return rail_joint(self.scene, a.base, a.operated, c.axis, a.spec.operated_pos,
-                          c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq)
+                          c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq, RAIL_YAW_STIFFNESS)
+
+    def _rail_force(self) -> float:
+        return self.active.spec.coupling.strength * self.cfg.strength_scale * self.hidden["rail_friction_scale"]
+
+    def _apply_task_hidden(self, hidden: dict) -> None:
+        set_rail_friction(self.active.joint, self._rail_force(), 1.0 / self.cfg.sim_freq)
+
+    def _half_width(self) -> float:
+        """The base's half extent across the rail, horizontally (m)."""
+        lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
+        lateral = np.cross([0.0, 0.0, 1.0], self.active.spec.coupling.axis)
+        return 0.5 * float(np.abs(lateral) @ (hi - lo))
 
     def _axis_world(self) -> np.ndarray:
         return quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis)
@@ -70,10 +100,12 @@ class RailEnv(A3DSupportEnv):
         raw = actor_pose(self.active.operated)
         self._op_pose = sapien.Pose(p=raw[:3], q=raw[3:])
         self._dir = self.operation_direction()
+        self._yaw_torque = np.array([0.0, 0.0, self.hidden["rail_asymmetry"] * self._rail_force() * self._half_width()])
 
     def _operation_step(self, dt: float):
         self._op_pose = sapien.Pose(p=self._op_pose.p + self._dir * self.op_speed * dt, q=self._op_pose.q)
         set_kinematic_target(self.active.operated, self._op_pose)
+        rigid_component(self.active.base).add_force_torque(np.zeros(3), self._yaw_torque)
 
     def _measure_progress(self) -> float:
         x = self._rail_position()

@@ -1,10 +1,21 @@
-"""`A3D-Screw-v1`: the tool turns a leg (or bulb) in its hole; thread friction drags the base round.
+"""`A3D-Screw-v2`: the tool turns a leg (or bulb) in its hole; thread friction drags the base round.
 
-The operated part is kinematic (held by the tool) and turns about the screw axis at
-`op_speed` deg/s (tightening = clockwise seen from above). A D6 joint pins the base to the
-axis; the twist has a velocity drive with force limit = thread torque, a slip clutch. An
-unsupported base spins with the leg; a good support holds it so the leg turns in the hole.
-Progress = the leg's rotation relative to the base, goal = the coupling's full angle.
+Task description: the operated part is kinematic (held by the tool) and turns about the screw
+axis at `op_speed` deg/s in the direction that tightens its thread. A D6 joint pins the base to
+the axis; the twist has a velocity drive with force limit = thread torque, a slip clutch. An
+unsupported base spins with the leg; a support must hold the base so the leg turns in the hole.
+
+Randomizations: visible: the assembly (desk/table/stool/... and hole), the base's yaw and position.
+Hidden (benchmark v0.3, drawn per episode, never observed; docs/protocol.md):
+  thread_hand     +1 right-hand thread (tightening turns the leg clockwise seen from above) or -1
+                  left-hand; the base is dragged the same way, so a hand that blocks the base from
+                  the side holds only for one of the two;
+  torque_scale    the thread friction torque relative to the catalog's;
+  mass_scale      the base's mass (and inertia);
+  friction_scale  the base's and the table's friction.
+
+Success conditions: the leg turns by the coupling's full angle relative to the base (goal
+tolerance) while the base moves less than max_translation and max_rotation.
 """
 from __future__ import annotations
 
@@ -17,26 +28,43 @@ from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
 from .config import TaskConfig
-from .coupling import screw_joint, set_kinematic_target
+from .coupling import screw_joint, set_kinematic_target, set_twist_friction
+from .hidden import BASE_HIDDEN, HiddenParam
 
 GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free end
 
 
-@register_env("A3D-Screw-v1", max_episode_steps=3)
+@register_env("A3D-Screw-v2")  # no TimeLimit wrapper: an episode ends by its attempts (terminated)
 class ScrewEnv(A3DSupportEnv):
     task_category = "screw"
-    env_id = "A3D-Screw-v1"
-    # preload tuned on desks (train) so that support placement decides: see docs/results.md
-    default_config = TaskConfig(support_preload=10.0)
+    env_id = "A3D-Screw-v2"
+    # the preload is the support model's bound: calibrated so that pressing alone does not win
+    # across the hidden torque range (docs/results.md, benchmark v0.3)
+    default_config = TaskConfig(support_preload=8.0)
     default_op_speed = 180.0  # deg/s
+    hidden_prior = (
+        HiddenParam("thread_hand", 1.0, choices=(1.0, -1.0),
+                    doc="+1 right-hand (tighten clockwise seen from above), -1 left-hand"),
+        HiddenParam("torque_scale", 1.0, 0.5, 1.8, doc="thread friction torque / the catalog's"),
+    ) + BASE_HIDDEN
 
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling
         return screw_joint(self.scene, a.base, a.operated, c.anchor, c.axis, a.spec.operated_pos,
                            c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq)
 
+    def _apply_task_hidden(self, hidden: dict) -> None:
+        c = self.active.spec.coupling
+        set_twist_friction(self.active.joint, c.strength * self.cfg.strength_scale * hidden["torque_scale"],
+                           1.0 / self.cfg.sim_freq)
+
+    @property
+    def hand(self) -> float:
+        return self.hidden["thread_hand"]
+
     def operation_direction(self) -> np.ndarray:
-        return -(quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis))
+        """The leg's angular velocity direction: -axis for a right-hand thread, +axis for a left."""
+        return -self.hand * (quat_to_mat(self.base_pose()[3:]) @ np.asarray(self.active.spec.coupling.axis))
 
     def tool_grasp(self) -> sapien.Pose:
         """The tool hand on the operated part's free end, approaching along the screw axis."""
@@ -75,7 +103,7 @@ class ScrewEnv(A3DSupportEnv):
         self._prev_rel = self._relative_angle()
 
     def _operation_step(self, dt: float):
-        ang = -np.deg2rad(self.op_speed) * dt  # tighten: clockwise about +axis
+        ang = -self.hand * np.deg2rad(self.op_speed) * dt  # tighten: clockwise about +axis if right-hand
         q = [np.cos(ang / 2), *(np.sin(ang / 2) * self._axis_world)]
         self._leg_pose = sapien.Pose(p=self._leg_pose.p, q=(sapien.Pose(q=q) * sapien.Pose(q=self._leg_pose.q)).q)
         set_kinematic_target(self.active.operated, self._leg_pose)
@@ -84,4 +112,4 @@ class ScrewEnv(A3DSupportEnv):
         cur = self._relative_angle()
         delta = (cur - self._prev_rel + 180.0) % 360.0 - 180.0
         self._prev_rel = cur
-        return self.progress - delta  # tightening turns the leg negatively about the axis
+        return self.progress - self.hand * delta  # right-hand tightening turns the leg negatively

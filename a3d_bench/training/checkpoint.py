@@ -54,10 +54,29 @@ def read_checkpoint(path: Path) -> dict:
     return ck
 
 
-def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = None) -> tuple[A3DModel, dict]:
+def checkpoint_benchmark(ck: dict) -> str | None:
+    """The benchmark version of the data a checkpoint was trained on (None: unknown)."""
+    from .. import benchmark_of
+
+    ds = ck.get("dataset", {})
+    return ds.get("benchmark_version") or benchmark_of(ds.get("code_version"))
+
+
+def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = None,
+               allow_other_benchmark: bool = False) -> tuple[A3DModel, dict]:
     """The trained model (eval mode) and its checkpoint metadata; raises CheckpointError naming a
-    task or architecture mismatch. Inference-only keys (top_k, proposals) may differ."""
+    task, architecture, catalog or benchmark-version mismatch. Inference-only keys (top_k,
+    proposals) may differ. `allow_other_benchmark` runs a model trained on another benchmark
+    version's data anyway (the result is then not a benchmark number; the method config says so)."""
+    from .. import BENCHMARK_VERSION
+
     ck = read_checkpoint(path)
+    trained_on = checkpoint_benchmark(ck)
+    if trained_on != BENCHMARK_VERSION and not allow_other_benchmark:
+        raise CheckpointError(f"checkpoint {path} was trained on data of benchmark version {trained_on or 'unknown (before 0.3)'}, "
+                              f"this is benchmark {BENCHMARK_VERSION} (other physics and hidden parameters): retrain "
+                              f"it on a dataset generated with this version, or pass "
+                              f"--method-arg allow_other_benchmark=true to run it anyway (not a benchmark result)")
     cfg = A3DConfig.from_dict(ck["model_config"])
     if task is not None and cfg.task != task:
         raise CheckpointError(f"checkpoint {path} was trained for task {cfg.task!r}, not {task!r}; "

@@ -19,6 +19,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from .. import benchmark_of
 from ..data.schema import DatasetError, check_compatible
 from ..data.store import read_manifest, resolve, validate
 from ..models.config import A3DConfig
@@ -64,7 +65,9 @@ def dataset_identity(path) -> dict:
     return {"name": cfg.get("name") or f"a3d-{man['task']}-{man['split']}", "version": cfg.get("version", ""),
             "sha256": man["sha256"], "schema_version": man["schema_version"], "task": man["task"],
             "split": man["split"], "samples": man["samples"], "catalog_version": man.get("catalog_version"),
-            "catalog_digest": man.get("catalog_digest"), "path": str(d)}
+            "catalog_digest": man.get("catalog_digest"), "code_version": man.get("code_version"),
+            "benchmark_version": man.get("benchmark_version") or benchmark_of(man.get("code_version")),
+            "path": str(d)}
 
 
 def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.ndarray, sp: np.ndarray,

@@ -1,0 +1,49 @@
+"""`oracle-blind`: the oracle's search with perfect geometry and no knowledge of the episode's hidden
+parameters. Each candidate is scored by its mean reward over `n_draws` draws from the task's hidden
+prior (never the episode's own draw: the env's true parameters are put back after each what-if).
+Its first-attempt gap to `oracle` measures how much knowing the hidden state (what interaction
+reveals) can gain (docs/methods.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..tasks.hidden import draw_prior
+from .base import Decision
+from .oracle import OracleSupport
+from .registry import register_method
+
+
+@register_method("oracle-blind")
+class BlindOracleSupport(OracleSupport):
+    name = "oracle-blind"
+    arg_ranges = {**OracleSupport.arg_ranges, "n_draws": (1, None)}
+    needs_env = True
+
+    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16,
+                 n_draws: int = 4):
+        super().__init__(seed, n_random, n_heuristic, n_spread)
+        self.n_draws = n_draws
+
+    def act(self, obs, context, env=None) -> Decision:
+        if env is None:
+            raise ValueError("oracle-blind needs the env (it simulates candidates from saved state)")
+        snap = env.snapshot()  # holds the true hidden draw; restore() puts it back
+        draws = [draw_prior(env.hidden_prior, self.rng) for _ in range(self.n_draws)]
+        best, best_key, pts = None, None, []
+        for cand in self.candidates(obs):
+            rewards, valid = [], True
+            for h in draws:
+                env.set_hidden(h)
+                res = env.run_attempt(cand)
+                env.restore(snap)
+                rewards.append(res.reward)
+                valid &= res.valid
+            key = (float(np.mean(rewards)), valid)
+            pts.append(cand.point)
+            if best_key is None or key > best_key:
+                best, best_key = cand, key
+        return Decision(best, candidates=np.asarray(pts))
+
+    def config(self) -> dict:
+        return {**super().config(), "n_draws": self.n_draws}

@@ -1,0 +1,140 @@
+"""Benchmark v0.3's hidden episode parameters on real physics (CPU): drawn from the seed, applied to
+the physics, never observed; Gymnasium conformance of the four v2 ids; the blind oracle is blind."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from a3d_bench.eval.protocol import run_episode
+from a3d_bench.eval.runner import make_env
+from a3d_bench.methods import make_method
+from a3d_bench.tasks import ENV_CLASSES, TASKS, ConfigError
+from a3d_bench.tasks.hidden import draw_hidden
+
+
+@pytest.mark.parametrize("task", sorted(TASKS))
+def test_v2_ids_pass_the_gymnasium_checker(task):
+    assert TASKS[task].endswith("-v2")
+    env = make_env(task, "train", {"max_attempts": 1})
+    try:
+        check_env(env.unwrapped, skip_render_check=True)
+        obs, _ = env.reset(seed=3)
+        assert env.unwrapped.observation_space.contains(obs)
+        _, reward, terminated, truncated, _ = env.step(env.unwrapped.action_space.sample())
+        assert type(terminated) is type(truncated) is bool and isinstance(reward, float)
+    finally:
+        env.close()
+
+
+def test_same_seed_same_draw_and_draws_cover_the_prior():
+    prior = ENV_CLASSES["screw"].hidden_prior
+    assert draw_hidden(prior, 5) == draw_hidden(prior, 5)
+    draws = [draw_hidden(prior, s) for s in range(40)]
+    assert {d["thread_hand"] for d in draws} == {1.0, -1.0}
+    t = [d["torque_scale"] for d in draws]
+    assert min(t) < 0.8 and max(t) > 1.4
+    one = [draw_hidden(prior, s, "torque_scale") for s in range(40)]
+    assert all(d["thread_hand"] == 1.0 and d["mass_scale"] == 1.0 for d in one)
+    assert [d["torque_scale"] for d in one] == t  # a selection never shifts the drawn values
+    assert draw_hidden(prior, 5, "none") == {p.name: p.nominal for p in prior}
+
+
+def test_bad_hidden_selection_names_the_valid_parameters():
+    with pytest.raises(ConfigError, match=r"hidden='thread': unknown parameter\(s\) \['thread'\].*thread_hand"):
+        make_env("screw", "train", {"hidden": "thread"})
+
+
+@pytest.mark.parametrize("task", ["screw", "pickup"])
+def test_observation_carries_no_hidden_state(task):
+    """One seed under two hidden draws: identical observations before the first attempt, other labels."""
+    obs = {}
+    for hidden in ("all", "none"):
+        env = make_env(task, "train", {"hidden": hidden})
+        try:
+            o, info = env.reset(seed=2)
+            obs[hidden] = (o, info["hidden"])
+        finally:
+            env.close()
+    (a, ha), (b, hb) = obs["all"], obs["none"]
+    assert ha != hb
+    assert set(a) == set(b) == {"points", "p_op", "tool_state", "tool_grasp"}
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    assert not hasattr(a, "op_direction")
+
+
+def test_thread_hand_turns_an_unsupported_base_the_other_way():
+    env = make_env("screw", "train")
+    try:
+        u = env.unwrapped
+        yaws = {}
+        for hand in (1.0, -1.0):
+            env.reset(seed=4)
+            u.set_hidden({**u.hidden, "thread_hand": hand, "torque_scale": 1.0})
+            res = u.run_attempt(None)
+            assert res.reason == "displaced"
+            yaws[hand] = res.yaw
+        # right-hand tightening turns clockwise seen from above (negative yaw), left-hand the other way
+        assert yaws[1.0] < -1.0 and yaws[-1.0] > 1.0
+    finally:
+        env.close()
+
+
+def test_rail_asymmetry_turns_a_supported_drawer_toward_its_side():
+    env = make_env("push", "train", assemblies=["drawer-std-centre"])
+    try:
+        u = env.unwrapped
+        yaw = {}
+        for side in (1.0, -1.0):
+            obs, _ = env.reset(seed=1)
+            u.set_hidden({**u.hidden, "rail_asymmetry": side * 0.8, "rail_friction_scale": 1.5})
+            d = make_method("heuristic").act(obs, []).action
+            res = u.run_attempt(d)
+            yaw[side] = res.yaw
+        assert np.sign(yaw[1.0]) != np.sign(yaw[-1.0]) and abs(yaw[1.0]) > 0.2 and abs(yaw[-1.0]) > 0.2, yaw
+    finally:
+        env.close()
+
+
+def test_results_rows_carry_hidden_labels_and_the_oracle_blind_is_blind():
+    env = make_env("screw", "train", {"max_attempts": 1})
+    try:
+        u = env.unwrapped
+        rec = run_episode(env, make_method("none"), 6)
+        row = rec.row()
+        assert {f"hidden_{p.name}" for p in u.hidden_prior} <= set(row)
+        assert row["hidden_thread_hand"] == draw_hidden(u.hidden_prior, 6)["thread_hand"]
+        # the label: the leg's angular velocity, -axis for a right-hand thread (the desk leg axis is +z)
+        assert np.allclose(rec.attempts[0].op_direction, [0, 0, -row["hidden_thread_hand"]], atol=1e-3)
+        # the blind oracle decides the same under two different true draws; the truth survives its search
+        blind = make_method("oracle-blind", n_random=2, n_heuristic=2, n_spread=2, n_draws=2)
+        picks = []
+        for hand in (1.0, -1.0):
+            obs, _ = env.reset(seed=8)
+            truth = {**u.hidden, "thread_hand": hand}
+            u.set_hidden(truth)
+            blind.reset(8)
+            picks.append(blind.act(obs, [], env=u).action.point)
+            assert u.hidden == truth
+        assert np.allclose(picks[0], picks[1])
+    finally:
+        env.close()
+
+
+def test_oracle_uses_the_true_draw():
+    """The oracle's what-ifs run on the episode's own physics: its pick succeeds under the true draw,
+    and its search leaves the true draw in place."""
+    env = make_env("screw", "train", {"max_attempts": 1})
+    try:
+        u = env.unwrapped
+        obs, _ = env.reset(seed=0)
+        oracle = make_method("oracle")
+        oracle.reset(0)
+        act = oracle.act(obs, [], env=u).action
+        snap = u.snapshot()
+        assert u.run_attempt(act).success
+        u.restore(snap)
+        assert u.hidden == snap["hidden"]
+    finally:
+        env.close()
