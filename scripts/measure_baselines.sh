@@ -2,7 +2,7 @@
 # Measures the baseline table (docs/results.md): none, random, heuristic at EPISODES and the
 # oracle at ORACLE_EPISODES per task x split, one round, seed 0.
 # Usage: scripts/measure_baselines.sh OUT TASK...
-#   METHODS="none random heuristic oracle"  SPLITS="train test"  EPISODES=100  ORACLE_EPISODES=20
+#   METHODS="none random heuristic oracle oracle-blind"  SPLITS="train test"  EPISODES=100  ORACLE_EPISODES=20
 #   SET="key=value"  a task-config override for every cell (e.g. tool_arm_collisions=true)
 # Resumable: a cell whose summary.json exists is skipped.
 set -euo pipefail
@@ -19,7 +19,7 @@ for task in "$@"; do
     for method in $methods; do
       dir="$out/$task-$split-$method"
       [ -f "$dir/summary.json" ] && continue
-      n=$episodes; [ "$method" = oracle ] && n=$oracle_episodes
+      n=$episodes; case $method in oracle*) n=$oracle_episodes;; esac  # oracle and oracle-blind
       .venv/bin/a3d-bench evaluate --method "$method" --task "$task" --split "$split" \
         --episodes "$n" --rounds 1 --seed 0 --out "$dir" --resume --quiet "${extra[@]}"
     done

@@ -37,7 +37,8 @@ def arrays(d: Path) -> dict:
 
 def test_round_trip_fields_context_and_rewards(reference):
     man = read_manifest(reference)
-    assert man["samples"] == 6 and man["schema_version"] == "1.0" and len(man["sha256"]) == 64
+    assert man["samples"] == 6 and man["schema_version"] == "1.1" and len(man["sha256"]) == 64
+    assert man["benchmark_version"] == "0.3" and len(man["catalog_digest"]) == 16
     assert validate(reference) == []
     with h5py.File(reference / "data.h5", "r") as f:
         for fld in FIELDS:
@@ -45,6 +46,17 @@ def test_round_trip_fields_context_and_rewards(reference):
             if fld.dtype != STR:
                 assert f[fld.name].dtype == np.dtype(fld.dtype), fld.name
         assert f["points"].compression == "gzip"
+        # the hidden draw as per-row labels, equal to the episode's draw from its seed
+        from a3d_bench.tasks import ENV_CLASSES
+        from a3d_bench.tasks.hidden import draw_hidden
+
+        prior = ENV_CLASSES["screw"].hidden_prior
+        assert {k for k in f if k.startswith("hidden_")} == {f"hidden_{p.name}" for p in prior}
+        for i, seed in enumerate(f["episode_seed"][...]):
+            want = draw_hidden(prior, int(seed))
+            assert all(np.isclose(f[f"hidden_{k}"][i], v) for k, v in want.items())
+        # op_direction is the label of the true turning sense: -hand x the leg axis (+z for desks)
+        assert np.allclose(f["op_direction"][:, 2], -f["hidden_thread_hand"][...], atol=1e-3)
         assert json.loads(f.attrs["config"])["task"] == "screw"
         r = f["reward"][...]
         assert np.all((r >= 0) & (r <= 1))

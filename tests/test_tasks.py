@@ -13,6 +13,8 @@ from a3d_bench.parts.spec import CatalogError
 from a3d_bench.tasks import TASKS, ConfigError
 from a3d_bench.tasks.support import make_action
 
+from conftest import nominal_overrides
+
 SEEDS = [11, 12, 13, 14, 15, 16]
 
 
@@ -43,9 +45,7 @@ def test_heuristic_succeeds_in_a_majority_with_nominal_physics(task_env):
     the heuristic's static rule holds in most episodes (with the hidden draws it is meant to fail
     often: docs/results.md)."""
     task, _ = task_env
-    # at its nominal torque the v0.3 screw needs more than the 8 N press (by design: pressing alone
-    # must not win across the torque range); on a loose thread the press holds
-    env = make_env(task, "train", {"hidden": "none", **({"strength_scale": 0.6} if task == "screw" else {})})
+    env = make_env(task, "train", nominal_overrides(task))
     try:
         assert rate(env, make_method("heuristic"), SEEDS) >= 0.5, task
     finally:

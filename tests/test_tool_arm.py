@@ -14,6 +14,8 @@ from a3d_bench.tasks import ConfigError, TaskConfig
 from a3d_bench.tasks.base_env import TOOL_BASE
 from a3d_bench.tasks.support import make_action
 
+from conftest import nominal_overrides
+
 
 def tcp_error(u, target: sapien.Pose) -> tuple[float, float]:
     """(m, deg) between the arm's TCP and `target`, the angle modulo the hand's half-turn symmetry."""
@@ -32,7 +34,7 @@ def test_hand_stays_on_the_grasp_through_the_operation(task):
     unless something looks."""
     from a3d_bench.sim.tool_arm import ToolArm
 
-    env = make_env(task, "train")
+    env = make_env(task, "train", nominal_overrides(task))  # the heuristic holds: whole operations
     u = env.unwrapped
     errors, solves = [], []
     follow = u._follow_with_tool
@@ -69,6 +71,7 @@ def test_hand_stays_on_the_grasp_through_the_operation(task):
             assert info["tool_ik_failures"] == 0, (task, seed)
             assert 1 <= len(solves) <= 4, (task, len(solves))
             solves.clear()
+            env.reset(seed=seed)  # the same start again: the step's attempt may have moved the base
             u._follow_with_tool = looking_follow
             try:
                 u.run_attempt(action)
@@ -159,7 +162,8 @@ def test_a_part_thrown_out_of_view_ends_the_episode_not_the_run():
         env.reset(seed=0)
         u.active.base.set_pose(sapien.Pose(p=[0.0, 0.0, -5.0]))  # below the table: no camera sees it
         obs, _, done, _, info = env.step(None)
-        assert obs is None and done and "not visible" in info["observation_error"]
+        assert done and "not visible" in info["observation_error"]
+        assert u.observation_space.contains(obs) and not obs.points.any()  # an all-zero cloud
         assert info["result"].reason in {"displaced", "goal_missed", "ok"}
     finally:
         env.close()

@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 
 from ..tasks.support import SupportAction
-from .schema import FIELDS, STR, DatasetError, empty_columns, to_array
+from .schema import FIELDS, HIDDEN_PREFIX, STR, DatasetError, empty_columns, hidden_field, row_fields, to_array
 
 STR_DTYPE = h5py.string_dtype("utf-8")
 
@@ -22,7 +22,7 @@ def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg)
     g_d = max(res.max_translation / cfg.max_translation, res.max_rotation / cfg.max_rotation)
     return {
         "points": pts, "n_parts": len(obs.points), "p_op": obs.p_op, "op_direction": attempt.op_direction,
-        "tool_state": obs.tool_state, "has_support": has,
+        "tool_state": obs.tool_state, "tool_grasp": obs.tool_grasp, "has_support": has,
         "support_point": act.point if has else np.zeros(3),
         "support_rotation": act.rotation.reshape(-1) if has else np.zeros(9),
         "support_direction": act.direction if has else np.zeros(3),
@@ -33,18 +33,20 @@ def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg)
         "episode_id": episode_id, "attempt": attempt.attempt, "episode_seed": rec.seed, "sampler": sampler,
         "assembly": rec.assembly, "furniture_type": rec.furniture_type,
         "base_part": obs.part_names[0], "operated_part": obs.part_names[1] if len(obs.part_names) > 1 else "",
+        **{f"{HIDDEN_PREFIX}{k}": v for k, v in sorted(rec.hidden.items())},
     }
 
 
 def write_chunk(path: Path, rows: list[dict], n_points: int) -> None:
     """Write one episode's rows to `path` atomically (temp file, fsync, rename)."""
-    cols = empty_columns(n_points)
+    fields = row_fields(rows[0]) if rows else FIELDS
+    cols = empty_columns(n_points, fields)
     for r in rows:
         for k in cols:
             cols[k].append(r[k])
     tmp = path.with_name(path.name + ".tmp")
     with h5py.File(tmp, "w") as f:
-        for fld in FIELDS:
+        for fld in fields:
             arr = to_array(fld, cols[fld.name], n_points)
             f.create_dataset(fld.name, data=arr, dtype=STR_DTYPE if fld.dtype == STR else fld.dtype)
         f.attrs["n"] = len(rows)
@@ -57,7 +59,7 @@ def read_chunk(path: Path) -> dict[str, np.ndarray]:
     try:
         with h5py.File(path, "r") as f:
             out = {}
-            for fld in FIELDS:
+            for fld in FIELDS + tuple(hidden_field(k) for k in sorted(f) if k.startswith(HIDDEN_PREFIX)):
                 d = f[fld.name][...]
                 out[fld.name] = d.astype(str) if fld.dtype == STR else d
             return out

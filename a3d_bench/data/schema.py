@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SCHEMA_VERSION = "1.0"
+SCHEMA_VERSION = "1.1"  # 1.1 (benchmark v0.3): tool_grasp and the hidden_<name> labels
 STR = "str"
 
 
@@ -24,6 +24,10 @@ class Field:
     shape: tuple  # per-sample shape; "N" stands for points per part
     dtype: str
     doc: str
+    since: str = "1.0"  # the schema minor that added the field (older files lack it)
+
+    def required_in(self, version: str) -> bool:
+        return int(str(version).split(".")[1]) >= int(self.since.split(".")[1])
 
 
 FIELDS: tuple[Field, ...] = (
@@ -33,6 +37,7 @@ FIELDS: tuple[Field, ...] = (
     Field("op_direction", (3,), "float32", "label (privileged, not in the observation since v0.3): unit direction of "
                                            "the tool's motion"),
     Field("tool_state", (7,), "float32", "pose of what the tool holds [xyz, qw qx qy qz]"),
+    Field("tool_grasp", (7,), "float32", "the tool hand's grasp pose (TCP [xyz, qw qx qy qz], z = approach)", "1.1"),
     Field("has_support", (), "bool", "false when the sampler chose no support"),
     Field("support_point", (3,), "float32", "p_sp (world, m); zeros without support"),
     Field("support_rotation", (9,), "float32", "R row-major; R[:, 2] = -d"),
@@ -59,6 +64,16 @@ FIELDS: tuple[Field, ...] = (
     Field("operated_part", (), STR, "catalog part id of the operated part ('' for pick-up)"),
 )
 FIELD_BY_NAME = {f.name: f for f in FIELDS}
+HIDDEN_PREFIX = "hidden_"  # + a hidden parameter's name: one float32 label per row, the task's prior
+
+
+def hidden_field(name: str) -> Field:
+    return Field(name, (), "float32", "label: the episode's hidden parameter (never in the observation)", "1.1")
+
+
+def row_fields(keys) -> tuple[Field, ...]:
+    """The schema fields plus the hidden labels that rows (or a file) with these keys carry."""
+    return FIELDS + tuple(hidden_field(k) for k in sorted(keys) if k.startswith(HIDDEN_PREFIX))
 
 
 def sample_shape(f: Field, n_points: int) -> tuple:
@@ -75,8 +90,8 @@ def check_compatible(version: str, where: str) -> None:
                            f"use an a3d-bench release with schema major {major} or regenerate the dataset")
 
 
-def empty_columns(n_points: int) -> dict[str, list]:
-    return {f.name: [] for f in FIELDS}
+def empty_columns(n_points: int, fields: tuple[Field, ...] = FIELDS) -> dict[str, list]:
+    return {f.name: [] for f in fields}
 
 
 def to_array(f: Field, values: list, n_points: int) -> np.ndarray:

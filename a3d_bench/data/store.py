@@ -19,7 +19,7 @@ from .. import BENCHMARK_VERSION, __version__, benchmark_of
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
-from .schema import FIELDS, SCHEMA_VERSION, STR, DatasetError, check_compatible
+from .schema import FIELDS, HIDDEN_PREFIX, SCHEMA_VERSION, STR, DatasetError, check_compatible, hidden_field, row_fields
 
 CHUNK_ROWS = 64
 
@@ -35,12 +35,16 @@ def sha256_file(path: Path) -> str:
 def finalize(cfg, chunk_dir: Path) -> Path:
     """Merge the chunks (episode order, exactly cfg.samples rows) into data.h5, then manifest and card."""
     done = finished_chunks(chunk_dir)
-    cols: dict[str, list] = {f.name: [] for f in FIELDS}
+    cols: dict[str, list] | None = None
+    fields = FIELDS
     n, i = 0, 0
     while n < cfg.samples:
         if i not in done:
             raise DatasetError(f"episode {i} is missing from {chunk_dir}: re-run the same command to resume")
         data = read_chunk(done[i][2])
+        if cols is None:  # the hidden labels of the task, as the first chunk has them
+            fields = row_fields(data)
+            cols = {f.name: [] for f in fields}
         take = min(len(data["attempt"]), cfg.samples - n)
         for k in cols:
             cols[k].append(data[k][:take])
@@ -49,7 +53,7 @@ def finalize(cfg, chunk_dir: Path) -> Path:
     d = cfg.dataset_dir
     tmp = d / "data.h5.tmp"
     with h5py.File(tmp, "w") as f:
-        for fld in FIELDS:
+        for fld in fields:
             arr = np.concatenate(cols[fld.name])
             kw = dict(chunks=(min(CHUNK_ROWS, len(arr)),) + arr.shape[1:], compression="gzip", compression_opts=4)
             if fld.dtype == STR:
@@ -182,7 +186,10 @@ def _check_contents(f: h5py.File, man: dict) -> list[str]:
     problems: list[str] = []
     n = man["samples"]
     npts = man["points_per_part"]
-    for fld in FIELDS:
+    version = str(f.attrs.get("schema_version", SCHEMA_VERSION))
+    fields = [fld for fld in FIELDS if fld.required_in(version) or fld.name in f]
+    fields += [hidden_field(k) for k in sorted(f) if k.startswith(HIDDEN_PREFIX)]
+    for fld in fields:
         if fld.name not in f:
             problems.append(f"missing field {fld.name}")
             continue

@@ -14,7 +14,7 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset
 
-from .schema import FIELDS, STR, check_compatible
+from .schema import FIELDS, HIDDEN_PREFIX, STR, check_compatible
 from .store import read_manifest, resolve
 
 TENSOR_FIELDS = [f.name for f in FIELDS if f.dtype != STR]
@@ -30,12 +30,13 @@ class InteractionDataset(Dataset):
         self.horizon = int(horizon)
         if self.horizon < 1:
             raise ValueError(f"horizon must be >= 1, got {horizon}")
-        self.fields = fields or TENSOR_FIELDS
-        unknown = sorted(set(self.fields) - set(TENSOR_FIELDS))
-        if unknown:
-            raise ValueError(f"unknown or non-numeric field(s) {unknown}; valid: {TENSOR_FIELDS}")
         with h5py.File(self.path, "r") as f:
             check_compatible(str(f.attrs["schema_version"]), str(self.path))
+            present = [k for k in TENSOR_FIELDS if k in f] + sorted(k for k in f if k.startswith(HIDDEN_PREFIX))
+            self.fields = fields or present
+            unknown = sorted(set(self.fields) - set(present))
+            if unknown:
+                raise ValueError(f"unknown or non-numeric field(s) {unknown}; valid: {present}")
             self.attempt = f["attempt"][...].astype(np.int64)
             self.episode = f["episode_id"][...]
         self._file = None

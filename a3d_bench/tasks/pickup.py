@@ -39,9 +39,9 @@ class PickUpEnv(A3DSupportEnv):
     default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
     default_op_speed = 0.1  # m/s
     hidden_prior = (
-        HiddenParam("com_offset", 0.0, 0.0, 0.6, doc="horizontal centre-of-mass shift / half-extent"),
+        HiddenParam("com_offset", 0.0, 0.0, 0.9, doc="horizontal centre-of-mass shift / half-extent"),
         HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),
-        HiddenParam("mass_scale", 1.0, 0.7, 2.0, doc="the object's mass and inertia / the catalog's"),
+        HiddenParam("mass_scale", 1.0, 1.0, 2.5, doc="the object's mass and inertia / the catalog's (a load)"),
         BASE_HIDDEN[1],
     )
 

@@ -10,14 +10,14 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
-WORKSPACE = 2.0  # m: every point of the scene lies within this of the table centre
+WORKSPACE = 2.0  # m: a support point farther than this from the table centre cannot be on a part
 
 
 def observation_space(n_parts: int, n_points: int) -> spaces.Dict:
     pose = spaces.Box(-np.inf, np.inf, (7,), np.float64)
     return spaces.Dict({
         "points": spaces.Box(-np.inf, np.inf, (n_parts, n_points, 6), np.float32),
-        "p_op": spaces.Box(-WORKSPACE, WORKSPACE, (3,), np.float64),
+        "p_op": spaces.Box(-np.inf, np.inf, (3,), np.float64),  # a knocked part may be anywhere
         "tool_state": pose,
         "tool_grasp": pose,
     })
