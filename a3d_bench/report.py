@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 TASK_ORDER = ["screw", "push", "pull", "pickup"]
-METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle"]
+METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle-blind", "oracle"]
 
 
 SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
