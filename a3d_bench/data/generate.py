@@ -141,14 +141,15 @@ def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
     d = cfg.dataset_dir
     d.mkdir(parents=True, exist_ok=True)
     cfg_path = d / "generate-config.json"
+    ident = cfg.identity()  # once: it loads the catalog for its digest
     if cfg_path.exists():
         old = json.loads(cfg_path.read_text())
-        if old != cfg.identity():
-            diff = sorted(k for k in set(old) | set(cfg.identity()) if old.get(k) != cfg.identity().get(k))
+        if old != ident:
+            diff = sorted(k for k in set(old) | set(ident) if old.get(k) != ident.get(k))
             raise DatasetError(f"{d} was generated with a different config (differs in {diff}); "
                                f"choose another --name or --version")
     else:
-        cfg_path.write_text(json.dumps(cfg.identity(), indent=1, sort_keys=True))
+        cfg_path.write_text(json.dumps(ident, indent=1, sort_keys=True))
     if (d / "data.h5").exists() and (d / "manifest.json").exists():
         read_manifest(d)  # validates
         return d

@@ -50,16 +50,24 @@ class OracleSupport(SupportMethod):
         if env is None:
             raise ValueError("the oracle needs the env (it simulates candidates from saved state)")
         snap = env.snapshot()
+        self._prepare(env)
         best, best_key, pts = None, None, []
         for cand in self.candidates(obs):
-            res = env.run_attempt(cand)
-            env.restore(snap)
-            # invalid candidates (reward 0, no motion) must rank below every executable one
-            key = (res.reward, res.success, res.valid, -res.max_translation - res.max_rotation / 100.0)
+            key = self._key(env, cand, snap)
             pts.append(cand.point)
             if best_key is None or key > best_key:
                 best, best_key = cand, key
         return Decision(best, candidates=np.asarray(pts))
+
+    def _prepare(self, env) -> None:
+        """Hook before a decision's search (oracle-blind draws its imagined hidden parameters)."""
+
+    def _key(self, env, cand, snap) -> tuple:
+        """A candidate's rank (higher is better): simulated from `snap`, which is restored after."""
+        res = env.run_attempt(cand)
+        env.restore(snap)
+        # invalid candidates (reward 0, no motion) must rank below every executable one
+        return (res.reward, res.success, res.valid, -res.max_translation - res.max_rotation / 100.0)
 
     def config(self) -> dict:
         return {"seed": self.seed, "n_random": self.n_random, "n_heuristic": self.n_heuristic,

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..tasks.hidden import draw_prior
-from .base import Decision
 from .oracle import OracleSupport
 from .registry import register_method
 
@@ -25,25 +24,19 @@ class BlindOracleSupport(OracleSupport):
         super().__init__(seed, n_random, n_heuristic, n_spread)
         self.n_draws = n_draws
 
-    def act(self, obs, context, env=None) -> Decision:
-        if env is None:
-            raise ValueError("oracle-blind needs the env (it simulates candidates from saved state)")
-        snap = env.snapshot()  # holds the true hidden draw; restore() puts it back
-        draws = [draw_prior(env.hidden_prior, self.rng) for _ in range(self.n_draws)]
-        best, best_key, pts = None, None, []
-        for cand in self.candidates(obs):
-            rewards, valid = [], True
-            for h in draws:
-                env.set_hidden(h)
-                res = env.run_attempt(cand)
-                env.restore(snap)
-                rewards.append(res.reward)
-                valid &= res.valid
-            key = (float(np.mean(rewards)), valid)
-            pts.append(cand.point)
-            if best_key is None or key > best_key:
-                best, best_key = cand, key
-        return Decision(best, candidates=np.asarray(pts))
+    def _prepare(self, env) -> None:
+        self._draws = [draw_prior(env.hidden_prior, self.rng) for _ in range(self.n_draws)]
+
+    def _key(self, env, cand, snap) -> tuple:
+        """Mean reward over the imagined draws; the snapshot restores the episode's true draw."""
+        rewards, valid = [], True
+        for h in self._draws:
+            env.set_hidden(h)
+            res = env.run_attempt(cand)
+            env.restore(snap)
+            rewards.append(res.reward)
+            valid &= res.valid
+        return (float(np.mean(rewards)), valid)
 
     def config(self) -> dict:
         return {**super().config(), "n_draws": self.n_draws}

@@ -50,6 +50,11 @@ def rigid_component(actor):
     return actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
 
 
+def static_component(actor):
+    """The PhysX static body behind a single-scene ManiSkill actor (the table)."""
+    return actor._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
+
+
 def actor_pose(actor) -> np.ndarray:
     """(7,) float64 [x y z qw qx qy qz] of a single-scene ManiSkill actor, read from its SAPIEN
     entity (the same float32 values as `actor.pose.raw_pose[0]`, without the torch round trip)."""

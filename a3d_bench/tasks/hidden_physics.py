@@ -10,9 +10,7 @@ oracle-blind method imagines other draws from a snapshot and restores the true o
 """
 from __future__ import annotations
 
-import sapien
-
-from ..sim.builders import rigid_component
+from ..sim.builders import rigid_component, static_component
 from .hidden import draw_hidden, selected
 
 
@@ -30,7 +28,7 @@ class HiddenDynamics:
     def _record_nominal_physics(self) -> None:
         body = rigid_component(self.active.base)
         self._nominal_mass = (float(body.mass), body.inertia.copy(), body.cmass_local_pose)
-        table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
+        table = static_component(self.scene.actors["table"])
         materials = {}
         for comp in (body, table):
             for shape in comp.collision_shapes:

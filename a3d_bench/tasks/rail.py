@@ -101,11 +101,12 @@ class RailEnv(A3DSupportEnv):
         self._op_pose = sapien.Pose(p=raw[:3], q=raw[3:])
         self._dir = self.operation_direction()
         self._yaw_torque = np.array([0.0, 0.0, self.hidden["rail_asymmetry"] * self._rail_force() * self._half_width()])
+        self._base_body = rigid_component(self.active.base)  # looked up once, not at every physics step
 
     def _operation_step(self, dt: float):
         self._op_pose = sapien.Pose(p=self._op_pose.p + self._dir * self.op_speed * dt, q=self._op_pose.q)
         set_kinematic_target(self.active.operated, self._op_pose)
-        rigid_component(self.active.base).add_force_torque(np.zeros(3), self._yaw_torque)
+        self._base_body.add_force_torque(np.zeros(3), self._yaw_torque)
 
     def _measure_progress(self) -> float:
         x = self._rail_position()

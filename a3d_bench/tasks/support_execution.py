@@ -13,7 +13,7 @@ import sapien
 import torch
 
 from ..geometry import mat_to_quat
-from ..sim.builders import rigid_component
+from ..sim.builders import rigid_component, static_component
 from ..sim.support_gripper import TCP_OFFSET
 from .support import InvalidAction, SupportAction
 
@@ -57,8 +57,7 @@ class SupportGripperExecution:
         bodies = {rigid_component(self.active.base)}
         if self.active.operated is not None:
             bodies.add(rigid_component(self.active.operated))
-        table = self.scene.actors["table"]._objs[0].find_component_by_type(sapien.physx.PhysxRigidStaticComponent)
-        bodies.add(table)
+        bodies.add(static_component(self.scene.actors["table"]))
         if self.tool_arm is not None and self.cfg.tool_arm_collisions:
             bodies |= self.tool_arm.bodies
         return bodies
