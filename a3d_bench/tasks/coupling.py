@@ -71,13 +71,16 @@ def rail_frame(axis) -> list[float]:
     return mat_to_quat(np.stack([x, np.cross(z, x), z], axis=1)).tolist()
 
 
-def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: float, yaw_stiffness: float):
-    """Operated part on rails along `axis` (base frame) with rail friction `force`; the base may yaw
-    about the carriage against `yaw_stiffness` (N m / rad: the rails' play), every other relative
-    motion is locked."""
+def rail_joint(scene, base, operated, axis, operated_pos, force: float, dt: float, yaw_stiffness: float,
+               lateral_play: float = 0.0):
+    """Operated part on rails along `axis` (base frame) with rail friction `force`. The rails' play:
+    the base may shift across the rail by up to `lateral_play` (m, either way) and yaw about the
+    carriage against `yaw_stiffness` (N m / rad); every other relative motion is locked."""
     q = rail_frame(axis)
     j = make_d6(scene, base, sapien.Pose(p=list(operated_pos), q=q), operated, sapien.Pose(q=q))
     j.set_limit_z(-BIG, BIG)
+    if lateral_play > 0:
+        j.set_limit_y(-lateral_play, lateral_play)
     set_rail_friction(j, force, dt)
     j.set_drive_property_twist(yaw_stiffness, 0.1 * yaw_stiffness + 0.05)
     j.set_drive_velocity_target(np.zeros(3, dtype=np.float32), np.zeros(3, dtype=np.float32))

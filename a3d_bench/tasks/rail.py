@@ -27,7 +27,12 @@ from ..sim.builders import rigid_component
 from .coupling import rail_joint, set_kinematic_target, set_rail_friction
 from .hidden import BASE_HIDDEN, HiddenParam
 
-RAIL_YAW_STIFFNESS = 20.0  # N m / rad: the base's yaw play about the carriage
+# The rails' play (wooden runners, a drawer loose in its opening). Within it the base turns about
+# whatever holds it (the support's contact), not about the carriage, so the support's side against
+# the hidden asymmetry decides; a stiff carriage (the v0.3 draft: no lateral play, 20 N m / rad)
+# let the support's contact friction hold any yaw and the side did not matter (docs/results.md).
+RAIL_YAW_STIFFNESS = 0.5   # N m / rad: the base's yaw about the carriage
+RAIL_LATERAL_PLAY = 0.015  # m: the base's shift across the rail, either way
 
 
 class RailEnv(A3DSupportEnv):
@@ -43,7 +48,8 @@ class RailEnv(A3DSupportEnv):
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling
         return rail_joint(self.scene, a.base, a.operated, c.axis, a.spec.operated_pos,
-                          c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq, RAIL_YAW_STIFFNESS)
+                          c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq, RAIL_YAW_STIFFNESS,
+                          RAIL_LATERAL_PLAY)
 
     def _rail_force(self) -> float:
         return self.active.spec.coupling.strength * self.cfg.strength_scale * self.hidden["rail_friction_scale"]
