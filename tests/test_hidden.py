@@ -97,6 +97,46 @@ def test_rail_asymmetry_turns_a_supported_drawer_toward_its_side():
         env.close()
 
 
+def _blocking_face_support(obs, side: float):
+    """The heuristic's blocking face, but at `side` x 0.75 of its half-width across the rail (the
+    highest such point), approached as the heuristic approaches."""
+    from a3d_bench.methods.heuristic import heuristic_scores, tool_motion_axis
+    from a3d_bench.tasks.support import make_action
+
+    score, dirs = heuristic_scores(obs)
+    xyz = obs.base_points[:, :3]
+    lateral = np.cross([0.0, 0.0, 1.0], tool_motion_axis(obs))
+    offset = (xyz - obs.p_op) @ (lateral / np.linalg.norm(lateral))
+    face = np.isfinite(score)
+    target = side * 0.75 * np.abs(offset[face]).max()
+    i = int(np.argmax(np.where(face, xyz[:, 2] - 10.0 * np.abs(offset - target), -np.inf)))
+    return make_action(xyz[i], dirs[i])
+
+
+def test_the_supports_side_against_the_rail_asymmetry_decides():
+    """One rail binding (asymmetry +-0.8): a block on one side of the face holds the base, the same
+    block on the other side lets it turn past the threshold, and flipping the asymmetry flips which
+    side holds. A static rule cannot know the side; only interaction reveals it."""
+    env = make_env("push", "train", assemblies=["drawer-thick-centre"])
+    try:
+        u = env.unwrapped
+        outcome = {}
+        for asym in (0.8, -0.8):
+            for side in (-1.0, 1.0):
+                obs, _ = env.reset(seed=3)
+                u.set_hidden({**u.hidden, "rail_asymmetry": asym, "rail_friction_scale": 1.2,
+                              "friction_scale": 1.0, "mass_scale": 1.0})
+                res = u.run_attempt(_blocking_face_support(obs, side))
+                outcome[asym, side] = (res.reason, round(res.yaw, 1))
+        holds = {k: v[0] == "ok" for k, v in outcome.items()}
+        assert holds[0.8, -1.0] != holds[0.8, 1.0], outcome
+        assert holds[-0.8, -1.0] == holds[0.8, 1.0] and holds[-0.8, 1.0] == holds[0.8, -1.0], outcome
+        failed = [v for k, v in outcome.items() if not holds[k]]
+        assert all(reason == "displaced" and abs(yaw) > 5.0 for reason, yaw in failed), outcome
+    finally:
+        env.close()
+
+
 def test_results_rows_carry_hidden_labels_and_the_oracle_blind_is_blind():
     env = make_env("screw", "train", {"max_attempts": 1})
     try:

@@ -1,8 +1,9 @@
 """Shared mechanics of push and pull: the operated part (drawer box, sliding door) runs on rails.
 
 The operated part is kinematic (held by the tool) and moves along the rail axis at
-`op_speed` m/s. A D6 joint locks it to the base in every direction but the rail and the base's
-yaw about the carriage (the rails' play, a stiff spring); the rail axis has a velocity drive
+`op_speed` m/s. A D6 joint locks it to the base in every direction but the rail and the rails'
+play (the base's shift across the rail, limited, and its yaw about the carriage, a loose spring:
+within the play the base turns about the support's contact); the rail axis has a velocity drive
 whose force limit is the rail friction, so the moving part drags the free base along until
 something (the support) holds it.
 
@@ -10,7 +11,7 @@ Hidden (benchmark v0.3, per episode, never observed; docs/protocol.md):
   rail_friction_scale  the rail friction relative to the catalog's;
   rail_asymmetry       signed: one rail drags harder than the other, a yaw torque on the base of
                        rail_asymmetry x rail friction x the base's half-width, its side (sign) unknown;
-                       a support on the wrong side lets the base turn about it;
+                       a block on the wrong side of the face lets the base turn about it;
   mass_scale, friction_scale  the base's mass and the base/table friction.
 The operated part's mass has no effect here (the tool drives it kinematically), so it is not drawn.
 """
