@@ -152,6 +152,29 @@ def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
     assert validate(reference) == []
 
 
+def test_validator_names_broken_context_and_a_wrong_success_count(reference, tmp_path):
+    import shutil
+
+    with h5py.File(reference / "data.h5", "r") as f:
+        ep, at = f["episode_id"][...], f["attempt"][...]
+    # the hybrid sampler writes multi-attempt episodes: later attempts carry context
+    later = np.nonzero(at > 0)[0]
+    assert len(later) and all(ep[i] == ep[i - 1] and at[i] == at[i - 1] + 1 for i in later)
+    broken = tmp_path / "broken"
+    shutil.copytree(reference, broken)
+    i = int(later[-1])
+    with h5py.File(broken / "data.h5", "r+") as f:
+        f["attempt"][i] = at[i] + 1  # attempt k without its attempt k-1 before it
+    problems = validate(broken)
+    assert any(f"context references broken at samples [{i}]" in p for p in problems), problems
+    count = tmp_path / "count"
+    shutil.copytree(reference, count)
+    with h5py.File(count / "data.h5", "r+") as f:
+        f["success"][0] = not f["success"][0]
+    assert any("success count differs from the manifest" in p for p in validate(count))
+    assert validate(reference) == []
+
+
 def test_resume_with_another_config_is_refused(reference):
     with pytest.raises(DatasetError, match="different config.*samples"):
         generate(GenerateConfig("screw", "train", samples=7, seed=4, out=str(reference.parent.parent)),

@@ -65,7 +65,6 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
 
     out = Path(cfg.out)
     fresh_dir = out / "fresh"
-    fresh_dir.mkdir(parents=True, exist_ok=True)
     last = out / "last.pt"
     src = last if last.exists() else Path(cfg.checkpoint)
     model, ck = load_model(src)
@@ -82,6 +81,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
         raise CheckpointError(f"the checkpoint was trained on dataset {ck['dataset'].get('name')} "
                               f"{ck['dataset'].get('version')}, not on {offline.dataset['name']} "
                               f"{offline.dataset['version']}; adapt with the dataset it was trained on")
+    fresh_dir.mkdir(parents=True, exist_ok=True)  # only once the inputs checked out: bad input leaves nothing
     log = ck.get("adapt_log", [])
     start = len(log)
     opts = {s: torch.optim.Adam(network_of(model, s).parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)

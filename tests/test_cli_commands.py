@@ -1,0 +1,84 @@
+"""The command line as a user meets it: what `methods` / `tasks` list, a small generate -> dataset
+list / info / validate round trip, and the error exits (bad values named, exit code 2, nothing
+written)."""
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from a3d_bench.cli import app
+from a3d_bench.methods.registry import list_methods
+from a3d_bench.parts.catalog import Catalog
+from a3d_bench.tasks import TASKS
+
+runner = CliRunner()
+
+
+def run(*args):
+    res = runner.invoke(app, [str(a) for a in args])
+    return res.exit_code, res.output + (res.stderr if res.stderr_bytes is not None else "")
+
+
+def test_methods_lists_every_registered_method():
+    code, out = run("methods")
+    assert code == 0
+    assert sorted(out.split()) == sorted(list_methods())
+
+
+def test_tasks_lists_ids_and_the_catalogs_splits():
+    code, out = run("tasks")
+    assert code == 0
+    cat = Catalog.load()
+    for task, env_id in TASKS.items():
+        line = next(ln for ln in out.splitlines() if ln.split()[:1] == [task])
+        assert env_id in line
+        for split in ("train", "test"):
+            for ftype in cat.splits[task][split]:
+                assert ftype in line, (task, split, ftype, line)
+
+
+@pytest.mark.parametrize("args,message", [
+    (["evaluate", "--method", "heuristic", "--task", "screw", "--set", "foo"], "--set 'foo' must look like key=value"),
+    (["evaluate", "--method", "nope", "--task", "screw"], "nope"),
+    (["evaluate", "--method", "heuristic", "--task", "screwx"], "unknown task 'screwx'; valid: screw, push, pull, pickup"),
+    (["evaluate", "--method", "heuristic", "--task", "screw", "--set", "max_attempts=0"], "max_attempts must be > 0"),
+    (["generate", "--task", "screwx", "--samples", "3"], "unknown task 'screwx'"),
+    (["train", "--dataset", "/nonexistent", "--out", "OUT"], "no data.h5 in /nonexistent"),
+    (["adapt", "--checkpoint", "/nonexistent.pt", "--dataset", "/nonexistent", "--out", "OUT"],
+     "/nonexistent"),
+    (["dataset", "validate", "/nonexistent"], "no data.h5 in /nonexistent"),
+    (["dataset", "info", "/nonexistent"], "/nonexistent"),
+])
+def test_bad_input_exits_2_and_names_the_bad_value(args, message, tmp_path):
+    args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
+    code, out = run(*args)
+    assert code == 2, (code, out)
+    assert message in out, out
+    assert "Traceback" not in out
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_generate_then_dataset_list_info_validate(tmp_path):
+    code, out = run("generate", "--task", "push", "--split", "train", "--samples", "3", "--seed", "1",
+                    "--workers", "1", "--out", tmp_path, "--quiet")
+    assert code == 0, out
+    made = [p.parent for p in tmp_path.glob("*/*/manifest.json")]
+    assert len(made) == 1
+    man = json.loads((made[0] / "manifest.json").read_text())
+    assert man["samples"] == 3 and man["task"] == "push"
+
+    code, out = run("dataset", "list", "--root", tmp_path)
+    assert code == 0 and made[0].parent.name in out and "3 samples" in out, out
+    code, out = run("dataset", "info", made[0])
+    assert code == 0 and man["sha256"][:12] in out, out
+    code, out = run("dataset", "validate", made[0])
+    assert code == 0, out
+
+    data = made[0] / "data.h5"
+    raw = bytearray(data.read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    data.write_bytes(bytes(raw))
+    code, out = run("dataset", "validate", made[0])
+    assert code == 1 and "sha256" in out, (code, out)
