@@ -62,15 +62,58 @@ def test_each_loss_falls_in_a_few_steps(trained):
 
 
 def test_checkpoint_round_trip_gives_identical_predictions(trained, tiny_dataset):
+    from a3d_bench.models.networks import A3DModel
+
     model, ck = load_model(trained / "model.pt", task="screw")
     assert ck["dataset"]["sha256"] and ck["dataset"]["schema_version"].startswith("1.")
     assert os.path.getsize(trained / "model.pt") < 50e6
     data = prepare(tiny_dataset, model.cfg, cache_dir=trained, progress=False)
     x = index_inputs(data.inputs, [0])
-    again, _ = load_model(trained / "model.pt")
-    a = model.decide(x, generator=torch.Generator().manual_seed(5))
-    b = again.decide(x, generator=torch.Generator().manual_seed(5))
+    # the weights on disk, read without load_model, in a freshly initialised network
+    raw = torch.load(trained / "model.pt", weights_only=True)["model"]
+    torch.manual_seed(123)
+    fresh = A3DModel(model.cfg).eval()
+    decide = lambda m: m.decide(x, generator=torch.Generator().manual_seed(5))  # noqa: E731
+    untrained = decide(fresh)
+    fresh.load_state_dict(raw)
+    a, b = decide(model), decide(fresh)
     assert torch.equal(a["candidate_score"], b["candidate_score"]) and torch.equal(a["point_idx"], b["point_idx"])
+    assert torch.equal(a["affordance"], b["affordance"])
+    # a model that kept its initial (stale) weights would be told apart
+    assert not torch.allclose(untrained["affordance"], a["affordance"], atol=1e-4)
+
+
+def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
+    import numpy as np
+
+    from a3d_bench.eval.runner import make_env
+    from a3d_bench.methods import make_method
+    from a3d_bench.models.inputs import observation_inputs
+
+    env = make_env("screw", "train", {"max_attempts": 1})
+    try:
+        obs, _ = env.reset(seed=2)
+        method = make_method("a3d", checkpoint=str(trained / "model.pt"))
+        method.reset(2)
+        d = method.act(obs, [])
+        # the support point is a point of the base part's observed cloud, in world coordinates
+        nearest = np.linalg.norm(obs.base_points[:, :3] - d.action.point, axis=1).min()
+        assert nearest < 1e-5, nearest
+        assert abs(np.linalg.norm(d.action.direction) - 1.0) < 1e-6
+        # the top-K points are exactly the K base points of highest affordance
+        model = method.model
+        x = observation_inputs(obs, [], model.cfg)
+        out = model.decide(x, generator=torch.Generator().manual_seed(0))
+        aff = out["affordance"][0]
+        base = x["is_base"][0]
+        k = model.cfg.top_k
+        assert base[out["top_points"][0]].all()
+        assert set(out["top_points"][0].tolist()) == set(torch.argsort(aff, descending=True)[:k].tolist())
+        assert aff[out["top_points"][0]].min() >= aff[base].sort(descending=True).values[k - 1]
+        cloud = x["points"][0, :, :3] + x["center"][0]
+        assert np.allclose(np.sort(d.candidates, axis=0), np.sort(cloud[out["top_points"][0]].numpy(), axis=0))
+    finally:
+        env.close()
 
 
 def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
