@@ -140,33 +140,26 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
 
 
 def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
-    steps, mcfg = (6, 120, 6), A3DConfig(**SMALL)  # a long middle stage to be killed in
+    from a3d_bench.faults import KILL_AFTER_ENV
+
+    steps, mcfg = (6, 12, 6), A3DConfig(**SMALL)
     ref = tmp_path / "ref"
     train(mcfg, TrainConfig(str(tiny_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
     run = tmp_path / "run"
     code = (f"from a3d_bench.training.train import TrainConfig, train; from a3d_bench.models.config import A3DConfig; "
             f"train(A3DConfig(**{SMALL!r}), TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, steps={steps!r}, "
             f"batch_size=8, checkpoint_every=3), False)")
-    p = subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
-    deadline = time.time() + 300
-    try:
-        while time.time() < deadline:  # kill once the proposal stage has a mid-stage checkpoint
-            if (run / "last.pt").exists():
-                try:
-                    ck = torch.load(run / "last.pt", weights_only=True)
-                except Exception:  # noqa: BLE001 - being replaced right now
-                    continue
-                if ck["stage"] == 1 and ck["step"] > 0:
-                    break
-            assert p.poll() is None, "training finished before it could be killed"
-            time.sleep(0.02)
-        os.killpg(p.pid, signal.SIGKILL)
-    finally:
-        p.wait()
+    # checkpoints of this run: scoring step 3, then proposal steps 3 and 6: killed right after the third
+    p = subprocess.run([sys.executable, "-c", code], start_new_session=True, env={**os.environ, KILL_AFTER_ENV: "3"})
+    assert p.returncode == -signal.SIGKILL
     assert not (run / "model.pt").exists()
     killed_at = torch.load(run / "last.pt", weights_only=True)
-    assert killed_at["stage"] == 1 and 0 < killed_at["step"] < steps[1]
+    assert (killed_at["stage"], killed_at["step"]) == (1, 6)
     train(mcfg, TrainConfig(str(tiny_dataset), str(run), steps=steps, batch_size=8, checkpoint_every=3), False)
+    # finished steps are not run again: each stage's history holds every step exactly once
+    hist = read_checkpoint(run / "last.pt")["history"]
+    for stage, n in zip(("scoring", "proposal", "affordance"), steps):
+        assert [r["step"] for r in hist[stage]] == list(range(1, n + 1)), stage
     a = torch.load(ref / "model.pt", weights_only=True)["model"]
     b = torch.load(run / "model.pt", weights_only=True)["model"]
     assert a.keys() == b.keys()

@@ -93,16 +93,22 @@ def test_reproduce_command_carries_every_override():
 
 
 def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):
+    from a3d_bench.faults import KILL_AFTER_ENV
+
     cmd = CLI + ARGS + ["--out", str(tmp_path), "--workers", "1"]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     chunks = tmp_path / "a3d-screw-train" / "1.0.0" / "chunks"
-    deadline = time.time() + 300
-    while time.time() < deadline and not list(chunks.glob("ep-*.h5")):
-        time.sleep(0.2)
-    assert list(chunks.glob("ep-*.h5")), "no episode finished before the deadline"
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert not (chunks.parent / "data.h5").exists()
+
+    def killed_after(n: int) -> None:
+        proc = subprocess.run(cmd, start_new_session=True, capture_output=True,
+                              env={**os.environ, KILL_AFTER_ENV: str(n)})
+        assert proc.returncode == -signal.SIGKILL, proc.stderr[-2000:]
+        assert len(list(chunks.glob("ep-*.h5"))) == n and not (chunks.parent / "data.h5").exists()
+
+    killed_after(1)
+    first = {p.name: p.stat().st_mtime_ns for p in chunks.glob("ep-*.h5")}
+    killed_after(2)  # the resumed run skips the stored episode and writes exactly one more
+    assert all(p.stat().st_mtime_ns == first[p.name] for p in chunks.glob("ep-*.h5") if p.name in first)
+    assert len(set(p.name for p in chunks.glob("ep-*.h5")) - set(first)) == 1
     done = subprocess.run(cmd, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
     d = chunks.parent

@@ -49,12 +49,14 @@ def start_and_wait(out: Path, min_episodes: int) -> subprocess.Popen:
 
 
 def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path):
+    from a3d_bench.faults import KILL_AFTER_ENV
+
     out = tmp_path / "run"
-    proc = start_and_wait(out, 2)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+    proc = subprocess.run(CLI + ARGS + ["--out", str(out)], start_new_session=True, capture_output=True,
+                          env={**os.environ, KILL_AFTER_ENV: "3"})
+    assert proc.returncode == -signal.SIGKILL, proc.stderr[-2000:]
     stored = len(list((out / "episodes").glob("*.json")))
-    assert 2 <= stored < 12, f"the kill should land mid-run ({stored} episodes stored)"
+    assert stored == 3, f"killed right after the third stored episode, {stored} stored"
     assert not (out / "summary.json").exists()
     refused = subprocess.run(CLI + ARGS + ["--out", str(out)], capture_output=True, text=True)
     assert refused.returncode == 2 and "--resume" in refused.stderr and "--overwrite" in refused.stderr

@@ -107,6 +107,7 @@ def _make_sampler(cfg: GenerateConfig):
 def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
     from ..eval.protocol import run_episode
     from ..eval.runner import make_env
+    from ..faults import unit_written
     from .samples import attempt_row, write_chunk
 
     import torch
@@ -129,6 +130,7 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
                 rows = [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts]
                 write_chunk(chunk_dir / chunk_name(i, len(rows), rec.success), rows,
                             u.cfg.points_per_part)
+                unit_written(len(finished_chunks(chunk_dir)))
             i += n_workers
     finally:
         env.close()

@@ -22,6 +22,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .. import BENCHMARK_VERSION, __version__
+from ..faults import unit_written
 from ..results import write_tables
 from ..methods import list_methods, make_method
 from ..methods.registry import check_method_args
@@ -144,7 +145,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     ep_rows, at_rows = [], []
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
-    successes, done = 0, 0
+    successes, done, written = 0, 0, 0
     try:
         for r in range(cfg.rounds):
             for i in range(cfg.episodes):
@@ -158,6 +159,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                                                    "attempts": a_rows}, default=to_plain))
                     if store is not None:
                         store.write_episode(r, i, entry["episode"], entry["attempts"])
+                        written += 1
+                        unit_written(len(stored) + written)
                     if recorder is not None:
                         for a in rec.attempts:
                             recorder.attempt(r * cfg.episodes + i, a, rec.assembly)

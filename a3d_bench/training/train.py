@@ -16,6 +16,7 @@ from pathlib import Path
 import torch
 from tqdm.auto import tqdm
 
+from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
@@ -117,6 +118,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
         raise ConfigError(f"val_fraction {cfg.val_fraction} of the {len(data)} usable rows of {cfg.dataset} leaves no "
                           f"validation rows: generate more samples, or pass --val-fraction 0 to train without "
                           f"validation")
+    saved = 0  # checkpoints written by this run (the fault-injection kill point counts them)
     for si, stage in enumerate(STAGES):
         if si < state["stage"]:
             continue
@@ -157,6 +159,8 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             bar.set_postfix(loss=f"{float(loss.detach()):.4f}", **{k: f"{v:.3f}" for k, v in list(metrics.items())[:2]})
             if step % cfg.checkpoint_every == 0 and step < total:
                 _save(last, model, model_cfg, cfg, data, si, step, state, opt, sched)
+                saved += 1
+                unit_written(saved)
         bar.close()
         if not state["history"][stage] or "val_loss" not in state["history"][stage][-1]:
             state["val"][stage] = validate(model, stage, data, vrows, cfg, cfg.seed)
