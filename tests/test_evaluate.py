@@ -102,9 +102,25 @@ def test_method_arguments_are_checked_against_their_declared_types():
             make_method(name, **kw)
 
 
-def test_library_api_matches_cli_summary():
-    r = evaluate(EvalConfig("screw", "none", "train", episodes=2, rounds=1, seed=3), progress=False)
-    assert r["summary"]["success_mean"] == 0.0 and len(r["episodes"]) == 2
+def test_library_api_matches_the_cli(tmp_path):
+    """The CLI is a thin layer: the same config through `evaluate()` and through `a3d-bench
+    evaluate` stores the same tables and the same summary, and the CLI prints that summary."""
+    from a3d_bench.eval.runner import format_summary
+
+    cfg = EvalConfig("push", "heuristic", "train", episodes=2, rounds=1, seed=3, task_overrides={"max_attempts": 2})
+    lib = evaluate(cfg, out=tmp_path / "lib", progress=False)
+    res = runner_invoke(["evaluate", "--method", "heuristic", "--task", "push", "--split", "train", "--episodes", "2",
+                         "--rounds", "1", "--seed", "3", "--set", "max_attempts=2", "--out", str(tmp_path / "cli"),
+                         "--quiet"])
+    assert res.exit_code == 0, res.output
+    cli = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert cli == json.loads((tmp_path / "lib" / "summary.json").read_text())
+    assert {k: v for k, v in lib["summary"].items() if k in cli} == {k: cli[k] for k in lib["summary"] if k in cli}
+    assert format_summary(lib["summary"]).splitlines()[0] in res.output
+    for table in ("episodes.csv", "attempts.csv"):
+        a, b = (pd.read_csv(tmp_path / d / table) for d in ("lib", "cli"))
+        volatile = [c for c in ("method_time",) if c in a]
+        pd.testing.assert_frame_equal(a.drop(columns=volatile), b.drop(columns=volatile))
 
 
 def runner_invoke(args):
