@@ -179,8 +179,11 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     assert len(log) == 1 and log[0]["fresh_rows"] >= 1 and "scoring_loss" in log[0]
     after = torch.load(out / "model.pt", weights_only=True)["model"]
     assert any(not torch.equal(before[k], after[k]) for k in before), "fine-tuning must change the weights"
+    first_round = (out / "fresh" / "round-0000.h5").stat().st_mtime_ns
     adapt(AdaptConfig(**{**cfg.__dict__, "rounds": 2}), progress=False)  # resumes: runs round 1 only
-    assert len(json.loads((out / "adapt.json").read_text())["rounds"]) == 2
+    rounds = json.loads((out / "adapt.json").read_text())["rounds"]
+    assert len(rounds) == 2 and rounds[0] == log[0], "the finished round is kept, not re-run"
+    assert (out / "fresh" / "round-0000.h5").stat().st_mtime_ns == first_round
     assert len(list((out / "fresh").glob("round-*.h5"))) == 2
     with pytest.raises(CheckpointError, match="updates"):
         adapt(AdaptConfig(**{**cfg.__dict__, "updates": 5}), progress=False)
