@@ -253,3 +253,19 @@ def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_dataset, tmp_pa
     with pytest.raises(ConfigError, match="leaves no validation rows"):
         train(A3DConfig(**SMALL), TrainConfig(str(tiny_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
                                               val_fraction=0.01), progress=False)
+
+
+def test_shipped_screw_checkpoint_beats_random():
+    """The shipped checkpoint (trained on benchmark 0.1 data) on v0.2-like episodes (hidden=none),
+    first attempts on 10 fixed seeds: measured 5 of 10 against random's 2 and the heuristic's 5."""
+    from a3d_bench.eval.protocol import run_episode
+    from a3d_bench.eval.runner import make_env
+    from a3d_bench.methods import make_method
+
+    env = make_env("screw", "train", {"hidden": "none", "max_attempts": 1})
+    try:
+        wins = {m: sum(run_episode(env, make_method(m, **kw), s).success for s in range(700, 710))
+                for m, kw in (("a3d", {"allow_other_benchmark": True}), ("random", {}))}
+    finally:
+        env.close()
+    assert wins["a3d"] >= wins["random"] + 2, wins
