@@ -27,6 +27,8 @@ class Decision:
     action: SupportAction | None          # None = do not support
     scores: np.ndarray | None = None      # (N,) per base point in [0, 1], for visualisation
     candidates: np.ndarray | None = None  # (K, 3) points the method considered best
+    # method-specific trace for recordings (the llm method: its views, answer text and pixel)
+    record: dict | None = None
 
 
 class SupportMethod(ABC):

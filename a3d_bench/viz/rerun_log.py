@@ -9,6 +9,9 @@ Timelines: `episode` (index in the run) and `attempt`. Entities, per attempt:
     world/displacement      arrow from the base's start to end position over the attempt
     world/tool_arm          the tool arm's joint chain (base to TCP) as a line strip
     status                  text: assembly, outcome and displacement numbers
+    views/<name>            the RGB views a method looked at (the llm method), with
+    views/<name>/answer     the answered pixel on the view it named, and
+    llm/answer              the answer text and what became of it
     metrics/translation_cm, metrics/rotation_deg, metrics/success   scalars
 """
 from __future__ import annotations
@@ -63,6 +66,7 @@ class EpisodeRecorder:
         if dec.candidates is not None and len(dec.candidates):
             r.log("world/candidates", rr.Points3D(np.asarray(dec.candidates)[:, :3], colors=[[255, 255, 255]],
                                                   radii=0.006))
+        self._method_record(getattr(dec, "record", None))
         t = np.asarray(res.m)[:, 3]
         r.log("world/displacement", rr.Arrows3D(origins=obs.p_op[None], vectors=t[None], colors=[[255, 40, 40]]))
         r.log("status", rr.TextLog(f"{assembly} attempt {rec_attempt.attempt}: {res.reason}, success={res.success}, "
@@ -71,6 +75,20 @@ class EpisodeRecorder:
         r.log("metrics/translation_cm", rr.Scalars(res.max_translation * 100))
         r.log("metrics/rotation_deg", rr.Scalars(res.max_rotation))
         r.log("metrics/success", rr.Scalars(float(res.success)))
+
+    def _method_record(self, record: dict | None) -> None:
+        if not record:
+            return
+        names = list(record.get("images", {}))
+        for name, rgb in record.get("images", {}).items():
+            self.rec.log(f"views/{name}", rr.Image(rgb))
+        pixel = record.get("pixel")
+        if pixel is not None and 0 <= pixel[0] < len(names):
+            self.rec.log(f"views/{names[pixel[0]]}/answer", rr.Points2D([[pixel[2], pixel[1]]], colors=[[0, 255, 0]],
+                                                                        radii=6.0))
+        if "answer" in record:
+            self.rec.log("llm/answer", rr.TextLog(f"answer {record.get('answer')!r} -> pixel {pixel}, "
+                                                  f"{record.get('reason') or 'mapped to a base point'}"))
 
     def close(self) -> None:
         self.rec.flush()
