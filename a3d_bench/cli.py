@@ -263,13 +263,15 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
            out: Optional[Path] = typer.Option(None, help="write the table as Markdown here"),
            metric: str = typer.Option("success", help="success | first_attempt_success | mean_attempts | "
                                       "invalid_attempt_rate | median_max_translation_cm | median_max_rotation_deg"),
+           paper: bool = typer.Option(False, "--paper", help="the paper's Table 1 layout: its seven method rows "
+                                      "and eight columns always, cells without results written 'not run'"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
     from .report import ReportError, results_table, to_markdown
 
     warnings: list[str] = []
     try:
-        table = results_table(runs, metric, warnings)
+        table = results_table(runs, metric, warnings, paper=paper)
     except ReportError as e:
         _fail(str(e))
     for w in warnings:

@@ -9,6 +9,8 @@ import pandas as pd
 
 TASK_ORDER = ["screw", "push", "pull", "pickup"]
 METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle-blind", "oracle"]
+PAPER_ROWS = ["random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d"]  # the paper's Table 1
+NOT_RUN = "not run"
 
 
 SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
@@ -97,18 +99,21 @@ def _cell(metric: str, row) -> str:
     return f"{text} (n={row['episodes']})"
 
 
-def results_table(root: Path, metric: str = "success", warnings: list[str] | None = None) -> pd.DataFrame:
+def results_table(root: Path, metric: str = "success", warnings: list[str] | None = None,
+                  paper: bool = False) -> pd.DataFrame:
     """Rows: methods; columns: (split, task); cells: `metric` (success: 'mean ± std' in percent over
     rounds, or 'value (n=episodes)' for one round). Cells are grouped by their full config: when a
     method's folders ran under different configs (a `--set` override, another method argument or
     benchmark version), each config gets its own row, `method @config_id`, and a warning names the
-    folders and the fields that differ; two folders of one config and cell also get a warning."""
+    folders and the fields that differ; two folders of one config and cell also get a warning.
+    `paper`: the paper's Table 1 layout: its seven method rows and eight columns always, a cell
+    without stored results written "not run" (never 0), other methods' rows after them."""
     warnings = warnings if warnings is not None else []
     if metric not in METRICS:
         raise ReportError(f"unknown metric {metric!r}; valid: {', '.join(METRICS)}")
     df = load_summaries(root, warnings)
     if df.empty:
-        return df
+        return _paper_layout(pd.DataFrame()) if paper else df
     if METRICS[metric][0] not in df.columns:
         df[METRICS[metric][0]] = float("nan")
     df["cell"] = [_cell(metric, row) for _, row in df.iterrows()]
@@ -133,7 +138,18 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
     cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
     order = {m: i for i, m in enumerate(METHOD_ORDER)}
     rows = sorted(table.index, key=lambda r: (order.get(r.split(" @")[0], len(order)), r))
-    return table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
+    table = table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
+    return _paper_layout(table) if paper else table
+
+
+def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:
+    cols = pd.MultiIndex.from_tuples([(sp, t) for sp in ("train", "test") for t in TASK_ORDER], names=["split", "task"])
+    have = list(table.index) if not table.empty else []
+    rows = [r for r in PAPER_ROWS if r not in have] + have
+    order = {m: i for i, m in enumerate(METHOD_ORDER)}
+    rows = sorted(rows, key=lambda r: (r.split(" @")[0] not in PAPER_ROWS, order.get(r.split(" @")[0], len(order)), r))
+    out = table.reindex(index=rows, columns=cols) if not table.empty else pd.DataFrame(index=rows, columns=cols)
+    return out.fillna(NOT_RUN).replace("", NOT_RUN)
 
 
 def to_markdown(table: pd.DataFrame, metric: str = "success") -> str:

@@ -82,3 +82,18 @@ def test_generate_then_dataset_list_info_validate(tmp_path):
     data.write_bytes(bytes(raw))
     code, out = run("dataset", "validate", made[0])
     assert code == 1 and "sha256" in out, (code, out)
+
+
+def test_report_paper_layout_writes_not_run_for_missing_cells(tmp_path):
+    code, out = run("evaluate", "--method", "heuristic", "--task", "push", "--episodes", "1", "--rounds", "1",
+                    "--set", "max_attempts=1", "--out", tmp_path / "runs" / "push-train-heuristic", "--quiet")
+    assert code == 0, out
+    code, out = run("report", "--runs", tmp_path / "runs", "--paper")
+    assert code == 0, out
+    lines = {ln.split(" | ")[0].strip("| "): ln for ln in out.splitlines() if ln.startswith("| ")}
+    for method in ("random", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d"):
+        assert lines[method].count("not run") == 8, lines[method]
+    cells = [c.strip() for c in lines["heuristic"].strip("|").split("|")[1:]]
+    assert cells[1].endswith("(n=1)") and cells.count("not run") == 7  # push train measured, the rest not
+    code, out = run("report", "--runs", tmp_path / "runs")  # the default layout: measured rows only
+    assert code == 0 and "llm" not in out and "not run" not in out
