@@ -167,10 +167,11 @@ def evaluate(
 def train(
     dataset: Path = typer.Option(..., "--dataset", "-d", help="dataset folder (datasets/NAME/VERSION)"),
     out: Path = typer.Option(..., "--out", "-o", help="run folder: last.pt, model.pt, curves.png, training.rrd"),
-    method: str = typer.Option("a3d", "--method", help="the learned method to train (a3d)"),
-    steps: str = typer.Option("1500,1500,1500", help="updates per stage: scoring,proposal,affordance"),
+    method: str = typer.Option("a3d", "--method", help="the learned method to train: a3d | dp3"),
+    steps: Optional[str] = typer.Option(None, help="a3d: updates per stage scoring,proposal,affordance (default "
+                                        "1500,1500,1500); dp3: updates (default 3000)"),
     batch_size: int = typer.Option(64, help="batch size"),
-    lr: float = typer.Option(1e-3, help="Adam learning rate"),
+    lr: Optional[float] = typer.Option(None, help="learning rate (default a3d: Adam 1e-3; dp3: AdamW 1e-4)"),
     seed: int = typer.Option(0, help="batch sampling and validation split seed"),
     threads: int = typer.Option(0, help="torch CPU threads (0 = torch's default)"),
     set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
@@ -184,8 +185,12 @@ def train(
     from .training.prepared import dataset_identity
     from .training.train import TrainConfig, train as run_train
 
+    if method == "dp3":
+        return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config, quiet)
     if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
-        _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint)")
+        _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint), dp3")
+    steps = steps or "1500,1500,1500"
+    lr = 1e-3 if lr is None else lr
     try:
         ident = dataset_identity(dataset)
         keys = {"task": ident["task"]}
@@ -202,6 +207,33 @@ def train(
     for stage, v in metrics["val"].items():
         typer.echo(f"{stage:10s} validation " + ", ".join(f"{k} {x:.4f}" for k, x in v.items()))
     typer.echo(f"model: {path}\ncurves: {out / 'curves.png'}  (and {out / 'training.rrd'})")
+
+
+def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config, quiet) -> None:
+    from .data.schema import DatasetError
+    from .models.config import parse_overrides
+    from .models.dp3 import DP3Config, DP3ConfigError
+    from .training.checkpoint import CheckpointError
+    from .training.dp3_train import DP3TrainConfig, train_dp3
+    from .training.prepared import dataset_identity
+
+    try:
+        keys = {"task": dataset_identity(dataset)["task"]}
+        if config is not None:
+            keys.update(json.loads(config.read_text()))
+        keys.update(parse_overrides(set_))
+        mcfg = DP3Config.from_dict(keys)
+        if steps is not None and not steps.strip().isdigit():
+            raise ValueError(f"--steps for dp3 is one number of updates, got {steps!r}")
+        tcfg = DP3TrainConfig(str(dataset), str(out), int(steps) if steps else 3000, batch_size,
+                              1e-4 if lr is None else lr, seed=seed, threads=threads)
+        path = train_dp3(mcfg, tcfg, progress=not quiet)
+    except (DP3ConfigError, DatasetError, CheckpointError, ValueError) as e:
+        _fail(str(e))
+    metrics = json.loads((out / "metrics.json").read_text())
+    typer.echo(f"dp3 on {metrics['examples']} successful attempts; mean loss of the last 100 steps "
+               f"{metrics['final_loss_mean_last_100']:.4f}")
+    typer.echo(f"model: {path}\ncurves: {out / 'curves.png'}")
 
 
 @app.command()
