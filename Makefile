@@ -31,6 +31,7 @@ benchmark: setup
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/generate.py $(if $(AGAINST),--against $(AGAINST))
 	$(BIN)/python benchmarks/a3d.py
+	$(BIN)/python benchmarks/dp3.py
 
 test: setup
 	$(BIN)/python -m pytest
