@@ -198,6 +198,12 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
                    rerun=rrd, progress=False)
     assert res["summary"]["episodes"] == 1
     assert json.loads((tmp_path / "ev" / "config.json").read_text())["method_config"]["use_context"] is True
+    import pandas as pd
+
+    att = pd.read_csv(tmp_path / "ev" / "attempts.csv")
+    # every attempt executed a support (the model's choices are valid actions on the base part)
+    assert len(att) >= 1 and att["valid"].all() and att["p_sp"].notna().all(), att[["reason", "p_sp"]]
+    assert (att["contact_with"].astype(str).str.contains("base")).any(), att["contact_with"].tolist()
     rerun = Path(sys.executable).with_name("rerun")
     printed = subprocess.run([str(rerun), "rrd", "print", str(rrd)], capture_output=True, text=True,
                              env={"RERUN_ANALYTICS": "0", "PATH": str(rerun.parent)}).stdout
