@@ -118,7 +118,7 @@ def test_killed_dp3_training_resumes_to_the_same_weights(tiny_dataset, trained, 
                   DP3TrainConfig(str(tiny_dataset), str(run), steps=120, batch_size=16), progress=False)
 
 
-def test_dp3_method_supports_on_the_base_part(trained):
+def test_dp3_method_supports_on_the_base_part(trained, tmp_path):
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
@@ -136,5 +136,5 @@ def test_dp3_method_supports_on_the_base_part(trained):
         assert make_method("dp3", checkpoint=str(trained / "model.pt")).config()["checkpoint"].endswith("model.pt")
     finally:
         env.close()
-    with pytest.raises(CheckpointError, match="no DP3 checkpoint for task 'pickup'"):
-        make_method("dp3", checkpoint=None).bind("pickup")
+    with pytest.raises(CheckpointError, match="no DP3 checkpoint for task 'pickup'.*train --method dp3"):
+        make_method("dp3", checkpoint=str(tmp_path / "missing.pt")).bind("pickup")
