@@ -138,3 +138,19 @@ def test_dp3_method_supports_on_the_base_part(trained, tmp_path):
         env.close()
     with pytest.raises(CheckpointError, match="no DP3 checkpoint for task 'pickup'.*train --method dp3"):
         make_method("dp3", checkpoint=str(tmp_path / "missing.pt")).bind("pickup")
+
+
+def test_shipped_dp3_checkpoints_match_their_cards():
+    import hashlib
+    import json
+
+    from a3d_bench.methods.a3d import CHECKPOINT_DIR
+
+    shipped = sorted(CHECKPOINT_DIR.glob("dp3-*.pt"))
+    assert shipped, "no DP3 checkpoint shipped"
+    for pt in shipped:
+        card = json.loads(pt.with_suffix(".json").read_text())
+        assert card["sha256"] == hashlib.sha256(pt.read_bytes()).hexdigest() and pt.stat().st_size < 20e6
+        model, ck = load_dp3(pt, card["task"])
+        assert ck["dataset"]["sha256"] == card["dataset"]["sha256"] and ck["benchmark_version"] == "0.3"
+        assert model.cfg.to_dict() == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
