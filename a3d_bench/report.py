@@ -38,8 +38,21 @@ def config_key(config: dict) -> dict:
     if task in ENV_CLASSES:
         default = json.loads(json.dumps(ENV_CLASSES[task].default_config.to_dict(), default=str))
         cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
-    return {"task_overrides": cfg, "method_config": ident.get("method_config"),
+    return {"task_overrides": cfg, "method_config": _shipped_checkpoint_as_default(ident.get("method_config"), task),
             "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version")}
+
+
+def _shipped_checkpoint_as_default(method_config, task):
+    """A learned method on its task's shipped checkpoint (assets/checkpoints/NAME-TASK.pt) is one
+    config across tasks: each task has its own file, which must not split the method into rows."""
+    if not isinstance(method_config, dict) or not method_config.get("checkpoint"):
+        return method_config
+    path = Path(str(method_config["checkpoint"]))
+    if path.parent.name == "checkpoints" and path.parent.parent.name == "assets" and path.stem.endswith(f"-{task}"):
+        mc = {k: v for k, v in method_config.items() if k not in ("checkpoint", "dataset")}
+        mc["checkpoint"] = f"shipped ({path.stem[: -len(task) - 1]}-TASK.pt)"
+        return mc
+    return method_config
 
 
 def load_summaries(root: Path, warnings: list[str] | None = None) -> pd.DataFrame:
@@ -145,7 +158,8 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
 def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:
     cols = pd.MultiIndex.from_tuples([(sp, t) for sp in ("train", "test") for t in TASK_ORDER], names=["split", "task"])
     have = list(table.index) if not table.empty else []
-    rows = [r for r in PAPER_ROWS if r not in have] + have
+    present = {r.split(" @")[0] for r in have}
+    rows = [r for r in PAPER_ROWS if r not in present] + have
     order = {m: i for i, m in enumerate(METHOD_ORDER)}
     rows = sorted(rows, key=lambda r: (r.split(" @")[0] not in PAPER_ROWS, order.get(r.split(" @")[0], len(order)), r))
     out = table.reindex(index=rows, columns=cols) if not table.empty else pd.DataFrame(index=rows, columns=cols)

@@ -97,3 +97,16 @@ def test_report_paper_layout_writes_not_run_for_missing_cells(tmp_path):
     assert cells[1].endswith("(n=1)") and cells.count("not run") == 7  # push train measured, the rest not
     code, out = run("report", "--runs", tmp_path / "runs")  # the default layout: measured rows only
     assert code == 0 and "llm" not in out and "not run" not in out
+
+
+def test_a_methods_shipped_checkpoint_per_task_is_one_config():
+    from a3d_bench.report import config_key
+
+    def cfg(task, ckpt):
+        return {"identity": {"eval": {"task": task}, "task_config": {},
+                             "method_config": {"checkpoint": ckpt, "seed": 0, "dataset": {"name": f"a3d-{task}"}}}}
+    screw = config_key(cfg("screw", "/x/assets/checkpoints/dp3-screw.pt"))
+    push = config_key(cfg("push", "/x/assets/checkpoints/dp3-push.pt"))
+    assert screw == push  # each task's own shipped file: one row in the table
+    own = config_key(cfg("push", "/runs/my/model.pt"))
+    assert own != push and own["method_config"]["checkpoint"] == "/runs/my/model.pt"
