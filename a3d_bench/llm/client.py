@@ -107,7 +107,7 @@ class ChatClient:
                                                          temperature=self.temperature, max_tokens=self.max_tokens)
                 text = r.choices[0].message.content or ""
                 break
-            except self._openai.APITimeoutError as e:
+            except self._openai.APITimeoutError:
                 err = LLMRequestError("timeout", f"no answer within {self.timeout} s")
             except self._openai.APIStatusError as e:
                 err = LLMRequestError("http_error", f"HTTP {e.status_code}: {str(e)[:200]}")

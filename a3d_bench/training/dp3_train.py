@@ -136,10 +136,9 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     _save(last, model, ema, mcfg, cfg, ident, step, history, opt, sched, n)
     write_curves(out, {"dp3": history})
     final = out / "model.pt"
-    save_checkpoint(final, {"kind": KIND, "model_config": mcfg.to_dict(), "train_config": asdict(cfg),
-                            "dataset": _dataset_record(ident), "examples": n, "benchmark_version": BENCHMARK_VERSION,
-                            "model": ema.module.state_dict()})
-    (out / "metrics.json").write_text(json.dumps({"dataset": _dataset_record(ident), "examples": n,
+    head = _record(mcfg, cfg, ident, n)
+    save_checkpoint(final, {**head, "model": ema.module.state_dict()})
+    (out / "metrics.json").write_text(json.dumps({"dataset": head["dataset"], "examples": n,
                                                   "final_loss_mean_last_100": float(np.mean(
                                                       [h["loss"] for h in history[-100:]]))}, indent=1))
     return final
@@ -150,11 +149,16 @@ def _dataset_record(ident: dict) -> dict:
                                       "catalog_version", "catalog_digest", "code_version", "benchmark_version")}
 
 
+def _record(mcfg, cfg, ident, n) -> dict:
+    """What both the resumable last.pt and the final model.pt say about the run."""
+    return {"kind": KIND, "model_config": mcfg.to_dict(), "train_config": asdict(cfg),
+            "dataset": _dataset_record(ident), "examples": n, "benchmark_version": BENCHMARK_VERSION}
+
+
 def _save(path, model, ema, mcfg, cfg, ident, step, history, opt, sched, n) -> None:
-    save_checkpoint(path, {"kind": KIND, "model_config": mcfg.to_dict(), "train_config": asdict(cfg),
-                           "dataset": _dataset_record(ident), "examples": n, "benchmark_version": BENCHMARK_VERSION,
-                           "step": step, "history": history, "model": model.state_dict(), "ema": ema.state_dict(),
-                           "optim": opt.state_dict(), "sched": sched.state_dict()})
+    save_checkpoint(path, {**_record(mcfg, cfg, ident, n), "step": step, "history": history,
+                           "model": model.state_dict(), "ema": ema.state_dict(), "optim": opt.state_dict(),
+                           "sched": sched.state_dict()})
 
 
 def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
