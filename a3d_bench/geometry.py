@@ -78,6 +78,14 @@ def relative_transform(raw0, raw1) -> np.ndarray:
     return (np.linalg.inv(pose_to_mat(raw0)) @ pose_to_mat(raw1))[:3, :4]
 
 
+def world_motion(raw0, raw1) -> np.ndarray:
+    """The base's motion over an attempt in the world frame (the frame of the observed clouds):
+    (6,) [translation of the origin p1 - p0 (m), rotation vector of R1 R0^T (rad)]. Unlike the
+    start-frame `relative_transform`, it does not turn with the base's random yaw."""
+    raw0, raw1 = np.asarray(raw0, dtype=float), np.asarray(raw1, dtype=float)
+    return np.concatenate([raw1[:3] - raw0[:3], quat_difference_rotvec(raw1[3:7], raw0[3:7])])
+
+
 def rotation_angle_deg(R) -> float:
     c = (np.trace(np.asarray(R)) - 1) / 2
     return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))

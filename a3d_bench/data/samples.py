@@ -26,7 +26,7 @@ def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg)
         "support_point": act.point if has else np.zeros(3),
         "support_rotation": act.rotation.reshape(-1) if has else np.zeros(9),
         "support_direction": act.direction if has else np.zeros(3),
-        "m": np.asarray(res.m).reshape(-1), "translation": res.translation, "rotation": res.rotation,
+        "m": np.asarray(res.m).reshape(-1), "motion": np.asarray(res.motion).reshape(6), "translation": res.translation, "rotation": res.rotation,
         "max_translation": res.max_translation, "max_rotation": res.max_rotation,
         "goal_completion": res.goal_completion, "g_d": g_d, "g_c": 1.0 - res.goal_completion,
         "reward": res.reward, "success": res.success, "valid": res.valid, "reason": res.reason,

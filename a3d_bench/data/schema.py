@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SCHEMA_VERSION = "1.1"  # 1.1 (benchmark v0.3): tool_grasp and the hidden_<name> labels
+SCHEMA_VERSION = "1.2"  # 1.1 (benchmark v0.3): tool_grasp and the hidden_<name> labels; 1.2: motion
 STR = "str"
 
 
@@ -42,7 +42,9 @@ FIELDS: tuple[Field, ...] = (
     Field("support_point", (3,), "float32", "p_sp (world, m); zeros without support"),
     Field("support_rotation", (9,), "float32", "R row-major; R[:, 2] = -d"),
     Field("support_direction", (3,), "float32", "d, from the surface toward the gripper"),
-    Field("m", (12,), "float32", "the base's relative SE(3) over the attempt, 3x4 row-major"),
+    Field("m", (12,), "float32", "the base's relative SE(3) over the attempt, 3x4 row-major (start frame)"),
+    Field("motion", (6,), "float32", "the base's motion over the attempt in the world frame: origin translation "
+                                     "(m) and rotation vector (rad)", "1.2"),
     Field("translation", (), "float32", "base translation over the attempt (m)"),
     Field("rotation", (), "float32", "base rotation angle over the attempt (deg)"),
     Field("max_translation", (), "float32", "largest translation during the operation (m)"),

@@ -90,6 +90,6 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
         if res.success or done:
             break
         action = decision.action if isinstance(decision.action, SupportAction) else None
-        context.append(ContextEntry(obs, action, res.m, res.translation, res.rotation, res.reason))
+        context.append(ContextEntry(obs, action, res.m, res.translation, res.rotation, res.reason, res.motion))
         obs = next_obs
     return rec

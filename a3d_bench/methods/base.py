@@ -16,10 +16,11 @@ class ContextEntry:
 
     observation: Observation
     action: SupportAction | None
-    m: np.ndarray            # (3, 4) relative SE(3) of the base over the attempt
+    m: np.ndarray            # (3, 4) relative SE(3) of the base over the attempt (start frame)
     translation: float
     rotation: float
     reason: str
+    motion: np.ndarray | None = None  # (6,) world-frame translation (m) + rotation vector (rad)
 
 
 @dataclass(frozen=True)

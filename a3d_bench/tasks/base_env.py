@@ -35,7 +35,7 @@ from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
 
-from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg
+from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg, world_motion
 from ..parts.catalog import Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import actor_pose, build_part, build_table
@@ -70,14 +70,16 @@ class AttemptResult:
     max_translation: float = 0.0    # largest values seen during the operation
     max_rotation: float = 0.0
     m: np.ndarray = field(default_factory=lambda: np.eye(4)[:3].copy())  # (3, 4) relative SE(3)
+    motion: np.ndarray = field(default_factory=lambda: np.zeros(6))     # world frame: translation, rotvec
     reward: float = 0.0
     contact_force: float = 0.0      # N at the end of the approach
     contact_with: str = ""          # what the gripper touched first
     sim_time: float = 0.0
 
     def summary(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k != "m"}
+        d = {k: v for k, v in self.__dict__.items() if k not in ("m", "motion")}
         d["m"] = self.m.reshape(-1).tolist()
+        d["motion"] = np.asarray(self.motion).reshape(-1).tolist()
         return d
 
     def __eq__(self, other) -> bool:  # field by field, the (3, 4) array `m` included
@@ -430,6 +432,7 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Unsco
     def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
         end = self.base_pose()
         res.m = relative_transform(start, end)
+        res.motion = world_motion(start, end)
         res.translation = float(np.linalg.norm(end[:3] - start[:3]))
         res.rotation = rotation_angle_deg(res.m[:, :3])
         res.goal_completion = float(np.clip(self.progress / self.goal_amount(), 0.0, 1.0))
