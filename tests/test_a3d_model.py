@@ -25,7 +25,8 @@ def fake_batch(b=3, cfg=CFG, ctx=True, seed=0):
     kw = {}
     if ctx:
         kw = dict(ctx_point=pts[:, 0, :h, :3], ctx_direction=np.tile([0, 0, 1.0], (b, h, 1)),
-                  ctx_m=rng.normal(size=(b, h, 12)), ctx_mask=np.array([[True, False]] * b))
+                  ctx_m=rng.normal(size=(b, h, 12)), ctx_mask=np.array([[True, False]] * b),
+                  ctx_motion=rng.normal(scale=0.02, size=(b, h, 6)))
     return build_inputs(pts, np.full(b, 2), pts[:, 1, 0, :3], cfg, pts[:, 0, 7, :3],
                         np.tile([0, 0, 1.0], (b, 1)), fps_ordered=False, **kw)
 
@@ -85,6 +86,7 @@ def test_decide_returns_k_times_m_candidates_on_base_points(model):
     no_topk = model.decide(x, use_topk=False, generator=torch.Generator().manual_seed(0))
     assert no_topk["candidate_idx"].unique().numel() == 1, "w/o Top-K samples all proposals at one point"
     assert no_topk["candidate_idx"][0, 0] == out["affordance"].argmax()
+    assert no_topk["candidate_score"].shape == (1, CFG.argmax_proposals), "the paper's w/o Top-K: 100 proposals"
     again = model.decide(x, generator=torch.Generator().manual_seed(0))
     assert torch.equal(again["candidate_score"], out["candidate_score"]), "deterministic given the generator"
 

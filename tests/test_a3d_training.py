@@ -46,9 +46,11 @@ def test_context_arrays_hold_the_earlier_attempts_oldest_first():
     attempt = np.array([0, 1, 2, 0])
     has = np.array([True, False, True, True])
     sp = np.arange(12, dtype=np.float32).reshape(4, 3)
-    cp, cd, cm, mask = context_arrays(episode, attempt, has, sp, sp, np.zeros((4, 12)), horizon=3)
+    motion = np.arange(24, dtype=np.float32).reshape(4, 6)
+    cp, cd, cm, mask, cmo = context_arrays(episode, attempt, has, sp, sp, np.zeros((4, 12)), 3, motion)
     assert mask.tolist() == [[False, False], [True, False], [True, False], [False, False]]
     assert cp[2, 0].tolist() == sp[0].tolist() and cp[1, 0].tolist() == sp[0].tolist()
+    assert cmo[2, 0].tolist() == motion[0].tolist() and cmo[2, 1].tolist() == motion[1].tolist()
 
 
 def test_each_loss_falls_in_a_few_steps(trained):
@@ -201,8 +203,10 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
     import pandas as pd
 
     att = pd.read_csv(tmp_path / "ev" / "attempts.csv")
-    # every attempt executed a support (the model's choices are valid actions on the base part)
-    assert len(att) >= 1 and att["valid"].all() and att["p_sp"].notna().all(), att[["reason", "p_sp"]]
+    # every attempt is a well-formed support on the base part (a tiny model's direction may still make the
+    # gripper collide on its way in: a physical outcome, not a malformed action)
+    malformed = {"off_part", "direction", "rotation", "nan", "shape", "type", "method_error"}
+    assert len(att) >= 1 and not att["reason"].isin(malformed).any() and att["p_sp"].notna().all(), att["reason"]
     assert (att["contact_with"].astype(str).str.contains("base")).any(), att["contact_with"].tolist()
     rerun = Path(sys.executable).with_name("rerun")
     printed = subprocess.run([str(rerun), "rrd", "print", str(rrd)], capture_output=True, text=True,
@@ -275,3 +279,41 @@ def test_shipped_screw_checkpoint_beats_random():
     finally:
         env.close()
     assert wins["a3d"] >= wins["random"] + 2, wins
+
+
+def test_the_trained_model_acts_on_the_context(trained, tiny_dataset):
+    """Two contexts whose displacements point opposite ways (the same failed support; the base pushed
+    toward +x and turned one way vs toward -x and turned the other) move the context feature f_I of
+    each network by more than 1 % of its size and change the scores of the same candidates (with
+    the raw start-frame m, f_I moved by ~1e-4 relative and no decision changed). Whether the
+    decision itself follows the context is asserted on the shipped checkpoints
+    (test_shipped_checkpoints_decisions_follow_the_context)."""
+    import h5py
+    import numpy as np
+
+    from a3d_bench.methods.base import ContextEntry
+    from a3d_bench.models.inputs import observation_inputs
+    from a3d_bench.tasks.observation import Observation
+    from a3d_bench.tasks.support import make_action
+
+    model, _ = load_model(trained / "model.pt", task="screw", allow_other_benchmark=True)
+    with h5py.File(tiny_dataset / "data.h5") as f:
+        obs = Observation(f["points"][0][: int(f["n_parts"][0])], f["p_op"][0], f["tool_state"][0],
+                          f["tool_grasp"][0], ("base", "leg"), "screw")
+        tried = make_action(f["points"][0, 0, 5, :3].astype(float), np.array([0.3, 0.0, 1.0]))
+    xs = []
+    for sign in (1.0, -1.0):
+        motion = sign * np.array([0.03, 0.01, 0.0, 0.0, 0.0, np.radians(8.0)])
+        xs.append(observation_inputs(obs, [ContextEntry(obs, tried, np.eye(4)[:3], 0.03, 8.0, "displaced", motion)],
+                                     model.cfg))
+    with torch.no_grad():
+        for net in (model.scoring, model.proposal, model.affordance):
+            a, b = net.scene(xs[0]).f_I[0], net.scene(xs[1]).f_I[0]
+            rel = float((a - b).norm() / a.norm())
+            assert rel > 0.01, f"{type(net).__name__}: f_I moves by {rel:.2e} of its size"
+        out = model.decide(xs[0], generator=torch.Generator().manual_seed(0))
+        s_a, s_b = (model.scoring.score(model.scoring.scene(x), out["candidate_idx"], out["candidate_dir"])
+                    for x in xs)
+    change = float((s_a - s_b).abs().mean())
+    print(f"mean score change {change:.4f}")
+    assert change > 1e-3, f"the candidates' scores barely depend on the context ({change:.2e})"

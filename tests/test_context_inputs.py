@@ -10,7 +10,7 @@ import torch
 
 from a3d_bench.methods.base import ContextEntry
 from a3d_bench.models.config import A3DConfig
-from a3d_bench.models.inputs import build_inputs, observation_inputs
+from a3d_bench.models.inputs import build_inputs, displacement_features, observation_inputs
 from a3d_bench.models.networks import A3DModel
 from a3d_bench.tasks.observation import Observation
 from a3d_bench.tasks.support import make_action
@@ -20,14 +20,15 @@ CTX_KEYS = ("ctx_idx", "ctx_direction", "ctx_m", "ctx_mask")
 
 
 def _episode(rng, n_attempts: int, no_support: set[int]):
-    """One episode's attempts: a shared cloud (base + operated part), supports on base points."""
+    """One episode's attempts: a shared cloud (base + operated part), supports on base points; each
+    attempt's displacement as (m, world-frame motion)."""
     pts = rng.normal(size=(2, 300, 6)).astype(np.float32)
     pts[..., 3:] /= np.linalg.norm(pts[..., 3:], axis=-1, keepdims=True)
     actions, ms = [], []
     for a in range(n_attempts):
         p = pts[0, rng.integers(300), :3].astype(np.float64)
         actions.append(None if a in no_support else make_action(p, rng.normal(size=3)))
-        ms.append(np.eye(4)[:3] + 0.01 * rng.normal(size=(3, 4)))
+        ms.append((np.eye(4)[:3] + 0.01 * rng.normal(size=(3, 4)), rng.normal(scale=0.03, size=6)))
     return pts, actions, ms
 
 
@@ -37,15 +38,17 @@ def _train_time(pts, actions, ms, row: int, cfg):
     has = np.array([a is not None for a in actions])
     sp = np.array([a.point if a is not None else np.zeros(3) for a in actions], np.float32)
     sd = np.array([a.direction if a is not None else np.zeros(3) for a in actions], np.float32)
-    m = np.array([x.reshape(12) for x in ms], np.float32)
-    cp, cd, cm, mask = context_arrays(np.zeros(n, np.int64), np.arange(n), has, sp, sd, m, cfg.horizon)
+    m = np.array([x.reshape(12) for x, _ in ms], np.float32)
+    motion = np.array([mo for _, mo in ms], np.float32)
+    cp, cd, cm, mask, cmo = context_arrays(np.zeros(n, np.int64), np.arange(n), has, sp, sd, m, cfg.horizon, motion)
     return build_inputs(pts[None], np.array([2]), np.zeros((1, 3)), cfg, ctx_point=cp[row:row + 1],
-                        ctx_direction=cd[row:row + 1], ctx_m=cm[row:row + 1], ctx_mask=mask[row:row + 1])
+                        ctx_direction=cd[row:row + 1], ctx_m=cm[row:row + 1], ctx_mask=mask[row:row + 1],
+                        ctx_motion=cmo[row:row + 1])
 
 
 def _inference_time(pts, actions, ms, row: int, cfg):
     obs = Observation(pts, np.zeros(3), np.zeros(7), np.zeros(7), ("base", "op"), "screw")
-    context = [ContextEntry(obs, actions[a], ms[a], 0.03, 6.0, "displaced") for a in range(row)]
+    context = [ContextEntry(obs, actions[a], ms[a][0], 0.03, 6.0, "displaced", ms[a][1]) for a in range(row)]
     return observation_inputs(obs, context, cfg)
 
 
@@ -66,7 +69,8 @@ def test_training_and_inference_build_the_same_context(horizon, n_attempts, no_s
         assert infer["ctx_mask"][0].tolist() == want_mask
         for slot, a in enumerate(earlier):
             if a not in no_support:
-                assert torch.allclose(infer["ctx_m"][0, slot], torch.as_tensor(ms[a].reshape(12), dtype=torch.float32))
+                m, motion = ms[a]
+                assert torch.allclose(infer["ctx_m"][0, slot], displacement_features(cfg, m.reshape(12), motion))
                 base = infer["points"][0, infer["is_base"][0], :3] + infer["center"][0]
                 picked = infer["points"][0, infer["ctx_idx"][0, slot], :3] + infer["center"][0]
                 # the context support is the base point nearest to the real one
@@ -101,7 +105,7 @@ def test_without_adaptation_the_context_is_ignored_and_with_it_it_counts():
     model = A3DModel(cfg).eval()
     rng = np.random.default_rng(1)
     pts, actions, ms = _episode(rng, 3, set())
-    ms = [np.eye(4)[:3] + 0.5 * rng.normal(size=(3, 4)) for _ in ms]  # a large, informative displacement
+    ms = [(m, rng.normal(scale=0.05, size=6)) for m, _ in ms]  # a large, informative displacement
     empty = _inference_time(pts, actions, ms, 0, cfg)
     full = _inference_time(pts, actions, ms, 2, cfg)
     assert full["ctx_mask"].all() and not empty["ctx_mask"].any()

@@ -3,7 +3,7 @@
     a3d          affordance over all base points -> top-K points -> M cVAE proposals each ->
                  the scoring module's best (K = M = 50: 2,500 candidates); the episode's
                  interaction context conditions all three networks at every new attempt.
-    a3d-no-topk  the affordance argmax point only, with K x M proposals there.
+    a3d-no-topk  the affordance argmax point only, with 100 cVAE proposals there (the paper's w/o Top-K).
     a3d-no-adapt the same checkpoint with the interaction context removed (always empty).
 
 The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt);
@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from ..models.inputs import observation_inputs
+from ..models.pointnet2 import fuse_batchnorm
 from ..tasks.support import SupportAction, make_action, rotation_from_axes
 from .base import Decision, SupportMethod
 from .registry import register_method
@@ -57,6 +58,7 @@ class A3DSupport(SupportMethod):
                                     f"{', '.join(shipped) or 'none'}; train one with `a3d-bench train` and pass "
                                     f"--method-arg checkpoint=PATH")
         self.model, self.meta = load_model(path, task=task, allow_other_benchmark=self.allow_other_benchmark)
+        fuse_batchnorm(self.model)  # exact in eval mode: each Linear -> BatchNorm pair becomes one Linear
         self.task = task
         self.path = path
 

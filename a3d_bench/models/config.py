@@ -12,6 +12,11 @@ from dataclasses import asdict, dataclass, fields, replace
 from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
 
 TASKS = ("screw", "push", "pull", "pickup")
+# how an attempt's base displacement enters the context encoder (the model's E_disp input)
+DISPLACEMENTS = {
+    "motion": 6,   # world-frame motion (the clouds' frame): translation / translation_scale, rotvec / rotation_scale
+    "raw_m": 12,   # the raw 3x4 start-frame m; how checkpoints before schema 1.2 were trained (near-inert input)
+}
 
 
 class ConfigError(ValueError):
@@ -33,12 +38,18 @@ class A3DConfig:
     hidden_dim: int = 128
     latent_dim: int = 128
     horizon: int = 3                # attempts per episode; context holds up to horizon - 1
+    displacement: str = "motion"    # DISPLACEMENTS
+    translation_scale: float = 0.02  # m; the task's displacement threshold (TaskConfig.max_translation)
+    rotation_scale: float = 5.0     # deg; the task's rotation threshold (TaskConfig.max_rotation)
+    displacement_clip: float = 5.0  # normalised motion clipped to +-this (a failure moves the base far)
     kl_weight: float = 1.0          # proposal loss = (1 - cos) + kl_weight * KL (paper 1:1)
+    kl_free_bits: float = 0.05      # nats per latent dim below which KL is not penalised (0 = plain KL)
     aff_points: int = 32            # affordance targets per sample per step
     aff_directions: int = 50        # proposals scored per target point
     aff_topk: int = 10              # real top-K averaged into the target
     top_k: int = 50                 # inference: points kept from the affordance map
     proposals: int = 50             # inference: cVAE samples per kept point
+    argmax_proposals: int = 100     # inference, w/o Top-K: cVAE samples at the affordance argmax (paper: 100)
 
     def __post_init__(self):
         errs = []
@@ -53,13 +64,21 @@ class A3DConfig:
         elif self.fp[-1][-1] != self.feature_dim:
             errs.append(f"the last fp layer must output feature_dim={self.feature_dim}, got {self.fp[-1][-1]}")
         for name in ("feature_dim", "point_dim", "direction_dim", "displacement_dim", "context_dim", "hidden_dim",
-                     "latent_dim", "horizon", "aff_points", "aff_directions", "aff_topk", "top_k", "proposals"):
+                     "latent_dim", "horizon", "aff_points", "aff_directions", "aff_topk", "top_k", "proposals",
+                     "argmax_proposals"):
             if getattr(self, name) < 1:
                 errs.append(f"{name} must be >= 1, got {getattr(self, name)}")
         if self.aff_topk > self.aff_directions:
             errs.append(f"aff_topk ({self.aff_topk}) cannot exceed aff_directions ({self.aff_directions})")
         if self.kl_weight < 0:
             errs.append(f"kl_weight must be >= 0, got {self.kl_weight}")
+        if self.kl_free_bits < 0:
+            errs.append(f"kl_free_bits must be >= 0, got {self.kl_free_bits}")
+        if self.displacement not in DISPLACEMENTS:
+            errs.append(f"displacement {self.displacement!r} not one of {', '.join(DISPLACEMENTS)}")
+        for name in ("translation_scale", "rotation_scale", "displacement_clip"):
+            if not getattr(self, name) > 0:
+                errs.append(f"{name} must be > 0, got {getattr(self, name)}")
         if errs:
             raise ConfigError("invalid A3D config: " + "; ".join(errs))
 
@@ -92,11 +111,11 @@ class A3DConfig:
 
     def inference_keys(self) -> set[str]:
         """Keys that may differ between a checkpoint and its use (they do not change the weights)."""
-        return {"top_k", "proposals"}
+        return {"top_k", "proposals", "argmax_proposals"}
 
     def architecture_diff(self, other: "A3DConfig") -> list[str]:
         a, b = self.to_dict(), other.to_dict()
-        skip = self.inference_keys() | {"aff_points", "aff_directions", "aff_topk", "kl_weight"}
+        skip = self.inference_keys() | {"aff_points", "aff_directions", "aff_topk", "kl_weight", "kl_free_bits"}
         return sorted(k for k in a if k not in skip and a[k] != b[k])
 
 

@@ -8,7 +8,7 @@ the backbone's centroids are nested prefixes too: no farthest-point loop runs at
 A model input holds the sub-sampled cloud of the base (first `n_base` points) and the operated
 part, centred on the base's centroid, with channels [x, y, z, nx, ny, nz, is_base]; the
 indices of the points nearest to p_op, p_sp and each context support; the support direction;
-the context (support index, direction, displacement m) with its mask; and the backbone geometry
+the context (support index, direction, displacement features) with its mask; and the backbone geometry
 (pointnet2.compute_geometry). Everything here depends on geometry only, so a dataset is
 converted once (`prepare_rows`) and training steps only index into tensors.
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from .config import A3DConfig
+from .config import DISPLACEMENTS, A3DConfig
 from ..point_sampling import farthest_point_sample
 from .pointnet2 import compute_geometry, gather
 
@@ -39,14 +39,27 @@ def _nearest(cloud_xyz: torch.Tensor, q: torch.Tensor, valid: torch.Tensor | Non
     return d.argmin(-1)
 
 
+def displacement_features(cfg: A3DConfig, m, motion) -> torch.Tensor:
+    """The context encoder's displacement input for attempts with raw m (..., 12) and world-frame
+    motion (..., 6): `motion` -> [translation / translation_scale, rotation vector / rotation_scale]
+    clipped to +-displacement_clip, so that a displacement at the threshold reads 1 whatever the units
+    and the vector turns with the clouds (both world frame); `raw_m` -> m as stored."""
+    if cfg.displacement == "raw_m":
+        return torch.as_tensor(np.asarray(m), dtype=torch.float32)
+    mo = torch.as_tensor(np.asarray(motion), dtype=torch.float32)
+    scale = torch.tensor([cfg.translation_scale] * 3 + [np.radians(cfg.rotation_scale)] * 3, dtype=torch.float32)
+    return (mo / scale).clamp(-cfg.displacement_clip, cfg.displacement_clip)
+
+
 @torch.no_grad()
 def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg: A3DConfig,
                  support_point: np.ndarray | None = None, support_direction: np.ndarray | None = None,
                  ctx_point: np.ndarray | None = None, ctx_direction: np.ndarray | None = None,
                  ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None,
-                 fps_ordered: bool = True) -> dict[str, torch.Tensor]:
+                 ctx_motion: np.ndarray | None = None, fps_ordered: bool = True) -> dict[str, torch.Tensor]:
     """Batched conversion. points (B, 2, M, 6) [part 0 base, part 1 operated or zeros], n_parts (B,),
-    p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, (B, H, 12), mask (B, H)."""
+    p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, m (B, H, 12), mask (B, H),
+    motion (B, H, 6) (needed when cfg.displacement is "motion")."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
     b = pts.shape[0]
     n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
@@ -77,13 +90,17 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     if ctx_point is None or h == 0:
         out["ctx_idx"] = torch.zeros(b, h, dtype=torch.long)
         out["ctx_direction"] = torch.zeros(b, h, 3)
-        out["ctx_m"] = torch.zeros(b, h, 12)
+        out["ctx_m"] = torch.zeros(b, h, DISPLACEMENTS[cfg.displacement])
         out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
     else:
         cp = torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3) - center.unsqueeze(1)
         out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
         out["ctx_direction"] = torch.as_tensor(np.asarray(ctx_direction), dtype=torch.float32).reshape(b, h, 3)
-        out["ctx_m"] = torch.as_tensor(np.asarray(ctx_m), dtype=torch.float32).reshape(b, h, 12)
+        if cfg.displacement == "motion" and ctx_motion is None:
+            raise ValueError("the model's context input is the world-frame motion (displacement='motion') but no "
+                             "ctx_motion was given")
+        out["ctx_m"] = displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12),
+                                             None if ctx_motion is None else np.asarray(ctx_motion).reshape(b, h, 6))
         out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
     xyz = cloud[..., :3].contiguous()
     if bool(two.all()) or bool((~two).all()):
@@ -114,11 +131,16 @@ def observation_inputs(obs, context, cfg: A3DConfig) -> dict[str, torch.Tensor]:
     h = cfg.horizon - 1
     cp, cd = np.zeros((1, h, 3), np.float32), np.zeros((1, h, 3), np.float32)
     cm, mask = np.zeros((1, h, 12), np.float32), np.zeros((1, h), bool)
+    cmo = np.zeros((1, h, 6), np.float32)
     recent = list(context)[-h:] if h else []
     for j, c in enumerate(recent):
         if c.action is not None:
             cp[0, j], cd[0, j] = c.action.point, c.action.direction
             cm[0, j] = np.asarray(c.m, dtype=np.float32).reshape(12)
+            if c.motion is None and cfg.displacement == "motion":
+                raise ValueError("a context entry without its world-frame motion: the model needs it "
+                                 "(displacement='motion'); the protocol records it for every attempt")
+            cmo[0, j] = 0.0 if c.motion is None else np.asarray(c.motion, dtype=np.float32).reshape(6)
             mask[0, j] = True
     return build_inputs(pts, np.array([len(obs.points)]), np.asarray(obs.p_op)[None], cfg,
-                        ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask)
+                        ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask, ctx_motion=cmo)

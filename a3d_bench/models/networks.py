@@ -16,7 +16,7 @@ import torch
 import torch.nn.functional as Fn
 from torch import nn
 
-from .config import A3DConfig
+from .config import DISPLACEMENTS, A3DConfig
 from .inputs import IN_FEATURES
 from .pointnet2 import PointNet2Seg, gather
 
@@ -76,7 +76,7 @@ class A3DNetwork(nn.Module):
         self.backbone = PointNet2Seg(IN_FEATURES, cfg.sa, cfg.fp, cfg.feature_dim)
         self.enc_point = mlp([6, cfg.point_dim, cfg.point_dim], out_act=True)
         self.enc_dir = mlp([3, cfg.direction_dim, cfg.direction_dim], out_act=True)
-        self.enc_disp = mlp([12, cfg.displacement_dim, cfg.displacement_dim], out_act=True)
+        self.enc_disp = mlp([DISPLACEMENTS[cfg.displacement], cfg.displacement_dim, cfg.displacement_dim], out_act=True)
         self.context = ContextExtractor(cfg)
 
     def scene(self, x: dict[str, torch.Tensor], use_context: bool = True) -> Scene:
@@ -178,9 +178,14 @@ def _split_first_layer(net: nn.Sequential, cond: torch.Tensor, per: torch.Tensor
     return net[1:](h)
 
 
+def kl_per_dim(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
+    """KL(N(mu, sigma) || N(0, 1)) of each latent dimension, per sample: (..., latent_dim)."""
+    return -0.5 * (1 + logvar - mu.square() - logvar.exp())
+
+
 def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     """KL(N(mu, sigma) || N(0, I)) summed over the latent, per sample."""
-    return -0.5 * (1 + logvar - mu.square() - logvar.exp()).sum(-1)
+    return kl_per_dim(mu, logvar).sum(-1)
 
 
 class A3DModel(nn.Module):
@@ -195,10 +200,11 @@ class A3DModel(nn.Module):
 
     @torch.no_grad()
     def decide(self, x: dict[str, torch.Tensor], top_k: int | None = None, proposals: int | None = None,
-               use_topk: bool = True, use_context: bool = True, generator=None) -> dict[str, torch.Tensor]:
+               use_topk: bool = True, use_context: bool = True, generator=None,
+               argmax_proposals: int | None = None) -> dict[str, torch.Tensor]:
         """One support decision for a batch of one: affordance over all base points -> top-K points
         -> M proposals each -> the scoring module's best. `use_topk=False` is the w/o Top-K ablation
-        (the argmax point only, with K x M proposals there)."""
+        as the paper runs it: the affordance argmax point only, with argmax_proposals (100) there."""
         k = top_k or self.cfg.top_k
         m = proposals or self.cfg.proposals
         base = x["is_base"]
@@ -210,7 +216,7 @@ class A3DModel(nn.Module):
             per = m
         else:
             pts = aff.argmax(-1, keepdim=True)
-            per = k * m
+            per = argmax_proposals or self.cfg.argmax_proposals
         s_prop = self.proposal.scene(x, use_context)
         dirs = reflect_up(self.proposal.sample(s_prop, pts, per, generator))  # (1, K, M, 3)
         b, kk, mm, _ = dirs.shape

@@ -54,6 +54,15 @@ def read_checkpoint(path: Path) -> dict:
     return ck
 
 
+# model-config keys added after checkpoints were shipped, with the value that reproduces how those were built
+PRE_SCHEMA_1_2 = {"displacement": "raw_m", "kl_free_bits": 0.0}
+
+
+def upgraded_model_config(d: dict) -> dict:
+    """A stored model config with the keys it predates set to what its network was trained with."""
+    return {**PRE_SCHEMA_1_2, **d} if "displacement" not in d else dict(d)
+
+
 def checkpoint_benchmark(ck: dict) -> str | None:
     """The benchmark version of the data a checkpoint was trained on (None: unknown)."""
     from .. import benchmark_of
@@ -77,7 +86,7 @@ def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = N
                               f"this is benchmark {BENCHMARK_VERSION} (other physics and hidden parameters): retrain "
                               f"it on a dataset generated with this version, or pass "
                               f"--method-arg allow_other_benchmark=true to run it anyway (not a benchmark result)")
-    cfg = A3DConfig.from_dict(ck["model_config"])
+    cfg = A3DConfig.from_dict(upgraded_model_config(ck["model_config"]))
     if task is not None and cfg.task != task:
         raise CheckpointError(f"checkpoint {path} was trained for task {cfg.task!r}, not {task!r}; "
                               f"train one with a {task} dataset (a3d-bench train --dataset ...)")

@@ -9,7 +9,7 @@ from __future__ import annotations
 import torch
 import torch.nn.functional as Fn
 
-from ..models.networks import A3DModel, kl_divergence, reflect_up
+from ..models.networks import A3DModel, kl_per_dim, reflect_up
 
 STAGES = ("scoring", "proposal", "affordance")
 
@@ -22,14 +22,20 @@ def scoring_loss(model: A3DModel, x: dict, y: dict, generator=None):
 
 
 def proposal_loss(model: A3DModel, x: dict, y: dict, generator=None):
-    """(1 - cos) + kl_weight * KL on successful samples only (the caller filters)."""
+    """(1 - cos) + kl_weight * KL on successful samples only (the caller filters), the KL with free
+    bits: each latent dimension's batch-mean KL is penalised only above kl_free_bits nats. With the
+    plain KL summed over 128 dimensions at weight 1 the posterior collapsed to the prior (KL 1e-4)
+    and the decoder ignored z: 50 samples at a point spanned 2 deg. The free bits let the encoder
+    carry the direction's spread at no cost, so the prior's samples spread as the data do."""
     s = model.proposal.scene(x)
     d = Fn.normalize(x["direction"], dim=-1)
     rec, mu, logvar = model.proposal.forward_vae(s, x["sp_idx"].unsqueeze(1), d.unsqueeze(1), generator)
     cos = (rec[:, 0] * d).sum(-1)
-    kl = kl_divergence(mu[:, 0], logvar[:, 0])
-    loss = (1 - cos).mean() + model.cfg.kl_weight * kl.mean()
-    return loss, {"cos": float(cos.mean().detach()), "kl": float(kl.mean().detach())}
+    kl_d = kl_per_dim(mu[:, 0], logvar[:, 0])  # (B, latent)
+    free = model.cfg.kl_free_bits  # the penalty is the KL above the free bits (0 once within them)
+    penalty = (kl_d.mean(0).clamp_min(free) - free).sum()
+    loss = (1 - cos).mean() + model.cfg.kl_weight * penalty
+    return loss, {"cos": float(cos.mean().detach()), "kl": float(kl_d.sum(-1).mean().detach())}
 
 
 def topk_mean(scores: torch.Tensor, k: int) -> torch.Tensor:

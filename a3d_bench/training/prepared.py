@@ -26,7 +26,7 @@ from ..models.config import A3DConfig
 from ..parts.catalog import Catalog
 from ..models.inputs import build_inputs, index_inputs
 
-PREP_VERSION = 1
+PREP_VERSION = 2  # 2: the context's displacement features (inputs.displacement_features)
 TARGETS = ("reward", "success", "valid", "episode_id", "attempt")
 
 
@@ -71,11 +71,13 @@ def dataset_identity(path) -> dict:
 
 
 def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.ndarray, sp: np.ndarray,
-                   sd: np.ndarray, m: np.ndarray, horizon: int):
-    """Per row: the support point/direction/m of the up to horizon-1 earlier attempts of its episode
-    (rows of an episode are consecutive, attempts ascending) and the mask of real entries."""
+                   sd: np.ndarray, m: np.ndarray, horizon: int, motion: np.ndarray | None = None):
+    """Per row: the support point/direction/m/motion of the up to horizon-1 earlier attempts of its
+    episode (rows of an episode are consecutive, attempts ascending) and the mask of real entries."""
     n, h = len(episode), horizon - 1
     cp, cd, cm = np.zeros((n, h, 3), np.float32), np.zeros((n, h, 3), np.float32), np.zeros((n, h, 12), np.float32)
+    cmo = np.zeros((n, h, 6), np.float32)
+    motion = np.zeros((n, 6), np.float32) if motion is None else motion
     mask = np.zeros((n, h), bool)
     for j in range(1, h + 1):  # j-th most recent earlier attempt, vectorised over rows
         src = np.arange(n) - j
@@ -85,11 +87,12 @@ def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.nda
         rows = np.nonzero(ok)[0]
         s = src[rows]
         cp[rows, slot[rows]], cd[rows, slot[rows]], cm[rows, slot[rows]] = sp[s], sd[s], m[s]
+        cmo[rows, slot[rows]] = motion[s]
         mask[rows, slot[rows]] = has_support[s]
-    return cp, cd, cm, mask
+    return cp, cd, cm, mask, cmo
 
 
-COLUMNS = ("n_parts", "p_op", "has_support", "support_point", "support_direction", "m", *TARGETS)
+COLUMNS = ("n_parts", "p_op", "has_support", "support_point", "support_direction", "m", "motion", *TARGETS)
 
 
 def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, chunk: int = 64,
@@ -97,13 +100,14 @@ def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, c
     """Model inputs and targets of the rows with a support action. `col` holds the COLUMNS of all
     rows (episodes consecutive); points_of(sorted row indices) returns their (R, 2, M, 6) clouds."""
     keep = np.nonzero(col["has_support"])[0]  # rows without a support action teach no network
-    cp, cd, cm, mask = context_arrays(col["episode_id"], col["attempt"].astype(np.int64), col["has_support"],
-                                      col["support_point"], col["support_direction"], col["m"], cfg.horizon)
+    cp, cd, cm, mask, cmo = context_arrays(col["episode_id"], col["attempt"].astype(np.int64), col["has_support"],
+                                           col["support_point"], col["support_direction"], col["m"], cfg.horizon,
+                                           col.get("motion"))
     parts: list[dict] = []
     for lo in tqdm(range(0, len(keep), chunk), desc="prepare inputs", unit="batch", disable=not progress):
         r = keep[lo: lo + chunk]
         parts.append(build_inputs(points_of(r), col["n_parts"][r], col["p_op"][r], cfg, col["support_point"][r],
-                                  col["support_direction"][r], cp[r], cd[r], cm[r], mask[r]))
+                                  col["support_direction"][r], cp[r], cd[r], cm[r], mask[r], cmo[r]))
     inputs = {k: torch.cat([p[k] for p in parts]) for k in parts[0]} if parts else {}
     targets = {k: torch.as_tensor(col[k][keep]) for k in TARGETS}
     targets["reward"] = targets["reward"].float()
@@ -111,7 +115,8 @@ def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, c
 
 
 def _cache_key(ident: dict, cfg: A3DConfig) -> str:
-    keys = {k: cfg.to_dict()[k] for k in ("n_points", "base_fraction", "sa", "horizon")}
+    keys = {k: cfg.to_dict()[k] for k in ("n_points", "base_fraction", "sa", "horizon", "displacement",
+                                          "translation_scale", "rotation_scale", "displacement_clip")}
     blob = json.dumps({"v": PREP_VERSION, "sha": ident["sha256"], "cfg": keys}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
@@ -154,7 +159,12 @@ def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64
     h5 = Path(ident["path"]) / "data.h5"
     with h5py.File(h5, "r") as f:
         check_compatible(str(f.attrs["schema_version"]), str(h5))
-        col = {k: f[k][...] for k in COLUMNS}
+        if cfg.displacement == "motion" and "motion" not in f:
+            raise DatasetError(f"dataset {ident['name']} {ident['version']} (schema {f.attrs['schema_version']}) has "
+                               f"no `motion` column (added in schema 1.2), which the model's context input "
+                               f"displacement='motion' needs: regenerate the dataset with this a3d-bench, or train "
+                               f"with --set displacement=raw_m (the raw start-frame m; a near-inert context)")
+        col = {k: f[k][...] for k in COLUMNS if k in f}
         inputs, targets = inputs_from_columns(col, lambda r: f["points"][r], cfg, chunk, progress)
     if cache is not None:
         cache.parent.mkdir(parents=True, exist_ok=True)
