@@ -164,6 +164,46 @@ def evaluate(
 
 
 @app.command()
+def benchmark(
+    out: Path = typer.Option(Path("runs/benchmark"), help="results root: one folder per cell, OUT/TASK-SPLIT-METHOD"),
+    methods: str = typer.Option("paper", help="paper (the paper's seven rows) | all (every registered method) | "
+                                "a comma list"),
+    tasks: str = typer.Option("screw,push,pull,pickup", help="comma list of tasks"),
+    splits: str = typer.Option("train,test", help="comma list of splits"),
+    episodes: int = typer.Option(100, help="episodes per round and cell"),
+    rounds: int = typer.Option(3, help="rounds per cell"),
+    seed: int = typer.Option(0, help="base seed (the episode seeds of every cell derive from it)"),
+    workers: int = typer.Option(2, help="cells run at once, one process and one core each"),
+    method_arg: list[str] = typer.Option([], "--method-arg", help="METHOD:key=value for one method "
+                                         "(repeatable), e.g. a3d:checkpoint=runs/a3d/model.pt"),
+    retry_not_run: bool = typer.Option(False, "--retry-not-run", help="try cells marked 'not run' again"),
+    quiet: bool = typer.Option(False, help="no progress bars"),
+) -> None:
+    """Run the whole results table (methods x tasks x splits x rounds), resumable cell by cell, on
+    `--workers` processes; then `a3d-bench report --runs OUT --paper` fills the paper's table."""
+    from .eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark
+    from .tasks.config import ConfigError
+
+    kwargs: dict[str, dict] = {}
+    for item in method_arg:
+        if ":" not in item.split("=", 1)[0]:
+            _fail(f"--method-arg {item!r} must look like METHOD:key=value (e.g. a3d:checkpoint=PATH)")
+        m, pair = item.split(":", 1)
+        kwargs.setdefault(m.strip(), {}).update(_parse_pairs([pair], "--method-arg"))
+    split_list = lambda s: tuple(v.strip() for v in s.split(",") if v.strip())  # noqa: E731
+    try:
+        cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks), split_list(splits), episodes,
+                              rounds, seed, workers, kwargs)
+    except ConfigError as e:
+        _fail(str(e))
+    df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run)
+    typer.echo(format_cells(df))
+    typer.echo(f"results: {out}; table: a3d-bench report --runs {out} --paper")
+    if (df["state"] == "failed").any():
+        raise typer.Exit(1)
+
+
+@app.command()
 def train(
     dataset: Path = typer.Option(..., "--dataset", "-d", help="dataset folder (datasets/NAME/VERSION)"),
     out: Path = typer.Option(..., "--out", "-o", help="run folder: last.pt, model.pt, curves.png, training.rrd"),
@@ -297,11 +337,22 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                       "invalid_attempt_rate | median_max_translation_cm | median_max_rotation_deg"),
            paper: bool = typer.Option(False, "--paper", help="the paper's Table 1 layout: its seven method rows "
                                       "and eight columns always, cells without results written 'not run'"),
+           publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
+                                                  "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
+                                                  "mean_attempts.md (e.g. leaderboard/v0.3)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from .report import ReportError, results_table, to_markdown
+    from .report import ReportError, paper_values, results_table, to_markdown
 
     warnings: list[str] = []
+    if publish is not None:
+        from .report_formats import publish as write_tables
+
+        values = paper_values(runs, warnings)
+        if values.success.isna().all().all():
+            _fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+        for p in write_tables(values, publish):
+            typer.echo(f"wrote {p}")
     try:
         table = results_table(runs, metric, warnings, paper=paper)
     except ReportError as e:

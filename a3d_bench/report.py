@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -130,6 +131,19 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
     if METRICS[metric][0] not in df.columns:
         df[METRICS[metric][0]] = float("nan")
     df["cell"] = [_cell(metric, row) for _, row in df.iterrows()]
+    _label_rows(df, warnings)
+    table = df.pivot_table(index="row", columns=["split", "task"], values="cell", aggfunc="last")
+    cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
+    order = {m: i for i, m in enumerate(METHOD_ORDER)}
+    rows = sorted(table.index, key=lambda r: (order.get(r.split(" @")[0], len(order)), r))
+    table = table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
+    return _paper_layout(table) if paper else table
+
+
+def _label_rows(df: pd.DataFrame, warnings: list[str]) -> None:
+    """df["row"]: the method, or `method @config_id` where a method's folders ran under several
+    configs (a warning names the folders and the differing fields); a warning for two folders of
+    one config and cell (the last is used)."""
     labels = {}
     for method, g in df.groupby("method"):
         ids = list(dict.fromkeys(g["config_id"]))
@@ -147,12 +161,65 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
         if len(g) > 1:
             warnings.append(f"{row} on {t}/{sp}: {len(g)} folders with the same config "
                             f"({', '.join(g['folder'])}); the table shows the last")
-    table = df.pivot_table(index="row", columns=["split", "task"], values="cell", aggfunc="last")
-    cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
+
+
+COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split
+
+
+def column_of(split: str, task: str) -> str:
+    return f"{task}*" if split == "test" else task
+
+
+@dataclass
+class PaperValues:
+    """The paper's table as numbers: rows = methods (the paper's seven first, then any other
+    measured method), columns = COLUMNS; NaN where a cell has no results."""
+
+    success: pd.DataFrame          # mean over rounds, %
+    success_std: pd.DataFrame      # std over rounds, % (0 for one round)
+    first_attempt: pd.DataFrame    # first-attempt success, %
+    mean_attempts: pd.DataFrame
+    episodes: pd.DataFrame         # episodes per cell (all rounds)
+    rounds: pd.DataFrame
+    not_run: dict                  # (row, column) -> the reason a cell was not run (its not_run.json)
+
+    def paper_rows(self) -> list[str]:
+        return [r for r in self.success.index if r.split(" @")[0] in PAPER_ROWS]
+
+
+def paper_values(root: Path, warnings: list[str] | None = None) -> PaperValues:
+    """Numbers of the paper's layout from the results below `root` (see results_table)."""
+    warnings = warnings if warnings is not None else []
+    df = load_summaries(root, warnings)
+    frames = {}
+    if not df.empty:
+        _label_rows(df, warnings)
+        df["column"] = [column_of(sp, t) for sp, t in zip(df["split"], df["task"])]
+        for key in ("success_mean", "success_std", "first_attempt_success", "mean_attempts"):
+            if key not in df.columns:
+                df[key] = float("nan")
+        scale = {"success_mean": 100, "success_std": 100, "first_attempt_success": 100}
+        for key in ("success_mean", "success_std", "first_attempt_success", "mean_attempts", "episodes", "rounds"):
+            vals = df.assign(v=df[key].astype(float) * scale.get(key, 1))
+            frames[key] = vals.pivot_table(index="row", columns="column", values="v", aggfunc="last")
+    not_run = {}
+    for p in sorted(Path(root).rglob("not_run.json")):
+        try:
+            d = json.loads(p.read_text())
+            not_run[(d["method"], column_of(d["split"], d["task"]))] = str(d.get("reason", ""))
+        except (OSError, ValueError, KeyError) as e:
+            warnings.append(f"skipped {p}: {e}")
+    present = set(frames["success_mean"].index) if frames else set()
     order = {m: i for i, m in enumerate(METHOD_ORDER)}
-    rows = sorted(table.index, key=lambda r: (order.get(r.split(" @")[0], len(order)), r))
-    table = table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
-    return _paper_layout(table) if paper else table
+    rows = sorted(set(PAPER_ROWS) | present,
+                  key=lambda r: (r.split(" @")[0] not in PAPER_ROWS, order.get(r.split(" @")[0], 99), r))
+
+    def shaped(key):
+        f = frames.get(key, pd.DataFrame())
+        return f.reindex(index=rows, columns=COLUMNS).astype(float)
+
+    return PaperValues(shaped("success_mean"), shaped("success_std"), shaped("first_attempt_success"),
+                       shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run)
 
 
 def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:

@@ -110,10 +110,13 @@ class _GracefulInterrupt:
 
 
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
-             catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False) -> dict:
+             catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
+             on_episode=None) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
     (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
-    tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`."""
+    tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`.
+    `on_episode(done, total, successes, stored)` is called after each episode (stored: read back
+    from an earlier run rather than run now), e.g. to report progress from another process."""
     env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
     u = env.unwrapped
     try:
@@ -169,6 +172,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 successes += entry["episode"]["success"]
                 done += 1
                 bar.update(1)
+                if on_episode is not None:
+                    on_episode(done, total, successes, (r, i) in stored)
                 bar.set_postfix(success=f"{successes / done:.2f}")
                 if interrupts.requested:
                     raise KeyboardInterrupt

@@ -1,0 +1,251 @@
+"""`a3d-bench benchmark`: the whole results table, cell by cell (method x task x split), each cell
+one `evaluate` of rounds x episodes into OUT/TASK-SPLIT-METHOD/, run on a pool of worker
+processes (one cell per process at a time, one torch thread each) so that both cores work.
+
+Resumable at two levels: a cell with its summary.json is done and skipped; a cell that was killed
+halfway resumes from its stored episodes (the evaluation's own crash-safe store). A cell whose
+method cannot run here (the `llm` method without an endpoint, a learned method without a
+checkpoint for this benchmark version) is marked "not run" with the reason in
+OUT/CELL/not_run.json; nothing else is written for it and `report --paper` writes "not run".
+A cell that fails otherwise is reported with its error and the other cells go on.
+"""
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import queue as queue_mod
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import pandas as pd
+from tqdm.auto import tqdm
+
+from ..methods import list_methods
+from ..parts.catalog import SPLIT_NAMES
+from ..report import PAPER_ROWS, TASK_ORDER
+from ..tasks.config import ConfigError
+from .results_store import write_atomic
+
+NOT_RUN_FILE = "not_run.json"
+METHOD_SETS = {"paper": tuple(PAPER_ROWS)}  # --methods paper (default) | all | a comma list
+
+
+@dataclass(frozen=True)
+class Cell:
+    method: str
+    task: str
+    split: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.task}-{self.split}-{self.method}"
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    out: str = "runs/benchmark"
+    methods: tuple[str, ...] = tuple(PAPER_ROWS)
+    tasks: tuple[str, ...] = tuple(TASK_ORDER)
+    splits: tuple[str, ...] = ("train", "test")
+    episodes: int = 100
+    rounds: int = 3
+    seed: int = 0
+    workers: int = 2
+    method_kwargs: dict = field(default_factory=dict)  # method -> {arg: value}
+
+    def __post_init__(self):
+        for name in ("methods", "tasks", "splits"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
+        errs = []
+        known = list_methods()
+        for kind, values, valid in (("method", self.methods, known), ("task", self.tasks, TASK_ORDER),
+                                    ("split", self.splits, SPLIT_NAMES)):
+            bad = [v for v in values if v not in valid]
+            if bad or not values:
+                errs.append(f"unknown {kind}(s) {bad or 'none given'}; valid: {', '.join(valid)}")
+        bad = sorted(set(self.method_kwargs) - set(self.methods))
+        if bad:
+            errs.append(f"method arguments for methods not in the run: {bad}")
+        from ..methods.registry import MethodArgumentError, check_method_args
+
+        for m, kw in self.method_kwargs.items():
+            if m in known:
+                try:
+                    check_method_args(m, kw)
+                except MethodArgumentError as e:
+                    errs.append(str(e))
+        if self.episodes < 1 or self.rounds < 1 or self.workers < 1:
+            errs.append(f"episodes, rounds and workers must be >= 1, got {self.episodes}, {self.rounds}, "
+                        f"{self.workers}")
+        if errs:
+            raise ConfigError("invalid benchmark config: " + "; ".join(errs))
+
+    def cells(self) -> list[Cell]:
+        """In the table's order: method rows, train columns before test."""
+        return [Cell(m, t, s) for m in self.methods for s in self.splits for t in self.tasks]
+
+
+def parse_methods(text: str) -> tuple[str, ...]:
+    """`paper` (the paper's seven rows), `all` (every registered method) or a comma list."""
+    text = text.strip()
+    if text == "all":
+        return tuple(list_methods())
+    if text in METHOD_SETS:
+        return METHOD_SETS[text]
+    return tuple(m.strip() for m in text.split(",") if m.strip())
+
+
+def cell_state(cfg: BenchmarkConfig, cell: Cell) -> str:
+    """done | not run | partial | todo, from what OUT/CELL holds."""
+    d = Path(cfg.out) / cell.name
+    if (d / "summary.json").exists():
+        return "done"
+    if (d / NOT_RUN_FILE).exists():
+        return "not run"
+    if (d / "episodes").is_dir() and any((d / "episodes").iterdir()):
+        return "partial"
+    return "todo"
+
+
+def _cant_run_errors() -> tuple[type, ...]:
+    """Errors that mean the method cannot run on this machine / benchmark version (the row is
+    'not run'), as opposed to a failure."""
+    from ..llm.client import LLMConfigError
+    from ..training.checkpoint import CheckpointError
+
+    return LLMConfigError, CheckpointError
+
+
+def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
+    """In a worker process: evaluate one cell (resuming what is stored), reporting each episode."""
+    import torch
+
+    from .runner import EvalConfig, evaluate
+
+    torch.set_num_threads(1)  # one core per cell: the pool supplies the parallelism
+    cfg = BenchmarkConfig(**cfg_dict)
+    out = Path(cfg.out) / cell.name
+    ev = EvalConfig(cell.task, cell.method, cell.split, cfg.episodes, cfg.rounds, cfg.seed,
+                    dict(cfg.method_kwargs.get(cell.method, {})))
+    t0 = time.time()
+
+    def report(done, total, successes, stored):
+        progress_q.put(("episode", cell.name, done, total, successes, stored))
+
+    progress_q.put(("start", cell.name, cfg.episodes * cfg.rounds))
+    try:
+        res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=report)
+    except _cant_run_errors() as e:
+        out.mkdir(parents=True, exist_ok=True)
+        write_atomic(out / NOT_RUN_FILE, json.dumps({**asdict(cell), "reason": str(e)}, indent=1))
+        return {**asdict(cell), "state": "not run", "reason": str(e), "seconds": time.time() - t0}
+    s = res["summary"]
+    return {**asdict(cell), "state": "done", "success_mean": s["success_mean"], "success_std": s["success_std"],
+            "seconds": time.time() - t0}
+
+
+def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bool = False) -> pd.DataFrame:
+    """Run every cell not yet done; one row per cell (state done / not run / failed, success, the
+    error). `retry_not_run` tries cells marked "not run" again (an endpoint or checkpoint since
+    provided)."""
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_atomic(out / "benchmark.json", json.dumps(asdict(cfg), indent=1))
+    cells = cfg.cells()
+    rows, todo = [], []
+    for c in cells:
+        state = cell_state(cfg, c)
+        if state == "not run" and retry_not_run:
+            (out / c.name / NOT_RUN_FILE).unlink()
+            state = cell_state(cfg, c)
+        if state == "done":
+            rows.append({**asdict(c), "state": "done", **_stored_success(out / c.name)})
+        elif state == "not run":
+            rows.append({**asdict(c), "state": "not run",
+                         "reason": json.loads((out / c.name / NOT_RUN_FILE).read_text()).get("reason", "")})
+        else:
+            todo.append(c)
+    if todo:
+        rows += _run_pool(cfg, todo, progress)
+    order = {c.name: i for i, c in enumerate(cells)}
+    df = pd.DataFrame(rows)
+    df = df.iloc[sorted(range(len(df)), key=lambda i: order[Cell(df.method[i], df.task[i], df.split[i]).name])]
+    return df.reset_index(drop=True)
+
+
+def _stored_success(d: Path) -> dict:
+    s = json.loads((d / "summary.json").read_text())
+    return {"success_mean": s.get("success_mean"), "success_std": s.get("success_std")}
+
+
+def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:
+    ctx = mp.get_context("spawn")
+    manager = ctx.Manager()
+    q = manager.Queue()
+    total = len(todo) * cfg.episodes * cfg.rounds
+    overall = tqdm(total=total, desc=f"benchmark ({len(todo)} cells)", unit="ep", position=0, disable=not progress)
+    bars: dict[str, tqdm] = {}
+    free_positions = list(range(1, cfg.workers + 1))
+    rows: list[dict] = []
+    try:
+        with ProcessPoolExecutor(max_workers=min(cfg.workers, len(todo)), mp_context=ctx) as pool:
+            futures = {pool.submit(_run_cell, asdict(cfg), c, q): c for c in todo}
+            pending = set(futures)
+            while pending:
+                done, pending = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                _drain(q, overall, bars, free_positions, progress)
+                for f in done:
+                    c = futures[f]
+                    try:
+                        rows.append(f.result())
+                    except Exception as e:  # noqa: BLE001 - one failed cell must not stop the others
+                        rows.append({**asdict(c), "state": "failed", "reason": f"{type(e).__name__}: {e}"})
+                    if rows[-1]["state"] != "done":  # its episodes will never come: the ETA must not wait
+                        _drain(q, overall, bars, free_positions, progress)
+                        overall.total -= cfg.episodes * cfg.rounds - bars[c.name].n if c.name in bars else \
+                            cfg.episodes * cfg.rounds
+                        overall.refresh()
+                    bar = bars.pop(c.name, None)
+                    if bar is not None:
+                        free_positions.append(bar.pos if bar.pos > 0 else 1)
+                        bar.close()
+            _drain(q, overall, bars, free_positions, progress)
+    finally:
+        for b in bars.values():
+            b.close()
+        overall.close()
+        manager.shutdown()
+    return rows
+
+
+def _drain(q, overall: tqdm, bars: dict, free_positions: list[int], progress: bool) -> None:
+    """Apply the workers' progress messages: one bar per running cell, the whole run's bar (ETA)."""
+    while True:
+        try:
+            msg = q.get_nowait()
+        except queue_mod.Empty:
+            return
+        kind, name = msg[0], msg[1]
+        if kind == "start":
+            pos = free_positions.pop(0) if free_positions else len(bars) + 1
+            bars[name] = tqdm(total=msg[2], desc=name, unit="ep", position=pos, leave=False, disable=not progress)
+        elif kind == "episode" and name in bars:
+            _, _, done, total, successes, _stored = msg
+            bar = bars[name]
+            bar.update(done - bar.n)
+            bar.set_postfix(success=f"{successes / max(done, 1):.2f}")
+            overall.update(1)
+
+
+def format_cells(df: pd.DataFrame) -> str:
+    """One line per cell: state, success, reason."""
+    lines = []
+    for _, r in df.iterrows():
+        name = f"{r['task']}-{r['split']}-{r['method']}"
+        if r["state"] == "done":
+            lines.append(f"{name:32s} done     {100 * r['success_mean']:5.1f} % +- {100 * r['success_std']:.1f}")
+        else:
+            lines.append(f"{name:32s} {r['state']:8s} {str(r.get('reason', ''))[:160]}")
+    return "\n".join(lines)

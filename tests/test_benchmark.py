@@ -1,0 +1,139 @@
+"""`a3d-bench benchmark` and the published table: cells run on two worker processes with real
+physics, finished cells are skipped, a killed run resumes, a method that cannot run is marked
+"not run" with its reason, and `report --publish` writes the paper's table (Markdown, CSV,
+LaTeX, PNG) from what was stored."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from a3d_bench.eval.benchmark import BenchmarkConfig, cell_state, parse_methods, run_benchmark
+from a3d_bench.faults import KILL_AFTER_ENV
+from a3d_bench.report import COLUMNS, paper_values
+from a3d_bench.report_formats import TABLE_FILES, publish
+from a3d_bench.tasks.config import ConfigError
+
+CLI = [sys.executable, "-m", "a3d_bench.cli"]
+
+
+@pytest.fixture
+def no_llm_endpoint(tmp_path, monkeypatch):
+    for k in ("A3D_LLM_BASE_URL", "A3D_LLM_MODEL", "A3D_LLM_API_KEY"):
+        monkeypatch.delenv(k, raising=False)
+    monkeypatch.setenv("A3D_LLM_CONFIG", str(tmp_path / "no-llm.json"))
+
+
+@pytest.fixture(scope="module")
+def bench(tmp_path_factory):
+    """none, random and llm (no endpoint) on screw/train, 2 rounds x 2 episodes, 2 workers."""
+    out = tmp_path_factory.mktemp("bench")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("A3D_LLM_")}
+    env["A3D_LLM_CONFIG"] = str(out / "no-llm.json")
+    args = ["benchmark", "--methods", "none,random,llm", "--tasks", "screw", "--splits", "train", "--episodes", "2",
+            "--rounds", "2", "--workers", "2", "--out", str(out), "--quiet"]
+    p = subprocess.run(CLI + args, capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr[-2000:]
+    return out, args, env, p.stdout
+
+
+def test_cells_run_and_a_method_without_its_endpoint_is_not_run(bench):
+    out, _, _, stdout = bench
+    for m in ("none", "random"):
+        s = json.loads((out / f"screw-train-{m}" / "summary.json").read_text())
+        assert s["episodes"] == 4 and s["rounds"] == 2
+    assert json.loads((out / "screw-train-none" / "summary.json").read_text())["success_mean"] == 0.0
+    reason = json.loads((out / "screw-train-llm" / "not_run.json").read_text())["reason"]
+    assert "A3D_LLM_BASE_URL" in reason
+    assert not (out / "screw-train-llm" / "config.json").exists(), "a cell that cannot run writes no results"
+    assert "screw-train-llm" in stdout and "not run" in stdout
+
+
+def test_a_second_run_skips_finished_cells(bench):
+    out, args, env, _ = bench
+    summary = out / "screw-train-random" / "summary.json"
+    before = summary.stat().st_mtime_ns
+    p = subprocess.run(CLI + args, capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert summary.stat().st_mtime_ns == before
+    assert "done" in p.stdout
+
+
+def test_the_benchmark_equals_evaluate_cell_by_cell(bench, tmp_path):
+    """A cell of the table is exactly `evaluate` of that method, task and split (same seeds)."""
+    from a3d_bench.eval.runner import EvalConfig, evaluate
+
+    out = bench[0]
+    res = evaluate(EvalConfig("screw", "random", "train", episodes=2, rounds=2), progress=False)
+    stored = pd.read_csv(out / "screw-train-random" / "episodes.csv")
+    assert stored["success"].tolist() == res["episodes"]["success"].tolist()
+    assert stored["seed"].tolist() == res["episodes"]["seed"].tolist()
+
+
+def test_publish_writes_the_papers_table(bench, tmp_path):
+    out = bench[0]
+    values = paper_values(out)
+    paths = publish(values, tmp_path / "lb")
+    assert sorted(p.name for p in paths) == sorted(TABLE_FILES)
+    csv = pd.read_csv(tmp_path / "lb" / "table1.csv")
+    assert list(csv.columns) == ["method"] + COLUMNS
+    random_success = json.loads((out / "screw-train-random" / "summary.json").read_text())["success_mean"]
+    row = csv.set_index("method")
+    assert row.loc["random", "screw"] == pytest.approx(100 * random_success, abs=0.01)
+    assert np.isnan(row.loc["llm", "screw"]) and np.isnan(row.loc["a3d", "push*"])
+    md = (tmp_path / "lb" / "table1.md").read_text()
+    assert "| llm | not run |" in md and "A3D_LLM_BASE_URL" in md, "the reason a row was not run is shown"
+    assert "**" in md.split("| random |")[1].split("\n")[0], "random is the best paper row on screw here"
+    assert "none" in md.split("reference rows")[1], "reference rows are listed after the paper's"
+    tex = (tmp_path / "lb" / "table1.tex").read_text()
+    assert r"\textbf{" in tex and r"screw$^*$" in tex and tex.count(r"\\") >= 9
+    from PIL import Image
+
+    img = np.asarray(Image.open(tmp_path / "lb" / "table1.png").convert("L"), dtype=float)
+    assert img.shape[0] > 300 and img.std() > 5, "the figure is not blank"
+    assert "(%)" in (tmp_path / "lb" / "first_attempt.md").read_text()
+
+
+def test_a_killed_benchmark_resumes_where_it_stopped(tmp_path):
+    """SIGKILL of the whole run (driver and workers) right after the first stored episode; the
+    rerun keeps that episode's file and completes every cell."""
+    out = tmp_path / "b"
+    args = ["benchmark", "--methods", "none,heuristic", "--tasks", "push", "--splits", "train", "--episodes", "2",
+            "--rounds", "1", "--workers", "2", "--out", str(out), "--quiet"]
+    p = subprocess.run(CLI + args, capture_output=True, text=True, start_new_session=True,
+                       env={**os.environ, KILL_AFTER_ENV: "1"})
+    assert p.returncode != 0
+    stored = {f: f.stat().st_mtime_ns for f in out.glob("*/episodes/*.json")}
+    assert 1 <= len(stored) < 4 and not list(out.glob("*/summary.json"))
+    p = subprocess.run(CLI + args, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert {f: f.stat().st_mtime_ns for f in stored} == stored, "stored episodes are kept, not re-run"
+    assert all(cell_state(BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1), c) == "done"
+               for c in BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1).cells())
+
+
+def test_bad_benchmark_input_is_named(tmp_path):
+    with pytest.raises(ConfigError, match="'dp4'.*valid:"):
+        BenchmarkConfig(str(tmp_path), ("random", "dp4"))
+    with pytest.raises(ConfigError, match="'lift'"):
+        BenchmarkConfig(str(tmp_path), tasks=("lift",))
+    with pytest.raises(ConfigError, match="not in the run"):
+        BenchmarkConfig(str(tmp_path), ("random",), method_kwargs={"a3d": {"top_k": 5}})
+    assert parse_methods("paper")[-1] == "a3d" and "oracle" in parse_methods("all")
+    p = subprocess.run(CLI + ["benchmark", "--methods", "rnd", "--out", str(tmp_path / "x")], capture_output=True,
+                       text=True)
+    assert p.returncode == 2 and "'rnd'" in p.stderr and not (tmp_path / "x").exists()
+
+
+def test_run_benchmark_in_process_marks_an_unavailable_checkpoint_not_run(tmp_path, no_llm_endpoint):
+    """A learned method whose checkpoint is missing is "not run" (with the path), not a failure."""
+    cfg = BenchmarkConfig(str(tmp_path / "b"), ("a3d",), ("screw",), ("train",), 1, 1, workers=1,
+                          method_kwargs={"a3d": {"checkpoint": str(tmp_path / "missing.pt")}})
+    df = run_benchmark(cfg, progress=False)
+    assert df["state"].tolist() == ["not run"] and "missing.pt" in df["reason"][0]
