@@ -164,6 +164,36 @@ def evaluate(
 
 
 @app.command()
+def view(run: Path = typer.Argument(..., help="a results folder (evaluate --out ... --rerun ...) or an .rrd file"),
+         web: bool = typer.Option(False, "--web", help="serve the web viewer (http://localhost:9090) instead of "
+                                  "opening the native one (for a machine without a display)"),
+         dry_run: bool = typer.Option(False, "--dry-run", help="print the viewer command instead of running it"),
+         ) -> None:
+    """Open a run's Rerun recording in the viewer (its default blueprint: scene with the affordance,
+    before/after comparison, base displacement, status)."""
+    import shutil
+    import subprocess
+    import sys
+
+    from .eval.runner import recording_of
+    from .eval.results_store import ResultsError
+
+    try:
+        rrd = recording_of(run)
+    except ResultsError as e:
+        _fail(str(e))
+    viewer = Path(sys.executable).with_name("rerun")
+    exe = str(viewer) if viewer.exists() else shutil.which("rerun")
+    if exe is None:
+        _fail("the Rerun viewer (`rerun`, installed with rerun-sdk) is not on PATH")
+    cmd = [exe, *(["--serve-web"] if web else []), str(rrd)]
+    if dry_run:
+        typer.echo(" ".join(cmd))
+        return
+    raise typer.Exit(subprocess.call(cmd))
+
+
+@app.command()
 def benchmark(
     out: Path = typer.Option(Path("runs/benchmark"), help="results root: one folder per cell, OUT/TASK-SPLIT-METHOD"),
     methods: str = typer.Option("paper", help="paper (the paper's seven rows) | all (every registered method) | "

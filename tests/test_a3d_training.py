@@ -211,7 +211,8 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
     rerun = Path(sys.executable).with_name("rerun")
     printed = subprocess.run([str(rerun), "rrd", "print", str(rrd)], capture_output=True, text=True,
                              env={"RERUN_ANALYTICS": "0", "PATH": str(rerun.parent)}).stdout
-    for entity in ("/world/parts/base", "/world/candidates", "/world/support/direction", "/world/displacement"):
+    for entity in ("/world/parts/base", "/world/candidates", "/world/support/direction", "/world/displacement",
+                   "/affordance/after"):
         assert f"- {entity} -" in printed, entity
     with pytest.raises(CheckpointError, match="no A3D checkpoint"):
         evaluate(EvalConfig("screw", "a3d-no-adapt", episodes=1, rounds=1,

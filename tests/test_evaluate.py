@@ -43,8 +43,28 @@ def test_evaluate_writes_results_and_rerun(tmp_path):
     printed = subprocess.run([str(RERUN), "rrd", "print", str(rrd)], capture_output=True, text=True, env=env).stdout
     for entity in ("/world/parts/base", "/world/parts/operated", "/world/p_op", "/world/support/point",
                    "/world/support/direction", "/world/displacement", "/world/tool_arm", "/status",
-                   "/metrics/success"):
+                   "/metrics/success", "/displacement/attempt-0/translation_cm", "/displacement/attempt-0/goal"):
         assert f"- {entity} -" in printed, entity
+    # the default blueprint travels in the file: its views by name and origin, and Z-up spaces
+    from a3d_bench.viz.rerun_log import VIEW_NAMES
+
+    full = subprocess.run([str(RERUN), "rrd", "print", "-vvv", str(rrd)], capture_output=True, text=True,
+                          env=env).stdout
+    import re
+
+    views = {(m[0], m[1], m[2]) for m in re.findall(r"\[(3D|TimeSeries|TextLog)\]\s*┆\s*\[([^\]]+)\]\s*┆\s*\[([^\]]+)\]", full)}
+    assert views == {("3D", VIEW_NAMES["scene"], "world"), ("3D", VIEW_NAMES["before"], "affordance/before"),
+                     ("3D", VIEW_NAMES["after"], "affordance/after"),
+                     ("TimeSeries", VIEW_NAMES["displacement"], "displacement"),
+                     ("TextLog", VIEW_NAMES["status"], "status")}, views
+    assert "ViewCoordinates" in full and "- /world -" in printed
+    # `a3d-bench view` finds a run's recording from its results folder
+    shown = runner_invoke(["view", str(out), "--dry-run"])
+    assert shown.exit_code == 0 and shown.output.strip().endswith(str(rrd.resolve())), shown.output
+    assert "--serve-web" in runner_invoke(["view", str(rrd), "--web", "--dry-run"]).output
+    (tmp_path / "empty").mkdir()
+    missing = runner_invoke(["view", str(tmp_path / "empty")])
+    assert missing.exit_code == 2 and "no Rerun recording" in missing.output
 
     # a stored episode re-runs exactly from its seed
     row = att.iloc[0]

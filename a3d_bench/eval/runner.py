@@ -32,6 +32,32 @@ from ..tasks.config import ConfigError
 from .protocol import episode_seed, run_episode
 from .results_store import ResultsError, ResultsStore, to_plain, write_atomic
 
+RECORDING_FILE = "recording.json"  # in a results folder: where its Rerun recording was written
+
+
+def recording_of(run: Path) -> Path:
+    """The .rrd of a run: `run` itself when it is a recording, else the one its results folder
+    names (evaluate --rerun), else the folder's only .rrd; a clear error otherwise."""
+    run = Path(run)
+    if run.is_file():
+        if run.suffix != ".rrd":
+            raise ResultsError(f"{run} is not a Rerun recording (.rrd)")
+        return run
+    if not run.is_dir():
+        raise ResultsError(f"{run} does not exist: give a results folder (evaluate --out) or an .rrd file")
+    named = run / RECORDING_FILE
+    if named.exists():
+        path = Path(json.loads(named.read_text())["path"])
+        if path.is_file():
+            return path
+        raise ResultsError(f"{run} was recorded to {path}, which no longer exists")
+    found = sorted(run.glob("*.rrd"))
+    if len(found) == 1:
+        return found[0]
+    raise ResultsError(f"{run} has no Rerun recording: run `a3d-bench evaluate ... --out {run} --rerun FILE.rrd`"
+                       if not found else f"{run} holds several recordings ({', '.join(p.name for p in found)}): "
+                       f"name one")
+
 
 @dataclass(frozen=True)
 class EvalConfig:
@@ -140,6 +166,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 recorder = EpisodeRecorder(rerun)
             except Exception as e:  # noqa: BLE001 - any failure to open the recording, before any episode
                 raise ResultsError(f"cannot write the Rerun recording {rerun}: {e}") from e
+            if store is not None:  # `a3d-bench view OUT` finds it here
+                write_atomic(store.out / RECORDING_FILE, json.dumps({"path": str(Path(rerun).resolve())}))
     except BaseException:
         env.close()
         raise

@@ -71,13 +71,16 @@ class AttemptResult:
     max_rotation: float = 0.0
     m: np.ndarray = field(default_factory=lambda: np.eye(4)[:3].copy())  # (3, 4) relative SE(3)
     motion: np.ndarray = field(default_factory=lambda: np.zeros(6))     # world frame: translation, rotvec
+    # per control step of the operation: time (s), base translation (m), rotation (deg), goal completion;
+    # for recordings only (not in summary(), results or datasets)
+    trace: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
     reward: float = 0.0
     contact_force: float = 0.0      # N at the end of the approach
     contact_with: str = ""          # what the gripper touched first
     sim_time: float = 0.0
 
     def summary(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("m", "motion")}
+        d = {k: v for k, v in self.__dict__.items() if k not in ("m", "motion", "trace")}
         d["m"] = self.m.reshape(-1).tolist()
         d["motion"] = np.asarray(self.motion).reshape(-1).tolist()
         return d
@@ -459,6 +462,7 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Unsco
         prev_yaw, yaw_acc = 0.0, 0.0
         t, t_max = 0.0, 2.0 * self.goal_amount() / self.op_speed + 1.0
         self._begin_operation()
+        trace = []
         while self.progress < self.goal_amount() * (1 - 1e-6) and t < t_max:
             for _ in range(substeps):
                 self._operation_step(dt)
@@ -476,11 +480,14 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Unsco
             res.yaw = yaw_acc
             res.max_translation = max(res.max_translation, float(np.linalg.norm(dp)))
             res.max_rotation = max(res.max_rotation, rotation_angle_deg(rel), abs(yaw_acc))
+            trace.append((t, float(np.linalg.norm(dp)), max(rotation_angle_deg(rel), abs(yaw_acc)),
+                          min(self.progress / self.goal_amount(), 1.0)))
             if res.max_translation > cfg.max_translation or res.max_rotation > cfg.max_rotation:
                 res.reason = "displaced"
                 break
         self._end_operation()
         res.sim_time = t
+        res.trace = np.asarray(trace, dtype=float).reshape(-1, 4)
 
     # hooks for the tasks
     def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,6 +1,12 @@
-"""Episode recordings for Rerun (.rrd, viewer optional).
+"""Episode recordings for Rerun (.rrd, viewer optional), sent with a default blueprint.
 
-Timelines: `episode` (index in the run) and `attempt`. Entities, per attempt:
+Blueprint (`default_blueprint`): the 3-D scene (clouds with the affordance heat map, p_op, the
+support point and direction), the affordance before / after each interaction side by side, the
+base displacement during each attempt as time series, and the status text; every 3-D space is
+Z-up (RIGHT_HAND_Z_UP, as the simulator).
+
+Timelines: `episode` (index in the run), `attempt`, and `op_time` (seconds into an attempt's
+operation). Entities, per attempt:
     world/parts/<role>      point cloud of each part (base coloured by the method's per-point
                             scores as a heat map when it gives them, else by part)
     world/p_op              the operation point
@@ -12,7 +18,12 @@ Timelines: `episode` (index in the run) and `attempt`. Entities, per attempt:
     views/<name>            the RGB views a method looked at (the llm method), with
     views/<name>/answer     the answered pixel on the view it named, and
     llm/answer              the answer text and what became of it
-    metrics/translation_cm, metrics/rotation_deg, metrics/success   scalars
+    metrics/translation_cm, metrics/rotation_deg, metrics/success   scalars, one per attempt
+    affordance/after        the base cloud coloured by this attempt's scores (the map that chose it)
+    affordance/before       the previous attempt's scores on the same cloud: the map before the
+                            interaction whose outcome joined the context (cleared at attempt 0)
+    displacement/attempt-K/translation_cm, .../rotation_deg, .../goal   per control step of the
+                            operation of attempt K, on the `op_time` timeline
 """
 from __future__ import annotations
 
@@ -20,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 
 PART_COLORS = np.array([[70, 130, 220], [230, 150, 40], [120, 120, 120]], dtype=np.uint8)
 
@@ -32,6 +44,28 @@ def heat(scores: np.ndarray) -> np.ndarray:
     return c.astype(np.uint8)
 
 
+VIEW_NAMES = {"scene": "scene: affordance, p_op, support", "before": "affordance before the interaction",
+              "after": "affordance after the interaction", "displacement": "base displacement during each attempt",
+              "status": "status"}
+
+
+def default_blueprint() -> rrb.Blueprint:
+    """The layout a recording opens with (see the module docstring)."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Spatial3DView(origin="world", name=VIEW_NAMES["scene"]),
+                rrb.Horizontal(rrb.Spatial3DView(origin="affordance/before", name=VIEW_NAMES["before"]),
+                               rrb.Spatial3DView(origin="affordance/after", name=VIEW_NAMES["after"])),
+                row_shares=[2, 1]),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="displacement", name=VIEW_NAMES["displacement"]),
+                rrb.TextLogView(origin="status", name=VIEW_NAMES["status"]),
+                row_shares=[2, 1]),
+            column_shares=[3, 2]),
+        collapse_panels=True)
+
+
 class EpisodeRecorder:
     """Writes one .rrd per run; call `attempt(...)` for every attempt of every episode."""
 
@@ -39,7 +73,10 @@ class EpisodeRecorder:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.rec = rr.RecordingStream(app_id)
-        self.rec.save(str(self.path))
+        self.rec.save(str(self.path), default_blueprint=default_blueprint())
+        for root in ("world", "affordance/before", "affordance/after"):
+            self.rec.log(root, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        self._previous: tuple[int, np.ndarray] | None = None  # (episode, scores) of the last attempt
 
     def attempt(self, episode_index: int, rec_attempt, assembly: str) -> None:
         r = self.rec
@@ -75,6 +112,33 @@ class EpisodeRecorder:
         r.log("metrics/translation_cm", rr.Scalars(res.max_translation * 100))
         r.log("metrics/rotation_deg", rr.Scalars(res.max_rotation))
         r.log("metrics/success", rr.Scalars(float(res.success)))
+        self._affordance_comparison(episode_index, obs.points[0], dec.scores)
+        self._displacement_trace(rec_attempt.attempt, getattr(res, "trace", None))
+
+    def _affordance_comparison(self, episode_index: int, base: np.ndarray, scores) -> None:
+        r = self.rec
+        prev = self._previous
+        if scores is None or len(scores) != len(base):
+            self._previous = None
+            return
+        r.log("affordance/after", rr.Points3D(base[:, :3], colors=heat(scores), radii=0.003))
+        if prev is not None and prev[0] == episode_index and len(prev[1]) == len(base):
+            r.log("affordance/before", rr.Points3D(base[:, :3], colors=heat(prev[1]), radii=0.003))
+        else:
+            r.log("affordance/before", rr.Clear(recursive=False))
+        self._previous = (episode_index, np.asarray(scores))
+
+    def _displacement_trace(self, attempt: int, trace) -> None:
+        if trace is None or len(trace) == 0:
+            return
+        r = self.rec
+        path = f"displacement/attempt-{int(attempt)}"
+        for t, translation, rotation, goal in np.asarray(trace):
+            r.set_time("op_time", duration=float(t))
+            r.log(f"{path}/translation_cm", rr.Scalars(100 * translation))
+            r.log(f"{path}/rotation_deg", rr.Scalars(rotation))
+            r.log(f"{path}/goal", rr.Scalars(goal))
+        r.reset_time()
 
     def _method_record(self, record: dict | None) -> None:
         if not record:
