@@ -10,6 +10,7 @@ stage end; `OUT/model.pt` (weights and metadata only, no optimiser) when all sta
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -138,6 +139,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
         bar = tqdm(total=total, initial=start, desc=f"train {stage}", unit="step", disable=not progress)
         step = start
         while step < total and opt.param_groups[0]["lr"] >= cfg.min_lr:
+            t_step = time.perf_counter()
             g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + si * 100_003 + step)
             x, y = _batch(data, rows, cfg.batch_size, g)
             model.eval()
@@ -149,7 +151,8 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             sched.step()
             step += 1
             state["history"][stage].append({"step": step, "loss": float(loss.detach()), **metrics,
-                                            "lr": opt.param_groups[0]["lr"]})
+                                            "lr": opt.param_groups[0]["lr"],
+                                            "seconds": time.perf_counter() - t_step})  # training cost
             if step % cfg.val_every == 0 or step == total:
                 v = validate(model, stage, data, vrows, cfg, cfg.seed)
                 state["history"][stage][-1].update({f"val_{k}": x for k, x in v.items()})

@@ -1,0 +1,87 @@
+"""Probe an A3D checkpoint on rows of a dataset (issue 14's defect measurements):
+
+- proposal spread: at each decision's best top-K point, the largest angle between two of its M
+  cVAE samples, and over all K x M candidates of the decision (degrees);
+- context sensitivity: on rows with a real context (attempt >= 1 with an earlier support), the
+  change of each network's f_I when every context displacement is replaced by "no motion"
+  (identity m / zero motion), relative to |f_I|; and how many decisions change.
+
+Usage: python scripts/probe_a3d.py CHECKPOINT DATASET [--rows 64] [--seed 0]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+
+import torch
+
+from a3d_bench.models.inputs import index_inputs
+from a3d_bench.training.checkpoint import load_model
+from a3d_bench.training.prepared import prepare
+
+
+def max_pairwise_deg(d: torch.Tensor) -> float:
+    """(M, 3) unit vectors -> the largest angle between two of them."""
+    cos = (d @ d.T).clamp(-1, 1)
+    return float(torch.rad2deg(torch.arccos(cos.min())))
+
+
+def no_motion(x: dict, displacement: str) -> dict:
+    y = dict(x)
+    if displacement == "raw_m":
+        eye = torch.eye(4)[:3].reshape(12)
+        y["ctx_m"] = eye.expand_as(x["ctx_m"]).clone()
+    else:
+        y["ctx_m"] = torch.zeros_like(x["ctx_m"])
+    return y
+
+
+@torch.no_grad()
+def probe(checkpoint: str, dataset: str, rows: int, seed: int) -> dict:
+    model, ck = load_model(checkpoint, allow_other_benchmark=True)
+    cfg = model.cfg
+    data = prepare(dataset, cfg, progress=False)
+    ctx_rows = torch.nonzero(data.inputs["ctx_mask"].any(-1))[:, 0]
+    g = torch.Generator().manual_seed(seed)
+    pick = ctx_rows[torch.randperm(len(ctx_rows), generator=g)[:rows]]
+    spread_point, spread_all, rel = [], [], {"scoring": [], "proposal": [], "affordance": []}
+    changed = 0
+    for r in pick.tolist():
+        x = index_inputs(data.inputs, [r])
+        out = model.decide(x, generator=torch.Generator().manual_seed(seed))
+        best = int(out["point_idx"][0])
+        at_best = out["candidate_dir"][0][out["candidate_idx"][0] == best]
+        spread_point.append(max_pairwise_deg(at_best))
+        spread_all.append(max_pairwise_deg(out["candidate_dir"][0]))
+        y = no_motion(x, cfg.displacement)
+        for name in rel:
+            net = getattr(model, name)
+            a, b = net.scene(x).f_I[0], net.scene(y).f_I[0]
+            rel[name].append(float((a - b).norm() / a.norm().clamp_min(1e-9)))
+        out_y = model.decide(y, generator=torch.Generator().manual_seed(seed))
+        changed += int(int(out_y["point_idx"][0]) != best or
+                       float((out_y["direction"][0] @ out["direction"][0]).clamp(-1, 1)) < 0.9999)
+    med = lambda v: float(torch.tensor(v).median()) if v else float("nan")  # noqa: E731
+    mx = lambda v: float(torch.tensor(v).max()) if v else float("nan")  # noqa: E731
+    return {"checkpoint": checkpoint, "dataset": data.dataset["name"] + " " + data.dataset["version"],
+            "displacement": cfg.displacement, "rows_with_context": len(pick),
+            "spread_at_point_deg_median": med(spread_point), "spread_at_point_deg_max": mx(spread_point),
+            "spread_all_candidates_deg_median": med(spread_all), "spread_all_candidates_deg_max": mx(spread_all),
+            "f_I_relative_change_median": {k: med(v) for k, v in rel.items()},
+            "f_I_relative_change_max": {k: mx(v) for k, v in rel.items()},
+            "decisions_changed_by_the_context": f"{changed} of {len(pick)}"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("checkpoint")
+    ap.add_argument("dataset")
+    ap.add_argument("--rows", type=int, default=64)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    print(json.dumps(probe(args.checkpoint, args.dataset, args.rows, args.seed), indent=1))
+
+
+if __name__ == "__main__":
+    main()
