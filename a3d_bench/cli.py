@@ -20,6 +20,39 @@ app.add_typer(dataset_app, name="dataset")
 ROOT_OPT = typer.Option(None, "--root", help="assets folder (default: the repository's assets/)")
 
 
+def _backend_opt():
+    return typer.Option("local", "--backend", help="local (worker processes here) | ray (Ray actors, this machine or "
+                        "a cluster; the optional extra a3d-bench[ray])")
+
+
+def _address_opt():
+    return typer.Option(None, "--address", help="ray: an existing cluster's address (e.g. auto, host:6379, "
+                        "ray://host:10001); default: start a local one")
+
+
+def _cpus_opt():
+    return typer.Option(1.0, "--cpus-per-worker", help="ray: Ray CPUs each worker reserves")
+
+
+def _threads_opt():
+    return typer.Option(1, "--torch-threads", help="ray: torch threads inside each worker")
+
+
+def _ray_options(backend: str, address, workers: int, cpus: float, threads: int):
+    """RayOptions for --backend ray (None for local); a bad backend or option exits 2 with its name."""
+    from .scale.ray_backend import BackendError, RayOptions, check_backend
+
+    try:
+        check_backend(backend)
+        if backend != "ray":
+            if address is not None:
+                _fail("--address is for --backend ray")
+            return None
+        return RayOptions(address=address, workers=workers, cpus_per_worker=cpus, torch_threads=threads)
+    except BackendError as e:
+        _fail(str(e))
+
+
 def _fail(msg: str) -> None:
     typer.secho(f"error: {msg}", fg="red", err=True)
     raise typer.Exit(2)
@@ -136,6 +169,11 @@ def evaluate(
     method_arg: list[str] = typer.Option([], "--method-arg", help="method option key=value (repeatable)"),
     resume: bool = typer.Option(False, "--resume", help="continue the run stored in --out (same config)"),
     overwrite: bool = typer.Option(False, "--overwrite", help="replace the results stored in --out"),
+    backend: str = _backend_opt(),
+    address: Optional[str] = _address_opt(),
+    workers: int = typer.Option(2, help="ray: workers (actors, one env each); local runs in this process"),
+    cpus_per_worker: float = _cpus_opt(),
+    torch_threads: int = _threads_opt(),
     quiet: bool = typer.Option(False, help="no progress bar"),
 ) -> None:
     """Run the protocol for one method on one task and split; store results as each episode ends
@@ -143,19 +181,22 @@ def evaluate(
     from .eval.results_store import ResultsError
     from .eval.runner import EvalConfig, EvaluationInterrupted, evaluate as run_eval, format_summary
     from .methods.registry import MethodArgumentError, UnknownMethod
+    from .scale.ray_backend import BackendError
     from .training.checkpoint import CheckpointError
     from .tasks.config import ConfigError
 
+    opts = _ray_options(backend, address, workers, cpus_per_worker, torch_threads)
     try:
         cfg = EvalConfig(task, method, split, episodes, rounds, seed, _parse_pairs(method_arg, "--method-arg"),
                          _parse_pairs(set_, "--set"))
         out = out or Path("runs/eval") / f"{task}-{split}-{method}"
-        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet, resume=resume, overwrite=overwrite)
+        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet, resume=resume, overwrite=overwrite,
+                       backend=backend, ray_options=opts)
     except EvaluationInterrupted as e:
         typer.secho(str(e), fg="yellow", err=True)
         raise typer.Exit(130)
     except (ConfigError, CatalogError, UnknownMethod, MethodArgumentError, ResultsError, TypeError,
-            CheckpointError) as e:
+            CheckpointError, BackendError) as e:
         _fail(str(e))
     typer.echo(format_summary(res["summary"]))
     typer.echo(f"results: {out}")
@@ -207,6 +248,9 @@ def benchmark(
     method_arg: list[str] = typer.Option([], "--method-arg", help="METHOD:key=value for one method "
                                          "(repeatable), e.g. a3d:checkpoint=runs/a3d/model.pt"),
     retry_not_run: bool = typer.Option(False, "--retry-not-run", help="try cells marked 'not run' again"),
+    backend: str = typer.Option("local", "--backend", help="local (cells on --workers processes) | ray (each "
+                                "cell's episodes on --workers Ray actors; the extra a3d-bench[ray])"),
+    address: Optional[str] = _address_opt(),
     quiet: bool = typer.Option(False, help="no progress bars"),
 ) -> None:
     """Run the whole results table (methods x tasks x splits x rounds), resumable cell by cell, on
@@ -223,9 +267,16 @@ def benchmark(
     split_list = lambda s: tuple(v.strip() for v in s.split(",") if v.strip())  # noqa: E731
     try:
         cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks), split_list(splits), episodes,
-                              rounds, seed, workers, kwargs)
+                              rounds, seed, workers, kwargs, backend, address)
     except ConfigError as e:
         _fail(str(e))
+    if backend == "ray":
+        from .scale.ray_backend import BackendError, require_ray
+
+        try:
+            require_ray()
+        except BackendError as e:
+            _fail(str(e))
     df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run)
     typer.echo(format_cells(df))
     typer.echo(f"results: {out}; table: a3d-bench report --runs {out} --paper")
@@ -412,18 +463,24 @@ def generate(
     name: str = typer.Option("", help="dataset name (default a3d-TASK-SPLIT)"),
     version: str = typer.Option("1.0.0", help="dataset version X.Y.Z"),
     set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
+    backend: str = _backend_opt(),
+    address: Optional[str] = _address_opt(),
+    cpus_per_worker: float = _cpus_opt(),
+    torch_threads: int = _threads_opt(),
     quiet: bool = typer.Option(False, help="no progress bar"),
 ) -> None:
     """Generate (or resume) the versioned HDF5 interaction dataset with the multi-attempt protocol."""
     from .data.generate import GenerateConfig, generate as run_generate
     from .data.schema import DatasetError
+    from .scale.ray_backend import BackendError
 
+    opts = _ray_options(backend, address, workers, cpus_per_worker, torch_threads)
     try:
         cfg = GenerateConfig(task, split, samples, sampler, random_weight, workers, seed, name, version, str(out),
                              _parse_pairs(set_, "--set"))
-        d = run_generate(cfg, progress=not quiet)
+        d = run_generate(cfg, progress=not quiet, backend=backend, ray_options=opts)
         man = json.loads((d / "manifest.json").read_text())
-    except DatasetError as e:
+    except (DatasetError, BackendError) as e:
         _fail(str(e))
     typer.echo(f"{d}: {man['samples']} samples in {man['episodes']} episodes, success ratio "
                f"{man['success_ratio']:.2f}, {man['bytes_per_sample'] / 1e3:.1f} kB/sample")

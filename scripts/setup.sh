@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Idempotent set-up for a fresh Debian 12 machine: the Vulkan software renderer (only when
 # no GPU Vulkan driver exists), a virtualenv in .venv, torch (CPU build unless one is
-# already importable or TORCH_SPEC overrides it) and the package with its dev extras.
+# already importable or TORCH_SPEC overrides it) and the package with its dev and ray extras
+# (the tests run the Ray backend on a local head).
 # A second run with nothing changed takes about a second (stamp file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,5 +44,5 @@ if ! "$VENV/bin/python" -c "import torch" 2>/dev/null; then
   "$VENV/bin/python" -m pip install -q "$TORCH_SPEC"
 fi
 echo "[setup] installing a3d-bench and its dependencies into $VENV"
-"$VENV/bin/python" -m pip install -q -e ".[dev]"
+"$VENV/bin/python" -m pip install -q -e ".[dev,ray]"
 echo "$want" > "$stamp"

@@ -104,11 +104,21 @@ def _make_sampler(cfg: GenerateConfig):
     return make_method(cfg.method_name, **kwargs)
 
 
-def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
+def episode_rows(env, method, cfg: GenerateConfig, i: int) -> tuple[list[dict], bool]:
+    """Run dataset episode i: (its schema rows, whether it succeeded). The one unit of work of a
+    generation, on any backend."""
     from ..eval.protocol import run_episode
+    from .samples import attempt_row
+
+    u = env.unwrapped
+    rec = run_episode(env, method, cfg.episode_seed(i))
+    return [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts], rec.success
+
+
+def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
     from ..eval.runner import make_env
     from ..faults import unit_written
-    from .samples import attempt_row, write_chunk
+    from .samples import write_chunk
 
     import torch
 
@@ -126,19 +136,27 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
             if enough(done, cfg.samples):
                 return
             if i not in done:
-                rec = run_episode(env, method, cfg.episode_seed(i))
-                rows = [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts]
-                write_chunk(chunk_dir / chunk_name(i, len(rows), rec.success), rows,
-                            u.cfg.points_per_part)
+                rows, success = episode_rows(env, method, cfg, i)
+                write_chunk(chunk_dir / chunk_name(i, len(rows), success), rows, u.cfg.points_per_part)
                 unit_written(len(finished_chunks(chunk_dir)))
             i += n_workers
     finally:
         env.close()
 
 
-def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
-    """Generate (or resume, or recognise as complete) the dataset; returns its folder."""
+def generate(cfg: GenerateConfig, progress: bool = True, backend: str = "local", ray_options=None) -> Path:
+    """Generate (or resume, or recognise as complete) the dataset; returns its folder. `backend`
+    "ray" runs the episodes on Ray actors (`ray_options`: scale.ray_backend.RayOptions; its
+    `workers` replaces cfg.workers) and writes their chunks here: the same files and sha256."""
+    from ..scale.ray_backend import check_backend
     from .store import finalize, read_manifest
+
+    check_backend(backend)
+    if backend == "ray":
+        from ..scale.ray_backend import RayOptions, require_ray
+
+        require_ray()  # before anything is written
+        ray_options = ray_options or RayOptions(workers=cfg.workers)
 
     d = cfg.dataset_dir
     d.mkdir(parents=True, exist_ok=True)
@@ -159,6 +177,56 @@ def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
     chunk_dir.mkdir(exist_ok=True)
     for tmp in chunk_dir.glob("*.tmp"):  # a write that was in flight when the last run died
         tmp.unlink()
+    if backend == "ray":
+        _generate_on_ray(cfg, chunk_dir, ray_options, progress)
+    else:
+        _generate_local(cfg, chunk_dir, progress)
+    finalize(cfg, chunk_dir)
+    shutil.rmtree(chunk_dir)
+    return d
+
+
+def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool) -> None:
+    """Episodes 0, 1, 2, ... not yet in chunk_dir go to the Ray actors, in index order, until the
+    finished prefix holds cfg.samples rows; the driver writes each returned episode's chunk."""
+    from ..faults import unit_written
+    from ..scale.ray_backend import RayPool, RaySession
+    from .samples import write_chunk
+
+    done = finished_chunks(chunk_dir)
+    n_points = _points_per_part(cfg)
+
+    def units():
+        i = 0
+        while not enough(done, cfg.samples):
+            if i not in done:
+                yield (asdict(cfg), i)
+            i += 1
+
+    bar = tqdm(total=cfg.samples, desc=f"generate {cfg.dataset_name} {cfg.version} (ray)", unit="sample",
+               disable=not progress)
+    t0, start_n, written = time.time(), None, 0
+    try:
+        with RaySession(opts), RayPool(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
+            for i, (rows, success) in pool.map_unordered("generate_episode", units()):
+                path = chunk_dir / chunk_name(i, len(rows), success)
+                write_chunk(path, rows, n_points)
+                done[i] = (len(rows), int(success), path)
+                written += 1
+                unit_written(written)
+                _update(bar, chunk_dir, cfg, t0, start_n, done)
+                start_n = bar.n if start_n is None else start_n
+    finally:
+        bar.close()
+
+
+def _points_per_part(cfg: GenerateConfig) -> int:
+    from ..tasks import ENV_CLASSES
+
+    return ENV_CLASSES[cfg.task].default_config.with_(**cfg.task_overrides).points_per_part
+
+
+def _generate_local(cfg: GenerateConfig, chunk_dir: Path, progress: bool) -> None:
     ctx = mp.get_context("spawn")
     procs = [ctx.Process(target=_worker, args=(asdict(cfg), w, cfg.workers, str(chunk_dir)), daemon=True)
              for w in range(cfg.workers)]
@@ -183,13 +251,10 @@ def generate(cfg: GenerateConfig, progress: bool = True) -> Path:
     bad = [p.exitcode for p in procs if p.exitcode not in (0, None)]
     if bad:
         raise DatasetError(f"a generation worker failed (exit codes {bad}); re-run the same command to resume")
-    finalize(cfg, chunk_dir)
-    shutil.rmtree(chunk_dir)
-    return d
 
 
-def _update(bar, chunk_dir: Path, cfg: GenerateConfig, t0: float, start_n) -> None:
-    done = finished_chunks(chunk_dir)
+def _update(bar, chunk_dir: Path, cfg: GenerateConfig, t0: float, start_n, done: dict | None = None) -> None:
+    done = finished_chunks(chunk_dir) if done is None else done
     n = min(cfg.samples, sum(v[0] for v in done.values()))
     eps = max(1, len(done))
     bar.n = n

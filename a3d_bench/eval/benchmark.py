@@ -54,6 +54,8 @@ class BenchmarkConfig:
     seed: int = 0
     workers: int = 2
     method_kwargs: dict = field(default_factory=dict)  # method -> {arg: value}
+    backend: str = "local"  # local: cells on worker processes; ray: each cell's episodes on Ray actors
+    address: str | None = None  # ray: an existing cluster (None: start one here)
 
     def __post_init__(self):
         for name in ("methods", "tasks", "splits"):
@@ -76,6 +78,8 @@ class BenchmarkConfig:
                     check_method_args(m, kw)
                 except MethodArgumentError as e:
                     errs.append(str(e))
+        if self.backend not in ("local", "ray"):
+            errs.append(f"unknown backend {self.backend!r}; valid: local, ray")
         if self.episodes < 1 or self.rounds < 1 or self.workers < 1:
             errs.append(f"episodes, rounds and workers must be >= 1, got {self.episodes}, {self.rounds}, "
                         f"{self.workers}")
@@ -118,25 +122,17 @@ def _cant_run_errors() -> tuple[type, ...]:
     return LLMConfigError, CheckpointError
 
 
-def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
-    """In a worker process: evaluate one cell (resuming what is stored), reporting each episode."""
-    import torch
-
+def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> dict:
+    """Evaluate one cell into OUT/CELL (resuming what is stored): its row; a method that cannot
+    run here leaves only OUT/CELL/not_run.json with the reason."""
     from .runner import EvalConfig, evaluate
 
-    torch.set_num_threads(1)  # one core per cell: the pool supplies the parallelism
-    cfg = BenchmarkConfig(**cfg_dict)
     out = Path(cfg.out) / cell.name
     ev = EvalConfig(cell.task, cell.method, cell.split, cfg.episodes, cfg.rounds, cfg.seed,
                     dict(cfg.method_kwargs.get(cell.method, {})))
     t0 = time.time()
-
-    def report(done, total, successes, stored):
-        progress_q.put(("episode", cell.name, done, total, successes, stored))
-
-    progress_q.put(("start", cell.name, cfg.episodes * cfg.rounds))
     try:
-        res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=report)
+        res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=on_episode, **backend)
     except _cant_run_errors() as e:
         out.mkdir(parents=True, exist_ok=True)
         write_atomic(out / NOT_RUN_FILE, json.dumps({**asdict(cell), "reason": str(e)}, indent=1))
@@ -144,6 +140,20 @@ def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
     s = res["summary"]
     return {**asdict(cell), "state": "done", "success_mean": s["success_mean"], "success_std": s["success_std"],
             "seconds": time.time() - t0}
+
+
+def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
+    """In a worker process: one cell, reporting each episode to the driver's queue."""
+    import torch
+
+    torch.set_num_threads(1)  # one core per cell: the pool supplies the parallelism
+    cfg = BenchmarkConfig(**cfg_dict)
+
+    def report(done, total, successes, stored):
+        progress_q.put(("episode", cell.name, done, total, successes, stored))
+
+    progress_q.put(("start", cell.name, cfg.episodes * cfg.rounds))
+    return _evaluate_cell(cfg, cell, report)
 
 
 def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bool = False) -> pd.DataFrame:
@@ -168,7 +178,7 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
         else:
             todo.append(c)
     if todo:
-        rows += _run_pool(cfg, todo, progress)
+        rows += _run_on_ray(cfg, todo, progress) if cfg.backend == "ray" else _run_pool(cfg, todo, progress)
     order = {c.name: i for i, c in enumerate(cells)}
     df = pd.DataFrame(rows)
     df = df.iloc[sorted(range(len(df)), key=lambda i: order[Cell(df.method[i], df.task[i], df.split[i]).name])]
@@ -178,6 +188,32 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
 def _stored_success(d: Path) -> dict:
     s = json.loads((d / "summary.json").read_text())
     return {"success_mean": s.get("success_mean"), "success_std": s.get("success_std")}
+
+
+def _run_on_ray(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:
+    """Cells one after another in this process, each cell's episodes spread over `workers` Ray
+    actors (one Ray session for the whole run)."""
+    from ..scale.ray_backend import RayOptions, RaySession
+
+    opts = RayOptions(address=cfg.address, workers=cfg.workers)
+    overall = tqdm(total=len(todo) * cfg.episodes * cfg.rounds, desc=f"benchmark ({len(todo)} cells, ray)",
+                   unit="ep", position=0, disable=not progress)
+    rows = []
+    try:
+        with RaySession(opts):
+            for c in todo:
+                before = overall.n
+                try:
+                    rows.append(_evaluate_cell(cfg, c, lambda done, total, s, stored: overall.update(1),
+                                               backend="ray", ray_options=opts))
+                except Exception as e:  # noqa: BLE001 - one failed cell must not stop the others
+                    rows.append({**asdict(c), "state": "failed", "reason": f"{type(e).__name__}: {e}"})
+                if rows[-1]["state"] != "done":
+                    overall.total -= cfg.episodes * cfg.rounds - (overall.n - before)
+                    overall.refresh()
+    finally:
+        overall.close()
+    return rows
 
 
 def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:

@@ -137,12 +137,24 @@ class _GracefulInterrupt:
 
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
-             on_episode=None) -> dict:
+             on_episode=None, backend: str = "local", ray_options=None) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
     (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
     tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`.
     `on_episode(done, total, successes, stored)` is called after each episode (stored: read back
-    from an earlier run rather than run now), e.g. to report progress from another process."""
+    from an earlier run rather than run now), e.g. to report progress from another process.
+    `backend` "ray" runs the episodes on Ray actors (`ray_options`: scale.ray_backend.RayOptions)
+    and stores them here as they return: the same tables as the local backend."""
+    from ..scale.ray_backend import check_backend
+
+    check_backend(backend)
+    if backend == "ray":
+        from ..scale.ray_backend import RayOptions, require_ray
+
+        require_ray()
+        ray_options = ray_options or RayOptions()
+        if rerun is not None:
+            raise ConfigError("--rerun records on the driver's own env: use --backend local for a recording")
     env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
     u = env.unwrapped
     try:
@@ -177,17 +189,16 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
     successes, done, written = 0, 0, 0
+    remote = {}
     try:
+        if backend == "ray":  # run what is missing on the actors first; the loop below then reads it back
+            remote = _run_on_ray(cfg, ray_options, stored, store, bar, on_episode, len(stored))
         for r in range(cfg.rounds):
             for i in range(cfg.episodes):
-                if (r, i) in stored:
-                    entry = stored[(r, i)]
+                if (r, i) in stored or (r, i) in remote:
+                    entry = stored[(r, i)] if (r, i) in stored else remote[(r, i)]
                 else:
-                    rec = run_episode(env, method, episode_seed(cfg.seed, r, i))
-                    a_rows = [{"round": r, "episode": i, "assembly": rec.assembly,
-                               "furniture_type": rec.furniture_type, **a.row()} for a in rec.attempts]
-                    entry = json.loads(json.dumps({"episode": {"round": r, "episode": i, **rec.row()},
-                                                   "attempts": a_rows}, default=to_plain))
+                    entry, rec = episode_entry(env, method, cfg.seed, r, i)
                     if store is not None:
                         store.write_episode(r, i, entry["episode"], entry["attempts"])
                         written += 1
@@ -199,9 +210,10 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 at_rows.extend(entry["attempts"])
                 successes += entry["episode"]["success"]
                 done += 1
-                bar.update(1)
-                if on_episode is not None:
-                    on_episode(done, total, successes, (r, i) in stored)
+                if backend == "local":
+                    bar.update(1)
+                    if on_episode is not None:
+                        on_episode(done, total, successes, (r, i) in stored)
                 bar.set_postfix(success=f"{successes / done:.2f}")
                 if interrupts.requested:
                     raise KeyboardInterrupt
@@ -222,6 +234,43 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         write_tables(store.out, episodes, attempts)
         write_atomic(store.out / "summary.json", json.dumps(summary, indent=1))
     return {"summary": summary, "episodes": episodes, "attempts": attempts}
+
+
+def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_stored: int) -> dict:
+    """The episodes not in `stored`, run on Ray actors; each stored (if `store`) as it returns."""
+    from ..scale.ray_backend import RayPool, RaySession
+
+    todo = [(cfg.method, dict(cfg.method_kwargs), cfg.seed, r, i)
+            for r in range(cfg.rounds) for i in range(cfg.episodes) if (r, i) not in stored]
+    got: dict = {}
+    bar.update(n_stored)
+    successes = sum(e["episode"]["success"] for e in stored.values())
+    if not todo:
+        return got
+    with RaySession(opts), RayPool(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
+        for (r, i), entry in pool.map_unordered("evaluate_episode", todo):
+            if store is not None:
+                store.write_episode(r, i, entry["episode"], entry["attempts"])
+                unit_written(len(got) + 1)
+            got[(r, i)] = entry
+            successes += entry["episode"]["success"]
+            n = n_stored + len(got)
+            bar.update(1)
+            bar.set_postfix(success=f"{successes / n:.2f}")
+            if on_episode is not None:
+                on_episode(n, cfg.rounds * cfg.episodes, successes, False)
+    return got
+
+
+def episode_entry(env, method, base_seed: int, r: int, i: int):
+    """Run episode i of round r; (its stored form: episode row + attempt rows as plain JSON data,
+    the EpisodeRecord). The one unit of work of an evaluation, on any backend."""
+    rec = run_episode(env, method, episode_seed(base_seed, r, i))
+    a_rows = [{"round": r, "episode": i, "assembly": rec.assembly, "furniture_type": rec.furniture_type, **a.row()}
+              for a in rec.attempts]
+    entry = json.loads(json.dumps({"episode": {"round": r, "episode": i, **rec.row()}, "attempts": a_rows},
+                                  default=to_plain))
+    return entry, rec
 
 
 def format_summary(s: dict) -> str:
