@@ -1,0 +1,114 @@
+"""Ray backend throughput against the local one, measured side by side in one run on this machine.
+
+- generation: samples/h with the local backend (1 and 2 worker processes) and with Ray (1 and 2
+  actors on a local Ray instance), hybrid sampler, the same dataset each time (same sha256);
+- evaluation: episodes/h of one cell with the local backend (one process) and with Ray (1 and 2
+  actors), and of the table runner on two cells: local (2 cell processes) vs Ray (2 actors);
+- overhead: the round trip of an empty unit through the actor pool (ms per unit).
+
+Wall times include start-up (process spawn or Ray start, env build in every worker), as a user
+pays it. Ray's own start (ray.init) is printed separately. Ratios are ray / local at the same
+worker count.
+
+    .venv/bin/python benchmarks/scale.py [--task push] [--samples 200] [--episodes 30]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+
+def generation(task: str, samples: int, workers: int, backend: str) -> tuple[float, str]:
+    from a3d_bench.data.generate import GenerateConfig, generate
+    from a3d_bench.scale.ray_backend import RayOptions
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        d = generate(GenerateConfig(task, samples=samples, workers=workers, out=tmp), progress=False,
+                     backend=backend, ray_options=RayOptions(workers=workers) if backend == "ray" else None)
+        dt = time.perf_counter() - t0
+        sha = json.loads((d / "manifest.json").read_text())["sha256"]
+    return dt, sha
+
+
+def evaluation(task: str, episodes: int, workers: int, backend: str) -> float:
+    from a3d_bench.eval.runner import EvalConfig, evaluate
+    from a3d_bench.scale.ray_backend import RayOptions
+
+    t0 = time.perf_counter()
+    evaluate(EvalConfig(task, "heuristic", episodes=episodes, rounds=1), progress=False, backend=backend,
+             ray_options=RayOptions(workers=workers) if backend == "ray" else None)
+    return time.perf_counter() - t0
+
+
+def table(task: str, episodes: int, workers: int, backend: str) -> float:
+    from a3d_bench.eval.benchmark import BenchmarkConfig, run_benchmark
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        run_benchmark(BenchmarkConfig(tmp, ("random", "heuristic"), (task,), ("train",), episodes, 1,
+                                      workers=workers, backend=backend), progress=False)
+        return time.perf_counter() - t0
+
+
+def overhead_ms(task: str, units: int) -> tuple[float, float]:
+    """(ray.init s, ms per empty unit through a 2-actor pool)."""
+    import ray
+
+    from a3d_bench.scale.ray_backend import RayOptions, RayPool, RaySession
+
+    opts = RayOptions(workers=2)
+    t0 = time.perf_counter()
+    with RaySession(opts):
+        t_init = time.perf_counter() - t0
+        with RayPool(opts, task, "train") as pool:
+            list(pool.map_unordered("pid", [()] * 20))  # warm
+            t1 = time.perf_counter()
+            list(pool.map_unordered("pid", [()] * units))
+            per = (time.perf_counter() - t1) / units * 1e3
+    assert not ray.is_initialized()
+    return t_init, per
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--task", default="push")
+    ap.add_argument("--samples", type=int, default=200)
+    ap.add_argument("--episodes", type=int, default=30)
+    ap.add_argument("--units", type=int, default=500, help="empty units for the overhead figure")
+    args = ap.parse_args()
+    print(f"task {args.task}; generation {args.samples} samples; evaluation {args.episodes} episodes (heuristic); "
+          f"table: random + heuristic cells of {args.episodes} episodes", flush=True)
+    t_init, per = overhead_ms(args.task, args.units)
+    print(f"ray.init (local instance): {t_init:.1f} s; scheduling overhead {per:.2f} ms per unit "
+          f"({args.units} empty units, 2 actors)", flush=True)
+    gen = {}
+    for backend in ("local", "ray"):
+        for w in (1, 2):
+            dt, sha = generation(args.task, args.samples, w, backend)
+            gen[(backend, w)] = dt
+            print(f"generate  {backend:5s} {w} worker(s): {args.samples / dt * 3600:8.0f} samples/h "
+                  f"({dt:.1f} s; sha256 {sha[:12]})", flush=True)
+    ev = {("local", 1): evaluation(args.task, args.episodes, 1, "local")}
+    print(f"evaluate  local 1 process  : {args.episodes / ev[('local', 1)] * 3600:8.0f} episodes/h "
+          f"({ev[('local', 1)]:.1f} s)", flush=True)
+    for w in (1, 2):
+        ev[("ray", w)] = evaluation(args.task, args.episodes, w, "ray")
+        print(f"evaluate  ray   {w} worker(s): {args.episodes / ev[('ray', w)] * 3600:8.0f} episodes/h "
+              f"({ev[('ray', w)]:.1f} s)", flush=True)
+    tb = {b: table(args.task, args.episodes, 2, b) for b in ("local", "ray")}
+    for b, dt in tb.items():
+        print(f"table     {b:5s} 2 workers  : {2 * args.episodes / dt * 3600:8.0f} episodes/h ({dt:.1f} s)", flush=True)
+    print("ratios (throughput ray / local, same worker count):")
+    for w in (1, 2):
+        print(f"  generate {w} worker(s): {gen[('local', w)] / gen[('ray', w)]:.2f}")
+    print(f"  evaluate 1 worker: {ev[('local', 1)] / ev[('ray', 1)]:.2f}; ray 2 workers vs local 1 process: "
+          f"{ev[('local', 1)] / ev[('ray', 2)]:.2f}")
+    print(f"  table 2 workers: {tb['local'] / tb['ray']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
