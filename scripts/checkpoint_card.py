@@ -1,0 +1,50 @@
+"""Write the card (JSON beside it) of a shipped checkpoint: what it is, what it was trained on,
+with which command, and what training cost. Usage:
+
+    .venv/bin/python scripts/checkpoint_card.py assets/checkpoints/{a3d,dp3}-TASK.pt RUN_DIR
+
+RUN_DIR is the training run (its last.pt holds the history). The training cost is the sum of the
+steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0; for steps without
+a record the card says how many are missing) and the thread count.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+from pathlib import Path
+
+import torch
+
+pt, run = Path(sys.argv[1]), Path(sys.argv[2])
+ck = torch.load(pt, weights_only=True)
+last = torch.load(run / "last.pt", weights_only=True)
+method = "dp3" if pt.name.startswith("dp3-") else "a3d"
+tc = ck["train_config"]
+hist = last["history"]
+card = {"file": pt.name, "method": method, "task": ck["model_config"]["task"],
+        "sha256": hashlib.sha256(pt.read_bytes()).hexdigest(), "bytes": pt.stat().st_size,
+        "model_config": ck["model_config"], "train_config": {k: v for k, v in tc.items() if k not in ("dataset", "out")},
+        "dataset": ck["dataset"]}
+dataset = f"datasets/{ck['dataset']['name']}/{ck['dataset']['version']}"
+if method == "dp3":
+    card.update(benchmark_version=ck["benchmark_version"], examples=ck["examples"], weights="EMA of the training weights",
+                loss_first_100=sum(h["loss"] for h in hist[:100]) / 100,
+                loss_last_100=sum(h["loss"] for h in hist[-100:]) / 100,
+                command=f"a3d-bench train --method dp3 --dataset {dataset} --out RUN --steps {tc['steps']} "
+                        f"--seed {tc['seed']} --threads 1",
+                trained_on="the 2-core CPU machine (torch CPU), single thread")
+else:
+    steps = ",".join(str(s) for s in tc["steps"])
+    rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist.get(stage, [])]
+    timed = [r["seconds"] for r in rows if "seconds" in r]
+    card.update(benchmark_version=ck["dataset"].get("benchmark_version"), validation=ck.get("val"),
+                steps_run={s: len(hist.get(s, [])) for s in ("scoring", "proposal", "affordance")},
+                training_seconds_measured=round(sum(timed), 1), steps_without_timing=len(rows) - len(timed),
+                seconds_per_step_median=sorted(timed)[len(timed) // 2] if timed else None,
+                command=f"a3d-bench train --method a3d --dataset {dataset} --out RUN --steps {steps} "
+                        f"--seed {tc['seed']}",
+                trained_on=f"the 2-core CPU machine (torch {torch.__version__}), {tc.get('threads') or 'default'} "
+                           f"thread(s), beside other jobs")
+pt.with_suffix(".json").write_text(json.dumps(card, indent=1) + "\n")
+print(pt.with_suffix(".json"))
