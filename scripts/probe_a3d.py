@@ -6,7 +6,7 @@
   change of each network's f_I when every context displacement is replaced by "no motion"
   (identity m / zero motion), relative to |f_I|; and how many decisions change.
 
-Usage: python scripts/probe_a3d.py CHECKPOINT DATASET [--rows 64] [--seed 0]
+Usage: python scripts/probe_a3d.py CHECKPOINT DATASET [--rows 64] [--seed 0] [--cache RUN_DIR]
 """
 from __future__ import annotations
 
@@ -37,10 +37,10 @@ def no_motion(x: dict, displacement: str) -> dict:
 
 
 @torch.no_grad()
-def probe(checkpoint: str, dataset: str, rows: int, seed: int) -> dict:
+def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | None = None) -> dict:
     model, ck = load_model(checkpoint, allow_other_benchmark=True)
     cfg = model.cfg
-    data = prepare(dataset, cfg, progress=False)
+    data = prepare(dataset, cfg, cache_dir=cache_dir, progress=False)
     ctx_rows = torch.nonzero(data.inputs["ctx_mask"].any(-1))[:, 0]
     g = torch.Generator().manual_seed(seed)
     pick = ctx_rows[torch.randperm(len(ctx_rows), generator=g)[:rows]]
@@ -78,9 +78,10 @@ def main() -> None:
     ap.add_argument("dataset")
     ap.add_argument("--rows", type=int, default=64)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--cache", help="folder of prepared inputs (a training run's folder reuses its cache)")
     args = ap.parse_args()
     torch.set_num_threads(1)
-    print(json.dumps(probe(args.checkpoint, args.dataset, args.rows, args.seed), indent=1))
+    print(json.dumps(probe(args.checkpoint, args.dataset, args.rows, args.seed, args.cache), indent=1))
 
 
 if __name__ == "__main__":
