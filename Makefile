@@ -18,9 +18,7 @@ demo: setup
 		--out $(DEMO_OUT)/eval/screw-train-random --rerun $(DEMO_OUT)/screw-random.rrd
 	$(BIN)/a3d-bench evaluate --method heuristic --task screw --split train --episodes 5 --rounds 1 --overwrite \
 		--out $(DEMO_OUT)/eval/screw-train-heuristic --rerun $(DEMO_OUT)/screw-heuristic.rrd
-	@echo "A3D: the shipped checkpoint was trained on benchmark 0.1 data (retraining on v0.3 is issue 14): run anyway, not a benchmark number"
 	$(BIN)/a3d-bench evaluate --method a3d --task screw --split train --episodes 5 --rounds 1 --overwrite \
-		--method-arg allow_other_benchmark=true \
 		--out $(DEMO_OUT)/eval/screw-train-a3d --rerun $(DEMO_OUT)/screw-a3d.rrd
 	$(BIN)/a3d-bench report --runs $(DEMO_OUT)/eval
 	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-a3d.rrd (open with: $(BIN)/rerun FILE)"

@@ -223,20 +223,22 @@ def test_shipped_screw_checkpoint_matches_its_card():
     from a3d_bench.methods import make_method
     from a3d_bench.methods.a3d import default_checkpoint
 
+    import hashlib
+
     path = default_checkpoint("screw")
     card = json.loads(path.with_suffix(".json").read_text())
     assert path.stat().st_size < 50e6
-    # trained on benchmark 0.1 data: refused on benchmark 0.3 unless asked for explicitly
-    with pytest.raises(CheckpointError, match=r"benchmark version 0.1, this is benchmark 0.3.*allow_other_benchmark=true"):
-        load_model(path, task="screw")
-    with pytest.raises(CheckpointError, match="benchmark version 0.1"):
-        make_method("a3d").bind("screw")
-    model, ck = load_model(path, task="screw", allow_other_benchmark=True)
+    assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
+    model, ck = load_model(path, task="screw")  # trained on benchmark 0.3 data: loads as is
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
+    manifest = json.loads((Path(__file__).parents[1] / "datasets" / card["dataset"]["name"] /
+                           card["dataset"]["version"] / "manifest.json").read_text())
+    assert manifest["sha256"] == card["dataset"]["sha256"], "the card names the committed dataset manifest"
     assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
-    m = make_method("a3d", allow_other_benchmark=True)
+    m = make_method("a3d")
     m.bind("screw")
-    assert m.config()["trained_on_benchmark"] == "0.1" and m.config()["allow_other_benchmark"]
+    assert m.config()["trained_on_benchmark"] == "0.3" == card["benchmark_version"]
+    assert not any(isinstance(mod, torch.nn.BatchNorm1d) for mod in m.model.modules()), "folded at load"
     assert m.model.cfg == model.cfg
     with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
         make_method("a3d").bind("push")
@@ -267,8 +269,8 @@ def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_dataset, tmp_pa
 
 
 def test_shipped_screw_checkpoint_beats_random():
-    """The shipped checkpoint (trained on benchmark 0.1 data) on v0.2-like episodes (hidden=none),
-    first attempts on 10 fixed seeds: measured 5 of 10 against random's 2 and the heuristic's 5."""
+    """The shipped checkpoint on episodes without hidden parameters (hidden=none), first attempts on
+    10 fixed seeds, against random."""
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
@@ -276,7 +278,7 @@ def test_shipped_screw_checkpoint_beats_random():
     env = make_env("screw", "train", {"hidden": "none", "max_attempts": 1})
     try:
         wins = {m: sum(run_episode(env, make_method(m, **kw), s).success for s in range(700, 710))
-                for m, kw in (("a3d", {"allow_other_benchmark": True}), ("random", {}))}
+                for m, kw in (("a3d", {}), ("random", {}))}
     finally:
         env.close()
     assert wins["a3d"] >= wins["random"] + 2, wins
@@ -286,9 +288,8 @@ def test_the_trained_model_acts_on_the_context(trained, tiny_dataset):
     """Two contexts whose displacements point opposite ways (the same failed support; the base pushed
     toward +x and turned one way vs toward -x and turned the other) move the context feature f_I of
     each network by more than 1 % of its size and change the scores of the same candidates (with
-    the raw start-frame m, f_I moved by ~1e-4 relative and no decision changed). Whether the
-    decision itself follows the context is asserted on the shipped checkpoints
-    (test_shipped_checkpoints_decisions_follow_the_context)."""
+    the raw start-frame m, f_I moved by ~1e-4 relative and no decision changed). The decisions of
+    the shipped checkpoint: test_shipped_checkpoint_decides_otherwise_after_a_failure."""
     import h5py
     import numpy as np
 
@@ -318,3 +319,56 @@ def test_the_trained_model_acts_on_the_context(trained, tiny_dataset):
     change = float((s_a - s_b).abs().mean())
     print(f"mean score change {change:.4f}")
     assert change > 1e-3, f"the candidates' scores barely depend on the context ({change:.2e})"
+
+
+def _shipped_screw_decisions(n_episodes: int = 6):
+    """Per real screw episode: the shipped checkpoint's (point index, direction) with no context,
+    after a failed support at the top point that moved the base +x (and turned it +z), and -x / -z."""
+    import numpy as np
+
+    from a3d_bench.eval.runner import make_env
+    from a3d_bench.methods.a3d import default_checkpoint
+    from a3d_bench.methods.base import ContextEntry
+    from a3d_bench.models.inputs import observation_inputs
+    from a3d_bench.tasks.support import make_action
+
+    model, _ = load_model(default_checkpoint("screw"), task="screw")
+    env = make_env("screw", "train")
+    out = []
+    try:
+        for seed in range(900, 900 + n_episodes):
+            obs, _ = env.reset(seed=seed)
+            base = obs.base_points
+            tried = make_action(base[int(np.argmax(base[:, 2])), :3].astype(float), np.array([0.0, 0.0, 1.0]))
+            contexts = {"none": []}
+            for name, sign in (("plus", 1.0), ("minus", -1.0)):
+                motion = sign * np.array([0.03, 0.0, 0.0, 0.0, 0.0, np.radians(8.0)])
+                contexts[name] = [ContextEntry(obs, tried, np.eye(4)[:3], 0.03, 8.0, "displaced", motion)]
+            picks = {}
+            for name, ctx in contexts.items():
+                d = model.decide(observation_inputs(obs, ctx, model.cfg), generator=torch.Generator().manual_seed(seed))
+                picks[name] = (int(d["point_idx"][0]), d["direction"][0])
+            out.append(picks)
+    finally:
+        env.close()
+    return out
+
+
+def _differ(a, b) -> bool:
+    return a[0] != b[0] or float(a[1] @ b[1]) < 0.999
+
+
+def test_shipped_checkpoint_decides_otherwise_after_a_failure():
+    """After a failed attempt that moved the base, the shipped screw checkpoint chooses another
+    support than with no context, in at least 4 of 6 real episodes (the v0.1 checkpoint, whose
+    context was the raw m: 0 of 64 decisions changed; scripts/probe_a3d.py)."""
+    changed = sum(_differ(p["none"], p["plus"]) for p in _shipped_screw_decisions())
+    assert changed >= 4, f"the context changed the decision in only {changed} of 6 episodes"
+
+
+@pytest.mark.xfail(strict=True, reason="measured on the v0.3 screw checkpoint (issue 14, open): opposite "
+                   "displacements give the same support in 6 of 6 episodes; it reacts to a failure, not yet to "
+                   "which way the base moved")
+def test_shipped_checkpoints_decisions_follow_the_direction_of_the_displacement():
+    changed = sum(_differ(p["plus"], p["minus"]) for p in _shipped_screw_decisions())
+    assert changed >= 4, f"the decision followed the displacement's direction in only {changed} of 6 episodes"
