@@ -46,6 +46,7 @@ class GenerateConfig:
     version: str = "1.0.0"
     out: str = "datasets"
     task_overrides: dict = field(default_factory=dict)
+    side_weight: float = 0.0  # hybrid: probability of the side sampler per attempt (last: positional callers)
 
     def __post_init__(self):
         if self.task not in TASKS:
@@ -61,6 +62,11 @@ class GenerateConfig:
             raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
         if not 0.0 <= self.random_weight <= 1.0:
             raise DatasetError(f"random_weight must be in [0, 1], got {self.random_weight}")
+        if not 0.0 <= self.side_weight <= 1.0 - self.random_weight + 1e-12:
+            raise DatasetError(f"side_weight must be in [0, 1 - random_weight] = [0, {1.0 - self.random_weight:g}], "
+                               f"got {self.side_weight}")
+        if self.side_weight and self.method_name != "hybrid":
+            raise DatasetError(f"side_weight {self.side_weight} applies to the hybrid sampler only, not {self.sampler!r}")
         from ..tasks import ENV_CLASSES, ConfigError
 
         try:
@@ -92,6 +98,8 @@ class GenerateConfig:
         d = asdict(self)
         d.pop("workers")
         d.pop("out")
+        if not d["side_weight"]:  # datasets <= 3.0.0 predate it: their identity (and bytes) stay as they were
+            d.pop("side_weight")
         d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d
@@ -101,6 +109,7 @@ def _make_sampler(cfg: GenerateConfig):
     kwargs = {"seed": cfg.seed}
     if cfg.method_name == "hybrid":
         kwargs["random_weight"] = cfg.random_weight
+        kwargs["side_weight"] = cfg.side_weight
     return make_method(cfg.method_name, **kwargs)
 
 

@@ -133,7 +133,7 @@ class EpisodeRunner:
         from ..data.generate import GenerateConfig, _make_sampler, episode_rows
 
         cfg = GenerateConfig(**cfg_dict)
-        key = json.dumps(["sampler", cfg.method_name, cfg.seed, cfg.random_weight])
+        key = json.dumps(["sampler", cfg.method_name, cfg.seed, cfg.random_weight, cfg.side_weight])
         if key not in self.methods:
             m = _make_sampler(cfg)
             m.bind(cfg.task)
