@@ -11,6 +11,9 @@ pays it. Ray's own start (ray.init) is printed separately. Ratios are ray / loca
 worker count.
 
     .venv/bin/python benchmarks/scale.py [--task push] [--samples 200] [--episodes 30]
+
+The figures in docs/results.md ("Scale-out") come from `--samples 1000 --episodes 100` on an idle
+machine: at 200 samples the start-up of either backend is a large part of the wall time.
 """
 from __future__ import annotations
 
@@ -108,6 +111,15 @@ def main() -> None:
     print(f"  evaluate 1 worker: {ev[('local', 1)] / ev[('ray', 1)]:.2f}; ray 2 workers vs local 1 process: "
           f"{ev[('local', 1)] / ev[('ray', 2)]:.2f}")
     print(f"  table 2 workers: {tb['local'] / tb['ray']:.2f}")
+    # projection: per-unit work measured on one actor (start-up included, so pessimistic for long
+    # runs) + the driver's scheduling overhead per unit, which is the only serial part
+    per_sample = gen[("ray", 1)] / args.samples
+    per_episode = ev[("ray", 1)] / args.episodes
+    print("projection to N machines of 2 workers (units/h = 2N / per-unit time, capped by the driver at "
+          f"3.6e6 / {per:.2f} ms = {3.6e6 / per:,.0f} units/h):")
+    for n in (1, 4, 16, 64):
+        print(f"  N={n:3d}: {min(2 * n / per_sample * 3600, 3.6e6 / per):12,.0f} samples/h, "
+              f"{min(2 * n / per_episode * 3600, 3.6e6 / per):12,.0f} episodes/h")
 
 
 if __name__ == "__main__":

@@ -19,8 +19,8 @@ ray = pytest.importorskip("ray", reason="the ray extra: pip install -e '.[ray]' 
 from a3d_bench.data.generate import GenerateConfig, generate  # noqa: E402
 from a3d_bench.eval.runner import EvalConfig, evaluate  # noqa: E402
 from a3d_bench.faults import KILL_AFTER_ENV  # noqa: E402
-from a3d_bench.scale.ray_backend import (BackendError, EpisodeRunner, RayOptions, RayPool, RaySession,  # noqa: E402
-                                         install_identity, require_ray)
+from a3d_bench.scale.ray_backend import (BackendError, EpisodeRunner, RayOptions, RayPool, RayPools,  # noqa: E402
+                                         RaySession, install_identity, require_ray)
 
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
 TIMING = ["method_time"]  # wall-clock per decision: differs between any two runs
@@ -66,6 +66,15 @@ def test_evaluation_tables_are_identical_on_either_backend(head, tmp_path):
     a = json.loads((tmp_path / "local" / "summary.json").read_text())
     b = json.loads((tmp_path / "ray" / "summary.json").read_text())
     assert a == b
+    # the table runner's way: cells of one task and split share the actors of one RayPools
+    opts = RayOptions(address=head, workers=2)
+    with RaySession(opts), RayPools(opts) as pools:
+        shared = evaluate(cfg, progress=False, backend="ray", ray_options=opts, ray_pools=pools)
+        pids = pools.get("push", "train").pids()
+        evaluate(EvalConfig("push", "random", "train", episodes=2, rounds=1), progress=False, backend="ray",
+                 ray_options=opts, ray_pools=pools)
+        assert pools.get("push", "train").pids() == pids  # no new actors for the second cell
+    assert _strip(shared["attempts"]).equals(_strip(local["attempts"]))
 
 
 def test_a_dataset_has_the_same_sha256_on_either_backend(head, tmp_path):

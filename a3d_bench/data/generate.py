@@ -205,9 +205,17 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
     done = finished_chunks(chunk_dir)
     n_points = _points_per_part(cfg)
 
+    prefix = {"next": 0, "rows": 0}  # the finished prefix 0..next-1 and its rows, advanced as chunks land
+
+    def prefix_enough() -> bool:  # enough(done, samples), amortised O(1) per call
+        while prefix["next"] in done and prefix["rows"] < cfg.samples:
+            prefix["rows"] += done[prefix["next"]][0]
+            prefix["next"] += 1
+        return prefix["rows"] >= cfg.samples
+
     def units():
         i = 0
-        while not enough(done, cfg.samples):
+        while not prefix_enough():
             if i not in done:
                 yield (asdict(cfg), i)
             i += 1

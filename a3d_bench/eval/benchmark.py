@@ -192,20 +192,20 @@ def _stored_success(d: Path) -> dict:
 
 def _run_on_ray(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:
     """Cells one after another in this process, each cell's episodes spread over `workers` Ray
-    actors (one Ray session for the whole run)."""
-    from ..scale.ray_backend import RayOptions, RaySession
+    actors (one Ray session for the whole run; the cells of one task and split share their actors)."""
+    from ..scale.ray_backend import RayOptions, RayPools, RaySession
 
     opts = RayOptions(address=cfg.address, workers=cfg.workers)
     overall = tqdm(total=len(todo) * cfg.episodes * cfg.rounds, desc=f"benchmark ({len(todo)} cells, ray)",
                    unit="ep", position=0, disable=not progress)
     rows = []
     try:
-        with RaySession(opts):
+        with RaySession(opts), RayPools(opts) as pools:
             for c in todo:
                 before = overall.n
                 try:
                     rows.append(_evaluate_cell(cfg, c, lambda done, total, s, stored: overall.update(1),
-                                               backend="ray", ray_options=opts))
+                                               backend="ray", ray_options=opts, ray_pools=pools))
                 except Exception as e:  # noqa: BLE001 - one failed cell must not stop the others
                     rows.append({**asdict(c), "state": "failed", "reason": f"{type(e).__name__}: {e}"})
                 if rows[-1]["state"] != "done":

@@ -137,14 +137,15 @@ class _GracefulInterrupt:
 
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
-             on_episode=None, backend: str = "local", ray_options=None) -> dict:
+             on_episode=None, backend: str = "local", ray_options=None, ray_pools=None) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
     (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
     tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`.
     `on_episode(done, total, successes, stored)` is called after each episode (stored: read back
     from an earlier run rather than run now), e.g. to report progress from another process.
     `backend` "ray" runs the episodes on Ray actors (`ray_options`: scale.ray_backend.RayOptions)
-    and stores them here as they return: the same tables as the local backend."""
+    and stores them here as they return: the same tables as the local backend; `ray_pools`
+    (scale.ray_backend.RayPools) lends the actors of an enclosing run instead of starting new ones."""
     from ..scale.ray_backend import check_backend
 
     check_backend(backend)
@@ -192,7 +193,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     remote = {}
     try:
         if backend == "ray":  # run what is missing on the actors first; the loop below then reads it back
-            remote = _run_on_ray(cfg, ray_options, stored, store, bar, on_episode, len(stored))
+            remote = _run_on_ray(cfg, ray_options, stored, store, bar, on_episode, len(stored), ray_pools)
         for r in range(cfg.rounds):
             for i in range(cfg.episodes):
                 if (r, i) in stored or (r, i) in remote:
@@ -236,8 +237,11 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     return {"summary": summary, "episodes": episodes, "attempts": attempts}
 
 
-def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_stored: int) -> dict:
-    """The episodes not in `stored`, run on Ray actors; each stored (if `store`) as it returns."""
+def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_stored: int, pools=None) -> dict:
+    """The episodes not in `stored`, run on Ray actors (those of `pools` when given, else a pool of
+    this call's own); each stored (if `store`) as it returns."""
+    from contextlib import ExitStack
+
     from ..scale.ray_backend import RayPool, RaySession
 
     todo = [(cfg.method, dict(cfg.method_kwargs), cfg.seed, r, i)
@@ -247,7 +251,12 @@ def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_s
     successes = sum(e["episode"]["success"] for e in stored.values())
     if not todo:
         return got
-    with RaySession(opts), RayPool(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
+    with ExitStack() as stack:
+        if pools is None:
+            stack.enter_context(RaySession(opts))
+            pool = stack.enter_context(RayPool(opts, cfg.task, cfg.split, cfg.task_overrides))
+        else:
+            pool = pools.get(cfg.task, cfg.split, cfg.task_overrides)
         for (r, i), entry in pool.map_unordered("evaluate_episode", todo):
             if store is not None:
                 store.write_episode(r, i, entry["episode"], entry["attempts"])

@@ -204,6 +204,30 @@ class RayPool:
             feed(actor)
 
 
+class RayPools:
+    """The pools of one run keyed by (task, split, overrides), each started on first use and reused
+    by every later call (the table runner's cells of one task and split share their actors, whose
+    envs are built once; methods are cached in the actor). Inside a RaySession."""
+
+    def __init__(self, opts: RayOptions):
+        self.opts = opts
+        self._pools: dict[str, RayPool] = {}
+
+    def get(self, task: str, split: str, overrides: dict | None = None) -> RayPool:
+        key = json.dumps([task, split, dict(overrides or {})], sort_keys=True, default=str)
+        if key not in self._pools:
+            self._pools[key] = RayPool(self.opts, task, split, overrides).__enter__()
+        return self._pools[key]
+
+    def __enter__(self) -> "RayPools":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for pool in self._pools.values():
+            pool.__exit__()
+        self._pools = {}
+
+
 def _cause(e: Exception) -> str:
     """The error raised inside the worker, as `Type: message`, without Ray's wrapping and the
     remote traceback (Ray puts the original exception's last line at the end of its message)."""
