@@ -4,7 +4,9 @@
   cVAE samples, and over all K x M candidates of the decision (degrees);
 - context sensitivity: on rows with a real context (attempt >= 1 with an earlier support), the
   change of each network's f_I when every context displacement is replaced by "no motion"
-  (identity m / zero motion), relative to |f_I|; and how many decisions change.
+  (identity m / zero motion), relative to |f_I|; and how many decisions change;
+- direction sensitivity (motion encoding): how many decisions change when every context motion is
+  reversed (the base went the other way, by as much).
 
 Usage: python scripts/probe_a3d.py CHECKPOINT DATASET [--rows 64] [--seed 0] [--cache RUN_DIR]
 """
@@ -15,7 +17,7 @@ import json
 
 import torch
 
-from a3d_bench.models.inputs import index_inputs
+from a3d_bench.models.inputs import index_inputs, still_displacement
 from a3d_bench.training.checkpoint import load_model
 from a3d_bench.training.prepared import prepare
 
@@ -26,14 +28,19 @@ def max_pairwise_deg(d: torch.Tensor) -> float:
     return float(torch.rad2deg(torch.arccos(cos.min())))
 
 
-def no_motion(x: dict, displacement: str) -> dict:
-    y = dict(x)
-    if displacement == "raw_m":
-        eye = torch.eye(4)[:3].reshape(12)
-        y["ctx_m"] = eye.expand_as(x["ctx_m"]).clone()
-    else:
-        y["ctx_m"] = torch.zeros_like(x["ctx_m"])
-    return y
+def no_motion(x: dict, cfg) -> dict:
+    return {**x, "ctx_m": still_displacement(cfg, tuple(x["ctx_m"].shape[:-1]))}
+
+
+def reversed_motion(x: dict) -> dict:
+    """Every context attempt's world-frame motion reversed (translation and turn): the base went the
+    other way. Only meaningful for the `motion` encoding (its features are odd in the motion)."""
+    return {**x, "ctx_m": -x["ctx_m"]}
+
+
+def _differs(a: dict, b: dict) -> bool:
+    return (int(a["point_idx"][0]) != int(b["point_idx"][0]) or
+            float((a["direction"][0] @ b["direction"][0]).clamp(-1, 1)) < 0.9999)
 
 
 @torch.no_grad()
@@ -45,7 +52,7 @@ def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | 
     g = torch.Generator().manual_seed(seed)
     pick = ctx_rows[torch.randperm(len(ctx_rows), generator=g)[:rows]]
     spread_point, spread_all, rel = [], [], {"scoring": [], "proposal": [], "affordance": []}
-    changed = 0
+    changed, reversed_changed = 0, 0
     for r in pick.tolist():
         x = index_inputs(data.inputs, [r])
         out = model.decide(x, generator=torch.Generator().manual_seed(seed))
@@ -53,14 +60,15 @@ def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | 
         at_best = out["candidate_dir"][0][out["candidate_idx"][0] == best]
         spread_point.append(max_pairwise_deg(at_best))
         spread_all.append(max_pairwise_deg(out["candidate_dir"][0]))
-        y = no_motion(x, cfg.displacement)
+        y = no_motion(x, cfg)
         for name in rel:
             net = getattr(model, name)
             a, b = net.scene(x).f_I[0], net.scene(y).f_I[0]
             rel[name].append(float((a - b).norm() / a.norm().clamp_min(1e-9)))
-        out_y = model.decide(y, generator=torch.Generator().manual_seed(seed))
-        changed += int(int(out_y["point_idx"][0]) != best or
-                       float((out_y["direction"][0] @ out["direction"][0]).clamp(-1, 1)) < 0.9999)
+        changed += _differs(out, model.decide(y, generator=torch.Generator().manual_seed(seed)))
+        if cfg.displacement == "motion":
+            reversed_changed += _differs(out, model.decide(reversed_motion(x),
+                                                           generator=torch.Generator().manual_seed(seed)))
     med = lambda v: float(torch.tensor(v).median()) if v else float("nan")  # noqa: E731
     mx = lambda v: float(torch.tensor(v).max()) if v else float("nan")  # noqa: E731
     return {"checkpoint": checkpoint, "dataset": data.dataset["name"] + " " + data.dataset["version"],
@@ -69,7 +77,9 @@ def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | 
             "spread_all_candidates_deg_median": med(spread_all), "spread_all_candidates_deg_max": mx(spread_all),
             "f_I_relative_change_median": {k: med(v) for k, v in rel.items()},
             "f_I_relative_change_max": {k: mx(v) for k, v in rel.items()},
-            "decisions_changed_by_the_context": f"{changed} of {len(pick)}"}
+            "decisions_changed_by_the_context": f"{changed} of {len(pick)}",
+            "decisions_changed_by_reversing_the_motion": (f"{reversed_changed} of {len(pick)}"
+                                                          if cfg.displacement == "motion" else "n/a (raw m)")}
 
 
 def main() -> None:

@@ -112,3 +112,19 @@ def test_without_adaptation_the_context_is_ignored_and_with_it_it_counts():
     seen, blind, none = _features(model, full), _features(model, full, False), _features(model, empty)
     assert torch.allclose(blind, none, atol=1e-6)    # w/o Adaptation = an empty context
     assert not torch.allclose(seen, none, atol=1e-4)  # a real context changes the features
+
+
+def test_still_and_reversed_displacement_features():
+    """"No motion" reads as the identity m (raw_m) or zeros (motion); the motion features are odd in
+    the motion (clip included), so reversing the base's motion negates them (scripts/probe_a3d.py)."""
+    import numpy as np
+
+    from a3d_bench.models.config import A3DConfig
+    from a3d_bench.models.inputs import still_displacement
+
+    motion_cfg, raw_cfg = A3DConfig(displacement="motion"), A3DConfig(displacement="raw_m")
+    assert torch.equal(still_displacement(motion_cfg, (2, 3)), torch.zeros(2, 3, 6))
+    assert torch.equal(still_displacement(raw_cfg, (2,)), torch.eye(4)[:3].reshape(12).expand(2, 12))
+    mo = np.array([[0.03, -0.5, 0.004, 0.1, -0.02, 0.3]], np.float32)  # one entry beyond the clip
+    m = np.tile(np.eye(4)[:3].reshape(12), (1, 1))
+    assert torch.allclose(displacement_features(motion_cfg, m, -mo), -displacement_features(motion_cfg, m, mo))

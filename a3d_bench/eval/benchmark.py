@@ -190,6 +190,13 @@ def _stored_success(d: Path) -> dict:
     return {"success_mean": s.get("success_mean"), "success_std": s.get("success_std")}
 
 
+def _drop_remaining(overall: tqdm, per_cell: int, ran: int) -> None:
+    """A cell that ended without all its episodes (not run, failed): the ones it will never run
+    leave the overall bar's total, so that the ETA does not wait for them."""
+    overall.total -= per_cell - ran
+    overall.refresh()
+
+
 def _run_on_ray(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:
     """Cells one after another in this process, each cell's episodes spread over `workers` Ray
     actors (one Ray session for the whole run; the cells of one task and split share their actors)."""
@@ -209,8 +216,7 @@ def _run_on_ray(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[
                 except Exception as e:  # noqa: BLE001 - one failed cell must not stop the others
                     rows.append({**asdict(c), "state": "failed", "reason": f"{type(e).__name__}: {e}"})
                 if rows[-1]["state"] != "done":
-                    overall.total -= cfg.episodes * cfg.rounds - (overall.n - before)
-                    overall.refresh()
+                    _drop_remaining(overall, cfg.episodes * cfg.rounds, overall.n - before)
     finally:
         overall.close()
     return rows
@@ -238,11 +244,9 @@ def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[di
                         rows.append(f.result())
                     except Exception as e:  # noqa: BLE001 - one failed cell must not stop the others
                         rows.append({**asdict(c), "state": "failed", "reason": f"{type(e).__name__}: {e}"})
-                    if rows[-1]["state"] != "done":  # its episodes will never come: the ETA must not wait
+                    if rows[-1]["state"] != "done":
                         _drain(q, overall, bars, free_positions, progress)
-                        overall.total -= cfg.episodes * cfg.rounds - bars[c.name].n if c.name in bars else \
-                            cfg.episodes * cfg.rounds
-                        overall.refresh()
+                        _drop_remaining(overall, cfg.episodes * cfg.rounds, bars[c.name].n if c.name in bars else 0)
                     bar = bars.pop(c.name, None)
                     if bar is not None:
                         free_positions.append(bar.pos if bar.pos > 0 else 1)

@@ -51,6 +51,13 @@ def displacement_features(cfg: A3DConfig, m, motion) -> torch.Tensor:
     return (mo / scale).clamp(-cfg.displacement_clip, cfg.displacement_clip)
 
 
+def still_displacement(cfg: A3DConfig, shape: tuple[int, ...]) -> torch.Tensor:
+    """The displacement features (shape + (displacement_dim,)) of attempts in which the base did not
+    move: the identity m for `raw_m`, zeros for `motion`. What "no motion seen" reads as for a model."""
+    eye = np.broadcast_to(np.eye(4)[:3].reshape(12), shape + (12,))
+    return displacement_features(cfg, eye, np.zeros(shape + (6,)))
+
+
 @torch.no_grad()
 def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg: A3DConfig,
                  support_point: np.ndarray | None = None, support_direction: np.ndarray | None = None,
