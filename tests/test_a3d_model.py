@@ -197,3 +197,47 @@ def test_config_validation_names_the_bad_value():
         A3DConfig.from_dict({"n_pints": 3})
     c = A3DConfig(n_points=512)
     assert A3DConfig.from_dict(c.to_dict()) == c
+
+
+def test_point_motion_is_each_points_rigid_displacement():
+    from a3d_bench.models.networks import point_motion
+
+    cfg = A3DConfig()
+    xyz = torch.tensor([[[0.1, 0.0, 0.0], [0.0, 0.1, 0.0]]])  # (1, 2, 3), centred on the base centroid
+    feats = torch.tensor([[[1.0, 0.0, 0.0, 0.0, 0.0, 1.0]]])  # +2 cm along x and +5 deg about z
+    v = point_motion(xyz, feats, cfg)[0, :, 0]
+    turn = float(0.1 * np.radians(5.0) / 0.02)  # the turn's displacement at 10 cm, in thresholds
+    assert torch.allclose(v, torch.tensor([[1.0, turn, 0.0], [1.0 - turn, 0.0, 0.0]]), atol=1e-5)
+    # the point at +x goes +y when the base turns +z and -y when it turns -z: the field is odd in the turn
+    assert torch.allclose(point_motion(xyz, -feats, cfg), -point_motion(xyz, feats, cfg))
+    far = point_motion(torch.tensor([[[5.0, 0.0, 0.0]]]), feats, cfg)
+    assert float(far.abs().max()) == cfg.displacement_clip
+
+
+def test_motion_field_sees_only_real_entries_and_the_direction_of_the_motion(model):
+    assert model.scoring.field is not None and CFG.motion_field_dim > 0
+    idx = torch.arange(10).expand(3, -1)
+    x = fake_batch()
+    x["ctx_mask"][:] = False
+    y = {**x, "ctx_m": torch.randn_like(x["ctx_m"]) * 10}
+    cx = model.scoring.point_condition(model.scoring.scene(x), idx)
+    assert torch.equal(cx, model.scoring.point_condition(model.scoring.scene(y), idx))
+    assert torch.count_nonzero(cx[..., -CFG.motion_field_dim:]) == 0  # no real entry: no field
+    x = fake_batch()
+    rev = {**x, "ctx_m": -x["ctx_m"]}
+    a = model.scoring.point_condition(model.scoring.scene(x), idx)[..., -CFG.motion_field_dim:]
+    b = model.scoring.point_condition(model.scoring.scene(rev), idx)[..., -CFG.motion_field_dim:]
+    assert not torch.allclose(a, b), "the base moving the other way must read differently at a point"
+
+
+def test_motion_field_config_and_checkpoints_from_before_it():
+    from a3d_bench.training.checkpoint import upgraded_model_config
+
+    with pytest.raises(ConfigError, match="motion_field_dim=32 needs displacement='motion'"):
+        A3DConfig(displacement="raw_m")
+    with pytest.raises(ConfigError, match="motion_field_dim must be >= 0"):
+        A3DConfig(motion_field_dim=-1)
+    old = A3DConfig(motion_field_dim=0).to_dict()
+    del old["motion_field_dim"]  # a checkpoint saved before the key existed
+    assert A3DConfig.from_dict(upgraded_model_config(old)).motion_field_dim == 0
+    assert A3DModel(A3DConfig.from_dict(upgraded_model_config(old))).scoring.field is None

@@ -122,7 +122,7 @@ def test_still_and_reversed_displacement_features():
     from a3d_bench.models.config import A3DConfig
     from a3d_bench.models.inputs import still_displacement
 
-    motion_cfg, raw_cfg = A3DConfig(displacement="motion"), A3DConfig(displacement="raw_m")
+    motion_cfg, raw_cfg = A3DConfig(displacement="motion"), A3DConfig(displacement="raw_m", motion_field_dim=0)
     assert torch.equal(still_displacement(motion_cfg, (2, 3)), torch.zeros(2, 3, 6))
     assert torch.equal(still_displacement(raw_cfg, (2,)), torch.eye(4)[:3].reshape(12).expand(2, 12))
     mo = np.array([[0.03, -0.5, 0.004, 0.1, -0.02, 0.3]], np.float32)  # one entry beyond the clip

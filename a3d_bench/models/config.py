@@ -42,6 +42,9 @@ class A3DConfig:
     translation_scale: float = 0.02  # m; the task's displacement threshold (TaskConfig.max_translation)
     rotation_scale: float = 5.0     # deg; the task's rotation threshold (TaskConfig.max_rotation)
     displacement_clip: float = 5.0  # normalised motion clipped to +-this (a failure moves the base far)
+    # per query point, what each earlier attempt's motion did there (networks.MotionField); 0 = off,
+    # the paper's context (f_I only); needs displacement="motion"
+    motion_field_dim: int = 32
     kl_weight: float = 1.0          # proposal loss = (1 - cos) + kl_weight * KL (paper 1:1)
     kl_free_bits: float = 0.05      # nats per latent dim below which KL is not penalised (0 = plain KL)
     aff_points: int = 32            # affordance targets per sample per step
@@ -76,6 +79,12 @@ class A3DConfig:
             errs.append(f"kl_free_bits must be >= 0, got {self.kl_free_bits}")
         if self.displacement not in DISPLACEMENTS:
             errs.append(f"displacement {self.displacement!r} not one of {', '.join(DISPLACEMENTS)}")
+        if self.motion_field_dim < 0:
+            errs.append(f"motion_field_dim must be >= 0 (0 = off), got {self.motion_field_dim}")
+        elif self.motion_field_dim and self.displacement != "motion":
+            errs.append(f"motion_field_dim={self.motion_field_dim} needs displacement='motion' (the field is the "
+                        f"world-frame motion at each point), got displacement={self.displacement!r}; set "
+                        f"motion_field_dim=0")
         for name in ("translation_scale", "rotation_scale", "displacement_clip"):
             if not getattr(self, name) > 0:
                 errs.append(f"{name} must be > 0, got {getattr(self, name)}")

@@ -7,10 +7,15 @@ Conditioning shared by all three (paper, "Method"):
   context entry i: f_i = MLP([F[sp_i], E_point(cloud[sp_i]), E_dir(d_i), E_disp(m_i)]),
   w_i = sigmoid(MLP(f_i)), f_I = sum_i w_i f_i / sum_i w_i over the real entries (mask);
   an episode without context uses a learned `empty` vector instead.
+With `motion_field_dim` > 0 (our addition, docs/design.md "The motion field"), every query point's
+condition also holds what each earlier attempt's motion did at that point (MotionField), so that
+"block where the base moved toward the gripper" is a function of the point and the direction alone.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import math
 
 import torch
 import torch.nn.functional as Fn
@@ -55,6 +60,36 @@ class ContextExtractor(nn.Module):
         return self.aggregate(self.entry(entry_inputs), mask)
 
 
+def point_motion(xyz: torch.Tensor, ctx_m: torch.Tensor, cfg: A3DConfig) -> torch.Tensor:
+    """xyz (B, Q, 3) centred on the base centroid, ctx_m (B, H, 6) normalised motion features ->
+    (B, Q, H, 3): each point's displacement t + w x p under each entry's rigid motion, in units of
+    the translation threshold, clipped to +-displacement_clip."""
+    q, h = xyz.shape[1], ctx_m.shape[1]
+    t = (ctx_m[..., :3] * cfg.translation_scale).unsqueeze(1)  # (B, 1, H, 3) m
+    w = (ctx_m[..., 3:] * math.radians(cfg.rotation_scale)).unsqueeze(1).expand(-1, q, -1, -1)  # rad
+    v = t + torch.cross(w, xyz.unsqueeze(2).expand(-1, -1, h, -1), dim=-1)
+    return (v / cfg.translation_scale).clamp(-cfg.displacement_clip, cfg.displacement_clip)
+
+
+class MotionField(nn.Module):
+    """Query points (B, Q, 3, centred on the base centroid) + context motions (B, H, 6 normalised
+    features) + entry weights (B, H, 0 where masked) -> (B, Q, motion_field_dim): the weighted mean
+    over entries of E_field(point_motion): v_i(p) = t_i + w_i x p, the displacement of point p under
+    entry i's rigid motion taken about the centroid (the base's origin is near it: the sign of d.v
+    agrees with the motion about the true axis in 99 % of side supports of a3d-screw-train 3.1.0).
+    Zeros where no entry is real."""
+
+    def __init__(self, cfg: A3DConfig):
+        super().__init__()
+        self.cfg = cfg
+        self.encode = mlp([3, cfg.motion_field_dim, cfg.motion_field_dim], out_act=True)
+
+    def forward(self, xyz: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
+        e = self.encode(point_motion(xyz, ctx_m, self.cfg))  # (B, Q, H, F)
+        wt = weights.unsqueeze(1).unsqueeze(-1)
+        return (wt * e).sum(2) / weights.sum(-1).clamp_min(1e-6)[:, None, None]
+
+
 @dataclass
 class Scene:
     """Per-sample conditioning computed once and reused for any number of query points/actions."""
@@ -65,6 +100,7 @@ class Scene:
     e_op: torch.Tensor   # (B, point_dim)
     f_I: torch.Tensor    # (B, context_dim)
     attention: torch.Tensor  # (B, H) context weights (0 for masked entries)
+    ctx_m: torch.Tensor | None = None  # (B, H, 6) context motion features (for the motion field)
 
 
 class A3DNetwork(nn.Module):
@@ -78,6 +114,7 @@ class A3DNetwork(nn.Module):
         self.enc_dir = mlp([3, cfg.direction_dim, cfg.direction_dim], out_act=True)
         self.enc_disp = mlp([DISPLACEMENTS[cfg.displacement], cfg.displacement_dim, cfg.displacement_dim], out_act=True)
         self.context = ContextExtractor(cfg)
+        self.field = MotionField(cfg) if cfg.motion_field_dim else None
 
     def scene(self, x: dict[str, torch.Tensor], use_context: bool = True) -> Scene:
         F = self.backbone(x["points"], x)
@@ -90,18 +127,21 @@ class A3DNetwork(nn.Module):
         entry = torch.cat([gather(F, ci), self.enc_point(gather(cloud6, ci)), self.enc_dir(x["ctx_direction"]),
                            self.enc_disp(x["ctx_m"])], -1)
         f_I, w = self.context(entry, mask)
-        return Scene(F, cloud6, f_op, e_op, f_I, w)
+        return Scene(F, cloud6, f_op, e_op, f_I, w, x["ctx_m"])
 
     def point_condition(self, s: Scene, idx: torch.Tensor) -> torch.Tensor:
-        """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I] (B, Q, D)."""
+        """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I (, field(p))] (B, Q, D)."""
         q = idx.shape[1]
         rep = lambda t: t.unsqueeze(1).expand(-1, q, -1)  # noqa: E731
-        return torch.cat([rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(gather(s.cloud6, idx)),
-                          rep(s.f_I)], -1)
+        p6 = gather(s.cloud6, idx)
+        parts = [rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(p6), rep(s.f_I)]
+        if self.field is not None:
+            parts.append(self.field(p6[..., :3], s.ctx_m, s.attention))
+        return torch.cat(parts, -1)
 
     def condition_dim(self) -> int:
         c = self.cfg
-        return 2 * c.feature_dim + 2 * c.point_dim + c.context_dim
+        return 2 * c.feature_dim + 2 * c.point_dim + c.context_dim + c.motion_field_dim
 
 
 class ScoringNet(A3DNetwork):

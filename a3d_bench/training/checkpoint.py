@@ -56,11 +56,13 @@ def read_checkpoint(path: Path) -> dict:
 
 # model-config keys added after checkpoints were shipped, with the value that reproduces how those were built
 PRE_SCHEMA_1_2 = {"displacement": "raw_m", "kl_free_bits": 0.0}
+PRE_MOTION_FIELD = {"motion_field_dim": 0}
 
 
 def upgraded_model_config(d: dict) -> dict:
     """A stored model config with the keys it predates set to what its network was trained with."""
-    return {**PRE_SCHEMA_1_2, **d} if "displacement" not in d else dict(d)
+    d = {**PRE_SCHEMA_1_2, **d} if "displacement" not in d else dict(d)
+    return {**PRE_MOTION_FIELD, **d}
 
 
 def checkpoint_benchmark(ck: dict) -> str | None:

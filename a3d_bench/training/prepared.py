@@ -163,7 +163,7 @@ def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64
             raise DatasetError(f"dataset {ident['name']} {ident['version']} (schema {f.attrs['schema_version']}) has "
                                f"no `motion` column (added in schema 1.2), which the model's context input "
                                f"displacement='motion' needs: regenerate the dataset with this a3d-bench, or train "
-                               f"with --set displacement=raw_m (the raw start-frame m; a near-inert context)")
+                               f"with --set displacement=raw_m --set motion_field_dim=0 (the raw start-frame m; a near-inert context)")
         col = {k: f[k][...] for k in COLUMNS if k in f}
         inputs, targets = inputs_from_columns(col, lambda r: f["points"][r], cfg, chunk, progress)
     if cache is not None:
