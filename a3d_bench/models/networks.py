@@ -72,22 +72,37 @@ def point_motion(xyz: torch.Tensor, ctx_m: torch.Tensor, cfg: A3DConfig) -> torc
 
 
 class MotionField(nn.Module):
-    """Query points (B, Q, 3, centred on the base centroid) + context motions (B, H, 6 normalised
-    features) + entry weights (B, H, 0 where masked) -> (B, Q, motion_field_dim): the weighted mean
-    over entries of E_field(point_motion): v_i(p) = t_i + w_i x p, the displacement of point p under
-    entry i's rigid motion taken about the centroid (the base's origin is near it: the sign of d.v
-    agrees with the motion about the true axis in 99 % of side supports of a3d-screw-train 3.1.0).
-    Zeros where no entry is real."""
+    """Query points (B, Q, 6: xyz centred on the base centroid + normal) + context motions (B, H, 6
+    normalised features) + entry weights (B, H, 0 where masked) -> (B, Q, motion_field_dim): the
+    weighted mean over entries of E_field([v_i(p), n . v_i(p)]), v_i(p) = point_motion (the
+    displacement of p under entry i's rigid motion taken about the centroid; the base's origin is
+    near it: the sign of d . v agrees with the motion about the true axis in 99 % of side supports of
+    a3d-screw-train 3.1.0). n . v, whether the point moved out of its surface (toward where a
+    gripper can come from), is given, not left to be learned as a product. Zeros where no entry is
+    real."""
 
     def __init__(self, cfg: A3DConfig):
         super().__init__()
         self.cfg = cfg
-        self.encode = mlp([3, cfg.motion_field_dim, cfg.motion_field_dim], out_act=True)
+        self.encode = mlp([4, cfg.motion_field_dim, cfg.motion_field_dim], out_act=True)
 
-    def forward(self, xyz: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
-        e = self.encode(point_motion(xyz, ctx_m, self.cfg))  # (B, Q, H, F)
-        wt = weights.unsqueeze(1).unsqueeze(-1)
-        return (wt * e).sum(2) / weights.sum(-1).clamp_min(1e-6)[:, None, None]
+    def motions(self, p6: torch.Tensor, ctx_m: torch.Tensor) -> torch.Tensor:
+        return point_motion(p6[..., :3], ctx_m, self.cfg)  # (B, Q, H, 3)
+
+    def mean_motion(self, p6: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
+        """(B, Q, 3): the weighted mean displacement at each point (zeros without context)."""
+        return _weighted_mean(self.motions(p6, ctx_m), weights)
+
+    def forward(self, p6: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
+        v = self.motions(p6, ctx_m)
+        nv = (v * p6[..., 3:6].unsqueeze(2)).sum(-1, keepdim=True)
+        return _weighted_mean(self.encode(torch.cat([v, nv], -1)), weights)
+
+
+def _weighted_mean(per_entry: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
+    """(B, Q, H, C) with entry weights (B, H) -> (B, Q, C); zeros where every weight is 0."""
+    wt = weights.unsqueeze(1).unsqueeze(-1)
+    return (wt * per_entry).sum(2) / weights.sum(-1).clamp_min(1e-6)[:, None, None]
 
 
 @dataclass
@@ -136,7 +151,7 @@ class A3DNetwork(nn.Module):
         p6 = gather(s.cloud6, idx)
         parts = [rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(p6), rep(s.f_I)]
         if self.field is not None:
-            parts.append(self.field(p6[..., :3], s.ctx_m, s.attention))
+            parts.append(self.field(p6, s.ctx_m, s.attention))
         return torch.cat(parts, -1)
 
     def condition_dim(self) -> int:
@@ -145,22 +160,34 @@ class A3DNetwork(nn.Module):
 
 
 class ScoringNet(A3DNetwork):
-    """Success likelihood of a support (point index, direction): [f_op, f_sp, e_op, e_sp, e_dir, f_I] -> [0, 1]."""
+    """Success likelihood of a support (point index, direction): [f_op, f_sp, e_op, e_sp, f_I, e_dir] -> [0, 1];
+    with the motion field also field(sp) and d . v(sp), how far the approach direction goes along the
+    earlier attempts' mean displacement at the point (a support resists the motion it faces; given,
+    since neither factor alone says anything about success: the hand is drawn 50/50)."""
 
     def __init__(self, cfg: A3DConfig):
         super().__init__(cfg)
-        self.head = mlp([self.condition_dim() + cfg.direction_dim, cfg.hidden_dim, 1])
+        self.head = mlp([self.condition_dim() + cfg.direction_dim + (1 if self.field else 0), cfg.hidden_dim, 1])
+
+    def _per_direction(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
+        """dirs (B, Q, 3) or (B, Q, M, 3) -> the head's per-direction inputs [e_dir (, d . v(p))]."""
+        e = self.enc_dir(dirs)
+        if self.field is None:
+            return e
+        v = self.field.mean_motion(gather(s.cloud6, idx), s.ctx_m, s.attention)  # (B, Q, 3)
+        v = v.unsqueeze(2) if dirs.dim() == 4 else v
+        return torch.cat([e, (dirs * v).sum(-1, keepdim=True)], -1)
 
     def score(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
         """idx (B, Q), dirs (B, Q, 3) -> (B, Q)."""
         cond = self.point_condition(s, idx)
-        return torch.sigmoid(self.head(torch.cat([cond, self.enc_dir(dirs)], -1))).squeeze(-1)
+        return torch.sigmoid(self.head(torch.cat([cond, self._per_direction(s, idx, dirs)], -1))).squeeze(-1)
 
     def score_grouped(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
         """idx (B, Q), dirs (B, Q, M, 3) -> (B, Q, M): M directions at each point. The same function as
         `score`, with the head's first layer split so that the point's part is computed once per point."""
         cond = self.point_condition(s, idx)
-        return torch.sigmoid(_split_first_layer(self.head, cond, self.enc_dir(dirs))).squeeze(-1)
+        return torch.sigmoid(_split_first_layer(self.head, cond, self._per_direction(s, idx, dirs))).squeeze(-1)
 
 
 class AffordanceNet(A3DNetwork):
