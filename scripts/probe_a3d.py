@@ -6,7 +6,8 @@
   change of each network's f_I when every context displacement is replaced by "no motion"
   (identity m / zero motion), relative to |f_I|; and how many decisions change;
 - direction sensitivity (motion encoding): how many decisions change when every context motion is
-  reversed (the base went the other way, by as much).
+  reversed (the base went the other way, by as much); and the critic's score of supports that face
+  the earlier displacement at their point, with the real and the reversed motion (critic_sign).
 
 Usage: python scripts/probe_a3d.py CHECKPOINT DATASET [--rows 64] [--seed 0] [--cache RUN_DIR]
 """
@@ -44,6 +45,40 @@ def _differs(a: dict, b: dict) -> bool:
 
 
 @torch.no_grad()
+def critic_sign(model, data, rows: int, seed: int) -> dict:
+    """On rows whose support faces (|d . v| / |v| > 0.3) the mean displacement that the context's
+    motions caused at the support point: the critic's score of the row's own support with the real
+    context and with every motion reversed, for successful and failed rows. A critic that reads which
+    way the base went scores successes higher with the real context (the data: 37 % success where d
+    faces v, 1 % where it faces away, on a3d-screw-train 3.1.0)."""
+    from a3d_bench.models.networks import point_motion
+    from a3d_bench.models.pointnet2 import gather
+
+    x = data.inputs
+    cand = torch.nonzero(x["ctx_mask"].any(-1))[:, 0]
+    xyz = gather(x["points"][cand, :, :3], x["sp_idx"][cand][:, None])
+    m = x["ctx_mask"][cand].float()
+    v = (point_motion(xyz, x["ctx_m"][cand], model.cfg)[:, 0] * m[..., None]).sum(1) / m.sum(1, keepdim=True)
+    facing = ((x["direction"][cand] * v).sum(-1).abs() / v.norm(dim=-1).clamp_min(1e-9)) > 0.3
+    cand = cand[facing]
+    pick = cand[torch.randperm(len(cand), generator=torch.Generator().manual_seed(seed))[:rows]]
+    success = data.targets["success"][pick].bool()
+    scores = []
+    for ctx in ("real", "reversed"):
+        y = index_inputs(x, pick)
+        if ctx == "reversed":
+            y = reversed_motion(y)
+        s = model.scoring.scene(y)
+        scores.append(model.scoring.score(s, y["sp_idx"][:, None], y["direction"][:, None])[:, 0])
+    real, rev = scores
+    out = {"rows": len(pick), "successes": int(success.sum())}
+    for name, sel in (("success", success), ("failure", ~success)):
+        out[name] = {"score_real_context": float(real[sel].mean()), "score_reversed": float(rev[sel].mean()),
+                     "fraction_real_above_reversed": float((real[sel] > rev[sel]).float().mean())}
+    return out
+
+
+@torch.no_grad()
 def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | None = None) -> dict:
     model, ck = load_model(checkpoint, allow_other_benchmark=True)
     cfg = model.cfg
@@ -77,6 +112,7 @@ def probe(checkpoint: str, dataset: str, rows: int, seed: int, cache_dir: str | 
             "spread_all_candidates_deg_median": med(spread_all), "spread_all_candidates_deg_max": mx(spread_all),
             "f_I_relative_change_median": {k: med(v) for k, v in rel.items()},
             "f_I_relative_change_max": {k: mx(v) for k, v in rel.items()},
+            "critic_sign": critic_sign(model, data, 400, seed) if cfg.displacement == "motion" else "n/a (raw m)",
             "decisions_changed_by_the_context": f"{changed} of {len(pick)}",
             "decisions_changed_by_reversing_the_motion": (f"{reversed_changed} of {len(pick)}"
                                                           if cfg.displacement == "motion" else "n/a (raw m)")}
