@@ -4,7 +4,9 @@
   actors on a local Ray instance), hybrid sampler, the same dataset each time (same sha256);
 - evaluation: episodes/h of one cell with the local backend (one process) and with Ray (1 and 2
   actors), and of the table runner on two cells: local (2 cell processes) vs Ray (2 actors);
-- overhead: the round trip of an empty unit through the actor pool (ms per unit).
+- overhead: the round trip of an empty unit through the actor pool (ms per unit);
+- where the cores go during each generation run: CPU seconds of the driver, the workers, Ray's
+  daemons and idle workers (the "other" share is whatever else runs on the machine).
 
 Wall times include start-up (process spawn or Ray start, env build in every worker), as a user
 pays it. Ray's own start (ray.init) is printed separately. Ratios are ray / local at the same
@@ -22,6 +24,76 @@ import json
 import tempfile
 import time
 from pathlib import Path
+
+
+class CpuMeter:
+    """CPU seconds used during a `with` block, per kind of process on this machine: the driver
+    (this process), the workers (local worker processes or Ray actors), Ray's daemons (raylet,
+    GCS, ...) and Ray's idle workers. Polls every `period` s and keeps each pid's last reading,
+    so processes that end inside the block count up to their last poll."""
+
+    def __init__(self, period: float = 0.5):
+        import psutil
+
+        self.psutil, self.period, self.seen, self.kind = psutil, period, {}, {}
+
+    @staticmethod
+    def classify(name: str, cmd: str) -> str:
+        if "EpisodeRunner" in cmd or "multiprocessing.spawn" in cmd or "spawn_main" in cmd:
+            return "workers"
+        if "ray::IDLE" in cmd or "default_worker.py" in cmd:
+            return "ray idle workers"
+        if any(k in name or k in cmd for k in ("raylet", "gcs_server", "ray/", "log_monitor", "monitor.py")):
+            return "ray daemons"
+        return "other"
+
+    def poll(self) -> None:
+        me = self.psutil.Process()
+        for p in self.psutil.process_iter(["pid", "name", "cmdline", "cpu_times"]):
+            try:
+                t = p.info["cpu_times"]
+                if t is None:
+                    continue
+                used = t.user + t.system
+                if p.pid == me.pid:
+                    kind = "driver"
+                else:
+                    kind = self.kind.get(p.pid) or self.classify(p.info["name"] or "", " ".join(p.info["cmdline"] or []))
+                self.kind[p.pid] = kind
+                self.seen[p.pid] = used
+            except (self.psutil.NoSuchProcess, self.psutil.AccessDenied):
+                pass
+
+    def __enter__(self) -> "CpuMeter":
+        import threading
+
+        self.poll()
+        self.start = dict(self.seen)
+        self.t0, self._stop = time.perf_counter(), threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+        return self
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.period):
+            self.poll()
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+        self.poll()
+        self.wall = time.perf_counter() - self.t0
+
+    def by_kind(self) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for pid, used in self.seen.items():
+            k = self.kind[pid]
+            out[k] = out.get(k, 0.0) + used - self.start.get(pid, 0.0)
+        return out
+
+    def line(self) -> str:
+        parts = [f"{k} {v:.0f} s" for k, v in sorted(self.by_kind().items(), key=lambda kv: -kv[1]) if v >= 0.5]
+        return f"CPU over {self.wall:.0f} s wall: " + ", ".join(parts)
 
 
 def generation(task: str, samples: int, workers: int, backend: str) -> tuple[float, str]:
@@ -91,10 +163,11 @@ def main() -> None:
     gen = {}
     for backend in ("local", "ray"):
         for w in (1, 2):
-            dt, sha = generation(args.task, args.samples, w, backend)
+            with CpuMeter() as cpu:
+                dt, sha = generation(args.task, args.samples, w, backend)
             gen[(backend, w)] = dt
             print(f"generate  {backend:5s} {w} worker(s): {args.samples / dt * 3600:8.0f} samples/h "
-                  f"({dt:.1f} s; sha256 {sha[:12]})", flush=True)
+                  f"({dt:.1f} s; sha256 {sha[:12]}); {cpu.line()}", flush=True)
     ev = {("local", 1): evaluation(args.task, args.episodes, 1, "local")}
     print(f"evaluate  local 1 process  : {args.episodes / ev[('local', 1)] * 3600:8.0f} episodes/h "
           f"({ev[('local', 1)]:.1f} s)", flush=True)

@@ -25,10 +25,18 @@ def finished_chunks(chunk_dir: Path) -> dict[int, tuple[int, int, Path]]:
     return out
 
 
-def enough(done: dict, samples: int) -> bool:
-    """The consecutive finished episodes 0, 1, 2, ... already hold >= samples rows."""
-    total, j = 0, 0
-    while j in done and total < samples:
-        total += done[j][0]
-        j += 1
-    return total >= samples
+class FinishedPrefix:
+    """The consecutive finished episodes 0, 1, 2, ... and their rows, advanced as chunks land.
+
+    `done` (episode -> (rows, success, path)) only grows during a generation, so the prefix only
+    moves forward: each call costs what it advances, not the whole prefix again."""
+
+    def __init__(self, samples: int):
+        self.samples, self.next, self.rows = samples, 0, 0
+
+    def enough(self, done: dict) -> bool:
+        """The prefix already holds >= samples rows."""
+        while self.next in done and self.rows < self.samples:
+            self.rows += done[self.next][0]
+            self.next += 1
+        return self.rows >= self.samples

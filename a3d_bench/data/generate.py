@@ -26,7 +26,7 @@ from tqdm.auto import tqdm
 from ..methods import list_methods, make_method
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
-from .chunks import chunk_name, enough, finished_chunks
+from .chunks import FinishedPrefix, chunk_name, finished_chunks
 from .schema import DatasetError
 
 SAMPLERS = ("random", "heuristic", "hybrid", "oracle")
@@ -138,11 +138,12 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     u = env.unwrapped
     method = _make_sampler(cfg)
     method.bind(cfg.task)
+    prefix = FinishedPrefix(cfg.samples)
     try:
         i = worker
         while True:
             done = finished_chunks(chunk_dir)
-            if enough(done, cfg.samples):
+            if prefix.enough(done):
                 return
             if i not in done:
                 rows, success = episode_rows(env, method, cfg, i)
@@ -197,25 +198,18 @@ def generate(cfg: GenerateConfig, progress: bool = True, backend: str = "local",
 
 def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool) -> None:
     """Episodes 0, 1, 2, ... not yet in chunk_dir go to the Ray actors, in index order, until the
-    finished prefix holds cfg.samples rows; the driver writes each returned episode's chunk."""
+    finished prefix holds cfg.samples rows. Each actor encodes its episode's chunk; the driver
+    only writes the bytes (atomically), so its share of the cores stays small."""
     from ..faults import unit_written
     from ..scale.ray_backend import RayPool, RaySession
-    from .samples import write_chunk
+    from .samples import write_chunk_bytes
 
     done = finished_chunks(chunk_dir)
-    n_points = _points_per_part(cfg)
-
-    prefix = {"next": 0, "rows": 0}  # the finished prefix 0..next-1 and its rows, advanced as chunks land
-
-    def prefix_enough() -> bool:  # enough(done, samples), amortised O(1) per call
-        while prefix["next"] in done and prefix["rows"] < cfg.samples:
-            prefix["rows"] += done[prefix["next"]][0]
-            prefix["next"] += 1
-        return prefix["rows"] >= cfg.samples
+    prefix = FinishedPrefix(cfg.samples)
 
     def units():
         i = 0
-        while not prefix_enough():
+        while not prefix.enough(done):
             if i not in done:
                 yield (asdict(cfg), i)
             i += 1
@@ -225,22 +219,16 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
     t0, start_n, written = time.time(), None, 0
     try:
         with RaySession(opts), RayPool(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
-            for i, (rows, success) in pool.map_unordered("generate_episode", units()):
-                path = chunk_dir / chunk_name(i, len(rows), success)
-                write_chunk(path, rows, n_points)
-                done[i] = (len(rows), int(success), path)
+            for i, (data, n_rows, success) in pool.map_unordered("generate_episode", units()):
+                path = chunk_dir / chunk_name(i, n_rows, success)
+                write_chunk_bytes(path, data)
+                done[i] = (n_rows, int(success), path)
                 written += 1
                 unit_written(written)
                 _update(bar, chunk_dir, cfg, t0, start_n, done)
                 start_n = bar.n if start_n is None else start_n
     finally:
         bar.close()
-
-
-def _points_per_part(cfg: GenerateConfig) -> int:
-    from ..tasks import ENV_CLASSES
-
-    return ENV_CLASSES[cfg.task].default_config.with_(**cfg.task_overrides).points_per_part
 
 
 def _generate_local(cfg: GenerateConfig, chunk_dir: Path, progress: bool) -> None:

@@ -1,6 +1,7 @@
 """Turning protocol attempts into dataset rows, and writing/reading episode chunk files atomically."""
 from __future__ import annotations
 
+import io
 import os
 from pathlib import Path
 
@@ -37,22 +38,36 @@ def attempt_row(rec, attempt, episode_id: int, sampler: str, n_points: int, cfg)
     }
 
 
-def write_chunk(path: Path, rows: list[dict], n_points: int) -> None:
-    """Write one episode's rows to `path` atomically (temp file, fsync, rename)."""
+def encode_chunk(rows: list[dict], n_points: int) -> bytes:
+    """One episode's rows as the bytes of an HDF5 chunk file (built in memory: a Ray worker
+    encodes, the driver only writes the bytes)."""
     fields = row_fields(rows[0]) if rows else FIELDS
     cols = empty_columns(n_points, fields)
     for r in rows:
         for k in cols:
             cols[k].append(r[k])
-    tmp = path.with_name(path.name + ".tmp")
-    with h5py.File(tmp, "w") as f:
+    buf = io.BytesIO()
+    with h5py.File(buf, "w") as f:
         for fld in fields:
             arr = to_array(fld, cols[fld.name], n_points)
             f.create_dataset(fld.name, data=arr, dtype=STR_DTYPE if fld.dtype == STR else fld.dtype)
         f.attrs["n"] = len(rows)
+    return buf.getvalue()
+
+
+def write_chunk_bytes(path: Path, data: bytes) -> None:
+    """Write an encoded chunk to `path` atomically (temp file, fsync, rename)."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        f.write(data)
         f.flush()
-        os.fsync(f.id.get_vfd_handle())
+        os.fsync(f.fileno())
     os.replace(tmp, path)
+
+
+def write_chunk(path: Path, rows: list[dict], n_points: int) -> None:
+    """Write one episode's rows to `path` atomically."""
+    write_chunk_bytes(path, encode_chunk(rows, n_points))
 
 
 def read_chunk(path: Path) -> dict[str, np.ndarray]:

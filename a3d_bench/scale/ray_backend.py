@@ -6,7 +6,7 @@ so where and in which order units run changes nothing in the result. Each actor 
 (and method) once and runs many units. Actors are created with unlimited restarts and task
 retries: a worker process that dies (killed, OOM, a lost node) is restarted by Ray and its
 units are run again, with the same seeds, so the result is identical. The driver writes every
-result as it arrives (episode files, dataset chunks: crash-safe), so a killed driver is resumed
+result as it arrives (episode files; dataset chunks, encoded by the actor: crash-safe), so a killed driver is resumed
 by the same command, on either backend.
 
 Every actor checks, before it runs anything, that its a3d-bench version, benchmark version and
@@ -131,6 +131,7 @@ class EpisodeRunner:
 
     def generate_episode(self, cfg_dict: dict, i: int):
         from ..data.generate import GenerateConfig, _make_sampler, episode_rows
+        from ..data.samples import encode_chunk
 
         cfg = GenerateConfig(**cfg_dict)
         key = json.dumps(["sampler", cfg.method_name, cfg.seed, cfg.random_weight, cfg.side_weight])
@@ -139,7 +140,7 @@ class EpisodeRunner:
             m.bind(cfg.task)
             self.methods[key] = m
         rows, success = episode_rows(self.env, self.methods[key], cfg, i)
-        return i, (rows, success)
+        return i, (encode_chunk(rows, self.env.unwrapped.cfg.points_per_part), len(rows), success)
 
     def pid(self) -> int:
         return os.getpid()
