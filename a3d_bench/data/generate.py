@@ -24,6 +24,7 @@ from pathlib import Path
 from tqdm.auto import tqdm
 
 from ..methods import list_methods, make_method
+from ..methods.hybrid import check_weights
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from .chunks import FinishedPrefix, chunk_name, finished_chunks
@@ -60,11 +61,10 @@ class GenerateConfig:
                                f"with NAME one of {', '.join(list_methods())}")
         if not re.fullmatch(r"\d+\.\d+\.\d+", self.version):
             raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
-        if not 0.0 <= self.random_weight <= 1.0:
-            raise DatasetError(f"random_weight must be in [0, 1], got {self.random_weight}")
-        if not 0.0 <= self.side_weight <= 1.0 - self.random_weight + 1e-12:
-            raise DatasetError(f"side_weight must be in [0, 1 - random_weight] = [0, {1.0 - self.random_weight:g}], "
-                               f"got {self.side_weight}")
+        try:
+            check_weights(self.random_weight, self.side_weight)
+        except ValueError as e:
+            raise DatasetError(str(e)) from None
         if self.side_weight and self.method_name != "hybrid":
             raise DatasetError(f"side_weight {self.side_weight} applies to the hybrid sampler only, not {self.sampler!r}")
         from ..tasks import ENV_CLASSES, ConfigError

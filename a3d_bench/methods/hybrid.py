@@ -14,17 +14,22 @@ from .registry import register_method
 from .side import SideSampler
 
 
+def check_weights(random_weight: float, side_weight: float) -> None:
+    """The mixture's weights: random in [0, 1], side in [0, 1 - random] (the heuristic takes the rest)."""
+    if not 0.0 <= random_weight <= 1.0:
+        raise ValueError(f"random_weight must be in [0, 1], got {random_weight}")
+    if not 0.0 <= side_weight <= 1.0 - random_weight + 1e-12:
+        raise ValueError(f"side_weight must be in [0, 1 - random_weight] = [0, {1.0 - random_weight:g}], "
+                         f"got {side_weight}")
+
+
 @register_method("hybrid")
 class HybridSampler(SupportMethod):
     name = "hybrid"
     arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0):
-        if not 0.0 <= random_weight <= 1.0:
-            raise ValueError(f"random_weight must be in [0, 1], got {random_weight}")
-        if not 0.0 <= side_weight <= 1.0 - random_weight + 1e-12:
-            raise ValueError(f"side_weight must be in [0, 1 - random_weight] = [0, {1.0 - random_weight:g}], "
-                             f"got {side_weight}")
+        check_weights(random_weight, side_weight)
         self.seed, self.random_weight, self.side_weight = seed, random_weight, side_weight
         self.random, self.heuristic, self.side = RandomSupport(seed), HeuristicSupport(seed), SideSampler(seed)
         self.rng = np.random.default_rng(seed)

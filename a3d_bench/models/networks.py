@@ -48,8 +48,7 @@ class ContextExtractor(nn.Module):
     def aggregate(self, f: torch.Tensor, mask: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """f (B, H, C) entry features -> the masked attention-weighted mean, or `empty` where H has no real entry."""
         w = torch.sigmoid(self.attention(f)).squeeze(-1) * mask.float()
-        total = w.sum(-1, keepdim=True)
-        pooled = (w.unsqueeze(-1) * f).sum(1) / total.clamp_min(1e-6)
+        pooled = weighted_mean(f.unsqueeze(1), w)[:, 0]
         has = mask.any(-1, keepdim=True)
         return torch.where(has, pooled, self.empty.expand_as(pooled)), w
 
@@ -79,27 +78,20 @@ class MotionField(nn.Module):
     near it: the sign of d . v agrees with the motion about the true axis in 99 % of side supports of
     a3d-screw-train 3.1.0). n . v, whether the point moved out of its surface (toward where a
     gripper can come from), is given, not left to be learned as a product. Zeros where no entry is
-    real."""
+    real. Also returns the weighted mean displacement itself (B, Q, 3), which the critic uses."""
 
     def __init__(self, cfg: A3DConfig):
         super().__init__()
         self.cfg = cfg
         self.encode = mlp([4, cfg.motion_field_dim, cfg.motion_field_dim], out_act=True)
 
-    def motions(self, p6: torch.Tensor, ctx_m: torch.Tensor) -> torch.Tensor:
-        return point_motion(p6[..., :3], ctx_m, self.cfg)  # (B, Q, H, 3)
-
-    def mean_motion(self, p6: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
-        """(B, Q, 3): the weighted mean displacement at each point (zeros without context)."""
-        return _weighted_mean(self.motions(p6, ctx_m), weights)
-
-    def forward(self, p6: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
-        v = self.motions(p6, ctx_m)
+    def forward(self, p6: torch.Tensor, ctx_m: torch.Tensor, weights: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        v = point_motion(p6[..., :3], ctx_m, self.cfg)  # (B, Q, H, 3)
         nv = (v * p6[..., 3:6].unsqueeze(2)).sum(-1, keepdim=True)
-        return _weighted_mean(self.encode(torch.cat([v, nv], -1)), weights)
+        return weighted_mean(self.encode(torch.cat([v, nv], -1)), weights), weighted_mean(v, weights)
 
 
-def _weighted_mean(per_entry: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
+def weighted_mean(per_entry: torch.Tensor, weights: torch.Tensor) -> torch.Tensor:
     """(B, Q, H, C) with entry weights (B, H) -> (B, Q, C); zeros where every weight is 0."""
     wt = weights.unsqueeze(1).unsqueeze(-1)
     return (wt * per_entry).sum(2) / weights.sum(-1).clamp_min(1e-6)[:, None, None]
@@ -146,13 +138,19 @@ class A3DNetwork(nn.Module):
 
     def point_condition(self, s: Scene, idx: torch.Tensor) -> torch.Tensor:
         """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I (, field(p))] (B, Q, D)."""
+        return self.condition_and_motion(s, idx)[0]
+
+    def condition_and_motion(self, s: Scene, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """point_condition and, with the motion field, the mean displacement at each point (B, Q, 3)."""
         q = idx.shape[1]
         rep = lambda t: t.unsqueeze(1).expand(-1, q, -1)  # noqa: E731
         p6 = gather(s.cloud6, idx)
         parts = [rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(p6), rep(s.f_I)]
+        v = None
         if self.field is not None:
-            parts.append(self.field(p6, s.ctx_m, s.attention))
-        return torch.cat(parts, -1)
+            f, v = self.field(p6, s.ctx_m, s.attention)
+            parts.append(f)
+        return torch.cat(parts, -1), v
 
     def condition_dim(self) -> int:
         c = self.cfg
@@ -169,25 +167,25 @@ class ScoringNet(A3DNetwork):
         super().__init__(cfg)
         self.head = mlp([self.condition_dim() + cfg.direction_dim + (1 if self.field else 0), cfg.hidden_dim, 1])
 
-    def _per_direction(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
-        """dirs (B, Q, 3) or (B, Q, M, 3) -> the head's per-direction inputs [e_dir (, d . v(p))]."""
+    def _per_direction(self, dirs: torch.Tensor, v: torch.Tensor | None) -> torch.Tensor:
+        """dirs (B, Q, 3) or (B, Q, M, 3), v (B, Q, 3) the mean displacement at the points or None ->
+        the head's per-direction inputs [e_dir (, d . v(p))]."""
         e = self.enc_dir(dirs)
-        if self.field is None:
+        if v is None:
             return e
-        v = self.field.mean_motion(gather(s.cloud6, idx), s.ctx_m, s.attention)  # (B, Q, 3)
         v = v.unsqueeze(2) if dirs.dim() == 4 else v
         return torch.cat([e, (dirs * v).sum(-1, keepdim=True)], -1)
 
     def score(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
         """idx (B, Q), dirs (B, Q, 3) -> (B, Q)."""
-        cond = self.point_condition(s, idx)
-        return torch.sigmoid(self.head(torch.cat([cond, self._per_direction(s, idx, dirs)], -1))).squeeze(-1)
+        cond, v = self.condition_and_motion(s, idx)
+        return torch.sigmoid(self.head(torch.cat([cond, self._per_direction(dirs, v)], -1))).squeeze(-1)
 
     def score_grouped(self, s: Scene, idx: torch.Tensor, dirs: torch.Tensor) -> torch.Tensor:
         """idx (B, Q), dirs (B, Q, M, 3) -> (B, Q, M): M directions at each point. The same function as
         `score`, with the head's first layer split so that the point's part is computed once per point."""
-        cond = self.point_condition(s, idx)
-        return torch.sigmoid(_split_first_layer(self.head, cond, self._per_direction(s, idx, dirs))).squeeze(-1)
+        cond, v = self.condition_and_motion(s, idx)
+        return torch.sigmoid(_split_first_layer(self.head, cond, self._per_direction(dirs, v))).squeeze(-1)
 
 
 class AffordanceNet(A3DNetwork):
