@@ -369,9 +369,10 @@ def test_shipped_checkpoint_decides_otherwise_after_a_failure():
     assert changed >= 4, f"the context changed the decision in only {changed} of 6 episodes"
 
 
-@pytest.mark.xfail(strict=True, reason="measured on the v0.3 screw checkpoint (issue 14, open): opposite "
-                   "displacements give the same support in 6 of 6 episodes; it reacts to a failure, not yet to "
-                   "which way the base moved")
 def test_shipped_checkpoints_decisions_follow_the_direction_of_the_displacement():
+    """Two contexts whose displacements point opposite ways (the base slid and turned one way or the
+    other) give different supports in at least 4 of 6 episodes: the shipped screw checkpoint reads
+    which way the base moved, not only that it moved (the v0.3 checkpoint without the motion field
+    gave the same support in 6 of 6; with it, trained on a3d-screw-train 3.1.0: 6 of 6 differ)."""
     changed = sum(_differ(p["plus"], p["minus"]) for p in _shipped_screw_decisions())
     assert changed >= 4, f"the decision followed the displacement's direction in only {changed} of 6 episodes"

@@ -201,7 +201,7 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
     finished prefix holds cfg.samples rows. Each actor encodes its episode's chunk; the driver
     only writes the bytes (atomically), so its share of the cores stays small."""
     from ..faults import unit_written
-    from ..scale.ray_backend import RayPool, RaySession
+    from ..scale.ray_backend import pool_for
     from .samples import write_chunk_bytes
 
     done = finished_chunks(chunk_dir)
@@ -218,7 +218,7 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
                disable=not progress)
     t0, start_n, written = time.time(), None, 0
     try:
-        with RaySession(opts), RayPool(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
+        with pool_for(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
             for i, (data, n_rows, success) in pool.map_unordered("generate_episode", units()):
                 path = chunk_dir / chunk_name(i, n_rows, success)
                 write_chunk_bytes(path, data)

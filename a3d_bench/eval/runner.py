@@ -240,9 +240,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
 def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_stored: int, pools=None) -> dict:
     """The episodes not in `stored`, run on Ray actors (those of `pools` when given, else a pool of
     this call's own); each stored (if `store`) as it returns."""
-    from contextlib import ExitStack
-
-    from ..scale.ray_backend import RayPool, RaySession
+    from ..scale.ray_backend import pool_for
 
     todo = [(cfg.method, dict(cfg.method_kwargs), cfg.seed, r, i)
             for r in range(cfg.rounds) for i in range(cfg.episodes) if (r, i) not in stored]
@@ -251,12 +249,7 @@ def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_s
     successes = sum(e["episode"]["success"] for e in stored.values())
     if not todo:
         return got
-    with ExitStack() as stack:
-        if pools is None:
-            stack.enter_context(RaySession(opts))
-            pool = stack.enter_context(RayPool(opts, cfg.task, cfg.split, cfg.task_overrides))
-        else:
-            pool = pools.get(cfg.task, cfg.split, cfg.task_overrides)
+    with pool_for(opts, cfg.task, cfg.split, cfg.task_overrides, pools) as pool:
         for (r, i), entry in pool.map_unordered("evaluate_episode", todo):
             if store is not None:
                 store.write_episode(r, i, entry["episode"], entry["attempts"])

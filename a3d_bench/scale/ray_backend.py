@@ -19,6 +19,7 @@ import json
 import os
 import re
 import socket
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Iterable, Iterator
 
@@ -227,6 +228,18 @@ class RayPools:
         for pool in self._pools.values():
             pool.__exit__()
         self._pools = {}
+
+
+@contextmanager
+def pool_for(opts: RayOptions, task: str, split: str, overrides: dict | None = None,
+             pools: RayPools | None = None) -> Iterator[RayPool]:
+    """The actors for one run of (task, split, overrides): borrowed from `pools` (left running for
+    the next call), or without `pools` a pool of its own inside its own session, stopped after."""
+    if pools is not None:
+        yield pools.get(task, split, overrides)
+        return
+    with RaySession(opts), RayPool(opts, task, split, overrides) as pool:
+        yield pool
 
 
 def _cause(e: Exception) -> str:
