@@ -13,6 +13,7 @@ pays it. Ray's own start (ray.init) is printed separately. Ratios are ray / loca
 worker count.
 
     .venv/bin/python benchmarks/scale.py [--task push] [--samples 200] [--episodes 30]
+        [--parts overhead,generate,evaluate,table] [--generate-workers 1,2] [--repeats 1]
 
 The figures in docs/results.md ("Scale-out") come from `--samples 1000 --episodes 100` on an idle
 machine: at 200 samples the start-up of either backend is a large part of the wall time.
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -29,8 +31,8 @@ from pathlib import Path
 class CpuMeter:
     """CPU seconds used during a `with` block, per kind of process on this machine: the driver
     (this process), the workers (local worker processes or Ray actors), Ray's daemons (raylet,
-    GCS, ...) and Ray's idle workers. Polls every `period` s and keeps each pid's last reading,
-    so processes that end inside the block count up to their last poll."""
+    GCS, ...) and Ray's idle workers. Polls every `period` s and keeps each pid's last reading and
+    kind, so processes that end inside the block count up to their last poll."""
 
     def __init__(self, period: float = 0.5):
         import psutil
@@ -55,10 +57,8 @@ class CpuMeter:
                 if t is None:
                     continue
                 used = t.user + t.system
-                if p.pid == me.pid:
-                    kind = "driver"
-                else:
-                    kind = self.kind.get(p.pid) or self.classify(p.info["name"] or "", " ".join(p.info["cmdline"] or []))
+                # classified at every poll: a prestarted Ray worker ("ray::IDLE") becomes an actor
+                kind = "driver" if p.pid == me.pid else self.classify(p.info["name"] or "", " ".join(p.info["cmdline"] or []))
                 self.kind[p.pid] = kind
                 self.seen[p.pid] = used
             except (self.psutil.NoSuchProcess, self.psutil.AccessDenied):
@@ -148,45 +148,73 @@ def overhead_ms(task: str, units: int) -> tuple[float, float]:
     return t_init, per
 
 
+PARTS = ("overhead", "generate", "evaluate", "table")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--task", default="push")
     ap.add_argument("--samples", type=int, default=200)
     ap.add_argument("--episodes", type=int, default=30)
     ap.add_argument("--units", type=int, default=500, help="empty units for the overhead figure")
+    ap.add_argument("--parts", default=",".join(PARTS), help=f"comma list of {', '.join(PARTS)}")
+    ap.add_argument("--generate-workers", default="1,2", help="worker counts of the generation runs")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="generation: local and Ray alternately this many times per worker count; "
+                         "each pair's ratio and their median are printed (this machine is noisy)")
     args = ap.parse_args()
+    parts = [x for x in args.parts.split(",") if x]
+    bad = [x for x in parts if x not in PARTS]
+    if bad or args.repeats < 1:
+        ap.error(f"unknown part(s) {bad}; valid: {', '.join(PARTS)}" if bad else "--repeats must be >= 1")
+    workers = [int(w) for w in args.generate_workers.split(",")]
     print(f"task {args.task}; generation {args.samples} samples; evaluation {args.episodes} episodes (heuristic); "
-          f"table: random + heuristic cells of {args.episodes} episodes", flush=True)
-    t_init, per = overhead_ms(args.task, args.units)
-    print(f"ray.init (local instance): {t_init:.1f} s; scheduling overhead {per:.2f} ms per unit "
-          f"({args.units} empty units, 2 actors)", flush=True)
-    gen = {}
-    for backend in ("local", "ray"):
+          f"table: random + heuristic cells of {args.episodes} episodes; parts {', '.join(parts)}", flush=True)
+    per = None
+    if "overhead" in parts:
+        t_init, per = overhead_ms(args.task, args.units)
+        print(f"ray.init (local instance): {t_init:.1f} s; scheduling overhead {per:.2f} ms per unit "
+              f"({args.units} empty units, 2 actors)", flush=True)
+    gen: dict = {}
+    if "generate" in parts:
+        for w in workers:
+            for rep in range(args.repeats):
+                for backend in ("local", "ray"):
+                    with CpuMeter(period=2.0) as cpu:
+                        dt, sha = generation(args.task, args.samples, w, backend)
+                    gen.setdefault((backend, w), []).append(dt)
+                    print(f"generate  {backend:5s} {w} worker(s), run {rep + 1}: {args.samples / dt * 3600:8.0f} "
+                          f"samples/h ({dt:.1f} s; sha256 {sha[:12]}); {cpu.line()}", flush=True)
+    ev = {}
+    if "evaluate" in parts:
+        ev[("local", 1)] = evaluation(args.task, args.episodes, 1, "local")
+        print(f"evaluate  local 1 process  : {args.episodes / ev[('local', 1)] * 3600:8.0f} episodes/h "
+              f"({ev[('local', 1)]:.1f} s)", flush=True)
         for w in (1, 2):
-            with CpuMeter() as cpu:
-                dt, sha = generation(args.task, args.samples, w, backend)
-            gen[(backend, w)] = dt
-            print(f"generate  {backend:5s} {w} worker(s): {args.samples / dt * 3600:8.0f} samples/h "
-                  f"({dt:.1f} s; sha256 {sha[:12]}); {cpu.line()}", flush=True)
-    ev = {("local", 1): evaluation(args.task, args.episodes, 1, "local")}
-    print(f"evaluate  local 1 process  : {args.episodes / ev[('local', 1)] * 3600:8.0f} episodes/h "
-          f"({ev[('local', 1)]:.1f} s)", flush=True)
-    for w in (1, 2):
-        ev[("ray", w)] = evaluation(args.task, args.episodes, w, "ray")
-        print(f"evaluate  ray   {w} worker(s): {args.episodes / ev[('ray', w)] * 3600:8.0f} episodes/h "
-              f"({ev[('ray', w)]:.1f} s)", flush=True)
-    tb = {b: table(args.task, args.episodes, 2, b) for b in ("local", "ray")}
-    for b, dt in tb.items():
-        print(f"table     {b:5s} 2 workers  : {2 * args.episodes / dt * 3600:8.0f} episodes/h ({dt:.1f} s)", flush=True)
+            ev[("ray", w)] = evaluation(args.task, args.episodes, w, "ray")
+            print(f"evaluate  ray   {w} worker(s): {args.episodes / ev[('ray', w)] * 3600:8.0f} episodes/h "
+                  f"({ev[('ray', w)]:.1f} s)", flush=True)
+    tb = {}
+    if "table" in parts:
+        tb = {b: table(args.task, args.episodes, 2, b) for b in ("local", "ray")}
+        for b, dt in tb.items():
+            print(f"table     {b:5s} 2 workers  : {2 * args.episodes / dt * 3600:8.0f} episodes/h ({dt:.1f} s)",
+                  flush=True)
     print("ratios (throughput ray / local, same worker count):")
-    for w in (1, 2):
-        print(f"  generate {w} worker(s): {gen[('local', w)] / gen[('ray', w)]:.2f}")
-    print(f"  evaluate 1 worker: {ev[('local', 1)] / ev[('ray', 1)]:.2f}; ray 2 workers vs local 1 process: "
-          f"{ev[('local', 1)] / ev[('ray', 2)]:.2f}")
-    print(f"  table 2 workers: {tb['local'] / tb['ray']:.2f}")
+    for w in workers if gen else ():
+        pairs = [lo / ra for lo, ra in zip(gen[("local", w)], gen[("ray", w)])]
+        print(f"  generate {w} worker(s): " + ", ".join(f"{r:.2f}" for r in pairs)
+              + (f" (median {statistics.median(pairs):.2f})" if len(pairs) > 1 else ""))
+    if ev:
+        print(f"  evaluate 1 worker: {ev[('local', 1)] / ev[('ray', 1)]:.2f}; ray 2 workers vs local 1 process: "
+              f"{ev[('local', 1)] / ev[('ray', 2)]:.2f}")
+    if tb:
+        print(f"  table 2 workers: {tb['local'] / tb['ray']:.2f}")
+    if per is None or ("ray", 1) not in gen or not ev:
+        return
     # projection: per-unit work measured on one actor (start-up included, so pessimistic for long
     # runs) + the driver's scheduling overhead per unit, which is the only serial part
-    per_sample = gen[("ray", 1)] / args.samples
+    per_sample = statistics.median(gen[("ray", 1)]) / args.samples
     per_episode = ev[("ray", 1)] / args.episodes
     print("projection to N machines of 2 workers (units/h = 2N / per-unit time, capped by the driver at "
           f"3.6e6 / {per:.2f} ms = {3.6e6 / per:,.0f} units/h):")

@@ -201,3 +201,32 @@ def test_resume_with_another_config_is_refused(reference):
 def test_bad_generate_arguments(kwargs, match):
     with pytest.raises(DatasetError, match=match):
         GenerateConfig(**kwargs)
+
+
+def test_the_finished_prefix_counts_only_consecutive_episodes_and_only_moves_forward():
+    from a3d_bench.data.chunks import FinishedPrefix
+
+    prefix, done = FinishedPrefix(samples=6), {}
+    done.update({0: (2, 0, None), 2: (3, 1, None), 3: (3, 0, None)})  # episode 1 still running
+    assert not prefix.enough(done) and (prefix.next, prefix.rows) == (1, 2)
+    done[1] = (1, 0, None)  # 2 + 1 + 3 = 6 rows in episodes 0..2: enough, episode 3 not needed
+    assert prefix.enough(done) and (prefix.next, prefix.rows) == (3, 6)
+
+
+def test_an_encoded_chunk_reads_back_as_the_rows_written(tmp_path):
+    from a3d_bench.data.samples import encode_chunk, read_chunk, write_chunk_bytes
+
+    rows = []
+    for i in range(2):
+        r = {}
+        for fld in FIELDS:
+            shape = sample_shape(fld, 8)
+            r[fld.name] = (f"s{i}" if fld.dtype == STR else np.full(shape, i + 1, dtype=fld.dtype))
+        rows.append(r)
+    data = encode_chunk(rows, 8)
+    write_chunk_bytes(tmp_path / "ep-0000000-n2-s0.h5", data)
+    back = read_chunk(tmp_path / "ep-0000000-n2-s0.h5")
+    assert not list(tmp_path.glob("*.tmp"))
+    for fld in FIELDS:
+        want = np.stack([np.asarray(r[fld.name]) for r in rows]) if fld.dtype != STR else np.array(["s0", "s1"])
+        np.testing.assert_array_equal(back[fld.name], want.astype(back[fld.name].dtype))
