@@ -57,9 +57,11 @@ class CpuMeter:
                 if t is None:
                     continue
                 used = t.user + t.system
-                # classified at every poll: a prestarted Ray worker ("ray::IDLE") becomes an actor
+                # classified at every poll: a prestarted Ray worker ("ray::IDLE") becomes an actor;
+                # an exiting process loses its command line, so "other" never replaces a known kind
                 kind = "driver" if p.pid == me.pid else self.classify(p.info["name"] or "", " ".join(p.info["cmdline"] or []))
-                self.kind[p.pid] = kind
+                if kind != "other" or p.pid not in self.kind:
+                    self.kind[p.pid] = kind
                 self.seen[p.pid] = used
             except (self.psutil.NoSuchProcess, self.psutil.AccessDenied):
                 pass

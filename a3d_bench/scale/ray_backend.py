@@ -82,6 +82,9 @@ class RaySession:
             kw = dict(include_dashboard=False, log_to_driver=False, configure_logging=False)
             if self.opts.address is None:
                 kw["num_cpus"] = max(1, int(round(self.opts.workers * self.opts.cpus_per_worker)))
+                # every actor starts its own worker process: the idle ones Ray prestarts (one per CPU)
+                # only import Ray and wait, ~2 s of CPU each that the actors lose on a small machine
+                kw["_system_config"] = {"prestart_worker_first_driver": False, "enable_worker_prestart": False}
             try:
                 ray.init(address=self.opts.address, **kw)
             except Exception as e:  # noqa: BLE001 - any failure to reach or start a cluster
