@@ -6,8 +6,8 @@ so where and in which order units run changes nothing in the result. Each actor 
 (and method) once and runs many units. Actors are created with unlimited restarts and task
 retries: a worker process that dies (killed, OOM, a lost node) is restarted by Ray and its
 units are run again, with the same seeds, so the result is identical. The driver writes every
-result as it arrives (episode files; dataset chunks, encoded by the actor: crash-safe), so a killed driver is resumed
-by the same command, on either backend.
+result as it arrives (episode files; dataset chunks, encoded by the actor: crash-safe), so a
+killed driver is resumed by the same command, on either backend.
 
 Every actor checks, before it runs anything, that its a3d-bench version, benchmark version and
 the task's catalog digest are the driver's; a node with another install is refused with both
