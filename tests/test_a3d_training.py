@@ -222,27 +222,45 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
                             method_kwargs={"checkpoint": str(tmp_path / "missing.pt")}), progress=False)
 
 
-def test_shipped_screw_checkpoint_matches_its_card():
+SHIPPED_TASKS = sorted(p.stem.split("-", 1)[1] for p in
+                       (Path(__file__).parents[1] / "assets" / "checkpoints").glob("a3d-*.json"))
+
+
+def test_screw_checkpoint_is_shipped():
+    assert "screw" in SHIPPED_TASKS, SHIPPED_TASKS
+
+
+@pytest.mark.parametrize("task", SHIPPED_TASKS)
+def test_shipped_checkpoint_matches_its_card(task):
     from a3d_bench.methods import make_method
     from a3d_bench.methods.a3d import default_checkpoint
 
     import hashlib
 
-    path = default_checkpoint("screw")
+    path = default_checkpoint(task)
     card = json.loads(path.with_suffix(".json").read_text())
+    assert card["task"] == task and card["file"] == path.name
     assert path.stat().st_size < 50e6
     assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
-    model, ck = load_model(path, task="screw")  # trained on benchmark 0.3 data: loads as is
+    model, ck = load_model(path, task=task)  # trained on benchmark 0.3 data: loads as is
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
     manifest = json.loads((Path(__file__).parents[1] / "datasets" / card["dataset"]["name"] /
                            card["dataset"]["version"] / "manifest.json").read_text())
     assert manifest["sha256"] == card["dataset"]["sha256"], "the card names the committed dataset manifest"
+    assert manifest["config"]["task"] == task
     assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
     m = make_method("a3d")
-    m.bind("screw")
+    m.bind(task)
     assert m.config()["trained_on_benchmark"] == "0.3" == card["benchmark_version"]
     assert not any(isinstance(mod, torch.nn.BatchNorm1d) for mod in m.model.modules()), "folded at load"
     assert m.model.cfg == model.cfg
+
+
+def test_a_task_without_a_shipped_checkpoint_is_named(tmp_path, monkeypatch):
+    import a3d_bench.methods.a3d as a3d
+    from a3d_bench.methods import make_method
+
+    monkeypatch.setattr(a3d, "CHECKPOINT_DIR", tmp_path)
     with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
         make_method("a3d").bind("push")
 

@@ -39,6 +39,10 @@ def head(tmp_path_factory):
     port = _free_port()
     ray_bin = str(Path(sys.executable).with_name("ray"))
     env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
+    # Ray authenticates with a token by default; `ray start` never makes one (a bare ray.init does,
+    # so whether one existed depended on the tests that ran before): make it as a cluster's user does
+    token = subprocess.run([ray_bin, "get-auth-token", "--generate"], capture_output=True, text=True, env=env)
+    assert token.returncode == 0, token.stderr[-2000:]
     start = subprocess.run([ray_bin, "start", "--head", "--node-ip-address", "127.0.0.1", "--port", str(port),
                             "--num-cpus", "2", "--include-dashboard", "false", "--disable-usage-stats",
                             "--temp-dir", str(tmp)], capture_output=True, text=True, env=env)

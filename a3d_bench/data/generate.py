@@ -86,6 +86,14 @@ class GenerateConfig:
     def dataset_dir(self) -> Path:
         return Path(self.out) / self.dataset_name / self.version
 
+    @property
+    def sampler_kwargs(self) -> dict:
+        """The sampler's constructor arguments: `make_method(cfg.method_name, **cfg.sampler_kwargs)`."""
+        kwargs = {"seed": self.seed}
+        if self.method_name == "hybrid":
+            kwargs.update(random_weight=self.random_weight, side_weight=self.side_weight)
+        return kwargs
+
     def episode_seed(self, i: int) -> int:
         return int(DATASET_SEED_OFFSET + self.seed * 1_000_003 + i)
 
@@ -103,14 +111,6 @@ class GenerateConfig:
         d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d
-
-
-def _make_sampler(cfg: GenerateConfig):
-    kwargs = {"seed": cfg.seed}
-    if cfg.method_name == "hybrid":
-        kwargs["random_weight"] = cfg.random_weight
-        kwargs["side_weight"] = cfg.side_weight
-    return make_method(cfg.method_name, **kwargs)
 
 
 def episode_rows(env, method, cfg: GenerateConfig, i: int) -> tuple[list[dict], bool]:
@@ -136,7 +136,7 @@ def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None
     chunk_dir = Path(chunk_dir)
     env = make_env(cfg.task, cfg.split, cfg.task_overrides)
     u = env.unwrapped
-    method = _make_sampler(cfg)
+    method = make_method(cfg.method_name, **cfg.sampler_kwargs)
     method.bind(cfg.task)
     prefix = FinishedPrefix(cfg.samples)
     try:

@@ -134,16 +134,11 @@ class EpisodeRunner:
         return (r, i), entry
 
     def generate_episode(self, cfg_dict: dict, i: int):
-        from ..data.generate import GenerateConfig, _make_sampler, episode_rows
+        from ..data.generate import GenerateConfig, episode_rows
         from ..data.samples import encode_chunk
 
         cfg = GenerateConfig(**cfg_dict)
-        key = json.dumps(["sampler", cfg.method_name, cfg.seed, cfg.random_weight, cfg.side_weight])
-        if key not in self.methods:
-            m = _make_sampler(cfg)
-            m.bind(cfg.task)
-            self.methods[key] = m
-        rows, success = episode_rows(self.env, self.methods[key], cfg, i)
+        rows, success = episode_rows(self.env, self._method(cfg.method_name, cfg.sampler_kwargs), cfg, i)
         return i, (encode_chunk(rows, self.env.unwrapped.cfg.points_per_part), len(rows), success)
 
     def pid(self) -> int:
