@@ -421,10 +421,31 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
                                                   "mean_attempts.md (e.g. leaderboard/v0.3)"),
+           by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
+                                          "first-attempt success per bin of each hidden parameter, per method "
+                                          "and split, for every task in the results"),
+           bins: int = typer.Option(3, help="--by-hidden: equal-width bins per range parameter"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from .report import ReportError, paper_values, results_table, to_markdown
+    from .report import TASK_ORDER, ReportError, paper_values, results_table, to_markdown
 
+    if by_hidden:
+        from . import results
+        from .hidden_breakdown import BreakdownError, breakdown
+        from .hidden_breakdown import to_markdown as breakdown_markdown
+
+        try:
+            episodes, _ = results.load_many(runs)
+            present = [t for t in TASK_ORDER if t in set(episodes["task"])]
+            md = "\n\n".join(f"## {t}\n\n{breakdown_markdown(breakdown(episodes, t, bins))}" for t in present)
+        except (results.ResultsFolderError, BreakdownError) as e:
+            _fail(str(e))
+        typer.echo(md)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(md + "\n")
+            typer.echo(f"wrote {out}")
+        return
     warnings: list[str] = []
     if publish is not None:
         from .report_formats import publish as write_tables

@@ -73,3 +73,35 @@ def test_report_keeps_configs_apart_and_skips_foreign_summaries(tmp_path):
     assert any(str(root / "foreign" / "summary.json") in w and "not an a3d-bench" in w for w in warnings)
     filled = table.notna().sum(axis=1).sort_values()
     assert list(filled) == [1, 2], "the default-config row holds push and pull, the override row push only"
+
+
+def test_success_per_hidden_parameter_bins_every_episode(two_runs):
+    from typer.testing import CliRunner
+
+    from a3d_bench.cli import app
+    from a3d_bench.hidden_breakdown import BreakdownError, breakdown, to_markdown
+
+    episodes, _ = results.load_many(two_runs)
+    table = breakdown(episodes, "push", bins=3)
+    params = ["rail_friction_scale", "rail_asymmetry", "mass_scale", "friction_scale"]
+    assert sorted(table["parameter"].unique()) == sorted(params)
+    per = table.groupby(["parameter", "method"])["episodes"].sum()
+    assert (per == 2).all(), per  # each episode in exactly one bin of each parameter
+    assert table[["success", "first_attempt_success"]].stack().between(0, 100).all()
+    assert (table.loc[table["method"] == "none", "success"] == 0).all()
+    assert (table["gain"] == table["success"] - table["first_attempt_success"]).all()
+    # the bin of each episode's drawn value, recomputed from the prior's range
+    row = episodes[episodes["method"] == "random"].iloc[0]
+    a = row["hidden_rail_asymmetry"]
+    want = "[-0.8, -0.267)" if a < -0.8 / 3 else ("[-0.267, 0.267)" if a < 0.8 / 3 else "[0.267, 0.8]")
+    got = table[(table["parameter"] == "rail_asymmetry") & (table["method"] == "random")]["bin"].astype(str).tolist()
+    assert want in got, (a, got)
+    md = to_markdown(table)
+    assert md.startswith("Train split") and "| none | random |" in md and "rail_asymmetry" in md
+    with pytest.raises(BreakdownError, match="no episodes of task 'screw'.*push"):
+        breakdown(episodes, "screw")
+    with pytest.raises(BreakdownError, match="unknown task 'drill'"):
+        breakdown(episodes, "drill")
+    res = CliRunner().invoke(app, ["report", "--runs", str(two_runs), "--by-hidden"])
+    assert res.exit_code == 0, res.output
+    assert "## push" in res.output and "mass_scale" in res.output

@@ -1,0 +1,96 @@
+"""Success per hidden parameter: where each method's success comes from, bin by bin of every hidden
+parameter the episodes drew (tasks/hidden.py), from stored evaluation results.
+
+Each episode's row holds its hidden draw as `hidden_<name>` labels (never observed by a method).
+A parameter drawn from a range is cut into `bins` equal-width bins of its prior's range (so the
+bins are the same whatever the sample); one drawn from `choices` gets one bin per choice. Per bin,
+method and split: the episodes, the success and the first-attempt success (%), and `gain`, the
+points won after the first attempt (success - first-attempt success): where adaptation helps.
+
+    from a3d_bench import results
+    from a3d_bench.hidden_breakdown import breakdown, to_markdown
+    episodes, _ = results.load_many("leaderboard/v0.3/cells")
+    print(to_markdown(breakdown(episodes, "push")))
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .report import METHOD_ORDER
+
+
+class BreakdownError(ValueError):
+    """Results that cannot be broken down as asked (no episodes of the task, no hidden labels)."""
+
+
+def _bins(param, bins: int) -> tuple[np.ndarray, list[str]] | None:
+    """(edges, labels) of a range parameter; None for a choice parameter."""
+    if param.choices:
+        return None
+    edges = np.linspace(param.lo, param.hi, bins + 1)
+    labels = [f"[{a:.3g}, {b:.3g}{']' if i == bins - 1 else ')'}" for i, (a, b) in enumerate(zip(edges, edges[1:]))]
+    return edges, labels
+
+
+def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
+    """One row per (parameter, bin, method, split) of `task`'s episodes (results.load_many's table):
+    episodes, success, first_attempt_success and gain in %. Bins without episodes are left out."""
+    from .tasks import ENV_CLASSES, TASKS
+
+    if task not in TASKS:
+        raise BreakdownError(f"unknown task {task!r}; valid: {', '.join(TASKS)}")
+    if bins < 1:
+        raise BreakdownError(f"bins must be >= 1, got {bins}")
+    eps = episodes[episodes["task"] == task]
+    if eps.empty:
+        raise BreakdownError(f"no episodes of task {task!r} in these results (tasks: "
+                             f"{', '.join(sorted(map(str, episodes['task'].unique()))) or 'none'})")
+    parts = []
+    for param in ENV_CLASSES[task].hidden_prior:
+        col = f"hidden_{param.name}"
+        if col not in eps:
+            raise BreakdownError(f"the results hold no {col!r} labels: they predate benchmark v0.3's hidden "
+                                 f"parameters; evaluate again")
+        cut = _bins(param, bins)
+        if cut is None:
+            label = eps[col].map(lambda v: f"{v:g}")
+            order = [f"{c:g}" for c in param.choices]
+        else:
+            edges, order = cut
+            idx = np.clip(np.searchsorted(edges, eps[col].to_numpy(float), side="right") - 1, 0, bins - 1)
+            label = pd.Series(np.asarray(order, dtype=object)[idx], index=eps.index)
+        g = (eps.assign(parameter=param.name, bin=pd.Categorical(label, categories=order, ordered=True))
+             .groupby(["parameter", "bin", "method", "split"], observed=True)
+             .agg(episodes=("success", "size"), success=("success", "mean"),
+                  first_attempt_success=("first_attempt_success", "mean"))
+             .reset_index())
+        parts.append(g)
+    out = pd.concat(parts, ignore_index=True)
+    out[["success", "first_attempt_success"]] *= 100.0
+    out["gain"] = out["success"] - out["first_attempt_success"]
+    return out
+
+
+def _method_key(m: str) -> tuple:
+    return (METHOD_ORDER.index(m) if m in METHOD_ORDER else len(METHOD_ORDER), m)
+
+
+def to_markdown(table: pd.DataFrame) -> str:
+    """Per split, one Markdown table: a row per (parameter, bin) with its episodes per method, a
+    column per method holding `success (first attempt)`."""
+    blocks = []
+    for split, t in table.groupby("split", sort=True):
+        methods = sorted(t["method"].unique(), key=_method_key)
+        t = t.assign(cell=[f"{s:.0f} ({f:.0f})" for s, f in zip(t["success"], t["first_attempt_success"])])
+        wide = t.pivot_table(index=["parameter", "bin"], columns="method", values="cell", aggfunc="first",
+                             observed=True)
+        n = t.groupby(["parameter", "bin"], observed=True)["episodes"].agg(lambda s: "/".join(map(str, sorted(set(s)))))
+        header = "| parameter | bin | episodes | " + " | ".join(methods) + " |"
+        lines = [f"{'Test' if split == 'test' else 'Train'} split (success % (first-attempt %)):", "", header,
+                 "|" + "---|" * (3 + len(methods))]
+        for (param, b), row in wide.iterrows():
+            cells = [str(row.get(m)) if isinstance(row.get(m), str) else "" for m in methods]
+            lines.append(f"| {param} | {b} | {n.loc[(param, b)]} | " + " | ".join(cells) + " |")
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks)
