@@ -189,6 +189,16 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     assert len(list((out / "fresh").glob("round-*.h5"))) == 2
     with pytest.raises(CheckpointError, match="updates"):
         adapt(AdaptConfig(**{**cfg.__dict__, "updates": 5}), progress=False)
+    import shutil
+
+    other = tmp_path / "other" / "a3d-screw-train" / "1.0.0"  # another dataset (its manifest names another file)
+    shutil.copytree(tiny_dataset, other)
+    man = json.loads((other / "manifest.json").read_text())
+    (other / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64}))
+    fresh_out = tmp_path / "adapt-other"
+    with pytest.raises(CheckpointError, match="adapt with the dataset it was trained on"):
+        adapt(AdaptConfig(str(trained / "model.pt"), str(other), str(fresh_out), rounds=1, episodes=1), progress=False)
+    assert not fresh_out.exists() or not any(fresh_out.iterdir()), "a refused dataset leaves nothing in --out"
 
 
 def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):

@@ -22,7 +22,7 @@ from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..models.config import ConfigError
 from .checkpoint import CheckpointError, load_model, save_checkpoint
 from .losses import LOSSES, STAGES, network_of, stage_rows
-from .prepared import COLUMNS, inputs_from_columns, prepare, select_rows
+from .prepared import COLUMNS, dataset_identity, inputs_from_columns, prepare, select_rows
 
 ADAPT_SEED_OFFSET = 2_000_000_000  # disjoint from evaluation seeds and dataset seeds (1e9 + ...)
 
@@ -76,11 +76,12 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
             raise CheckpointError(f"{last} belongs to an adaptation run with other settings (differs in {diff}); "
                                   f"use another --out (only --rounds may change on resume)")
     mcfg = model.cfg
-    offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
-    if offline.dataset["sha256"] != ck["dataset"].get("sha256"):
+    ident = dataset_identity(cfg.dataset)  # checked before prepare writes its cache into out
+    if ident["sha256"] != ck["dataset"].get("sha256"):
         raise CheckpointError(f"the checkpoint was trained on dataset {ck['dataset'].get('name')} "
-                              f"{ck['dataset'].get('version')}, not on {offline.dataset['name']} "
-                              f"{offline.dataset['version']}; adapt with the dataset it was trained on")
+                              f"{ck['dataset'].get('version')}, not on {ident['name']} "
+                              f"{ident['version']}; adapt with the dataset it was trained on")
+    offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
     fresh_dir.mkdir(parents=True, exist_ok=True)  # only once the inputs checked out: bad input leaves nothing
     log = ck.get("adapt_log", [])
     start = len(log)
