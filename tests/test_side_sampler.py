@@ -1,6 +1,7 @@
 """The side sampler and the hybrid sampler's third source, on real screw observations and a real
 small generation: side-facing points approached from the side, deterministic per seed, earlier
-failures avoided; side_weight 0 leaves the two-source sampler (and datasets <= 3.0.0) as they were."""
+failures avoided; side_weight 0 leaves the two-source sampler (and datasets <= 3.0.0) as they were;
+the random source's tilt widened by random_max_tilt, its default leaving datasets as they were."""
 from __future__ import annotations
 
 import json
@@ -107,3 +108,31 @@ def test_generation_with_side_weight_records_it_and_zero_keeps_the_old_identity(
         assert set(f["sampler"][...].astype(str)) <= {"random", "side", "heuristic"}
     card = (d / "README.md").read_text()
     assert "--random-weight 0.5 --side-weight 0.5 --seed 2" in card and "side weight 0.5" in card
+
+
+def test_random_max_tilt_widens_the_random_source_and_its_default_keeps_the_old_draws(observations):
+    obs = observations[0]
+    pts = obs.base_points.astype(np.float64)
+    normal_at = lambda p: pts[np.argmin(np.linalg.norm(pts[:, :3] - p, axis=1)), 3:6]  # noqa: E731
+
+    def tilts(**kwargs) -> np.ndarray:
+        h = make_method("hybrid", seed=0, random_weight=1.0, **kwargs)
+        h.reset(4)
+        actions = [h.act(obs, []).action for _ in range(60)]
+        return np.array([_angle_deg(a.direction, normal_at(a.point)) for a in actions])
+
+    default, wide = tilts(), tilts(random_max_tilt=75.0)
+    assert default.max() <= 30.0 + 1e-6 and np.array_equal(default, tilts(random_max_tilt=30.0))
+    assert wide.max() > 45.0 and (wide > 30.0).mean() > 0.3, np.round(wide, 1)
+    assert "random_max_tilt" not in make_method("hybrid").config()
+    assert make_method("hybrid", random_max_tilt=60.0).config()["random_max_tilt"] == 60.0
+    assert "random_max_tilt" not in GenerateConfig("push", samples=4).identity()
+    cfg = GenerateConfig("push", samples=4, random_max_tilt=60.0)
+    assert cfg.identity()["random_max_tilt"] == 60.0 and cfg.sampler_kwargs["random_max_tilt"] == 60.0
+    from a3d_bench.data.store import reproduce_command
+
+    assert "--random-weight 0.5 --random-max-tilt 60.0 --seed 0" in reproduce_command(cfg.identity(), "", "1.0.0")
+    with pytest.raises(DatasetError, match=r"random_max_tilt must be in \[0, 90\] deg, got 95"):
+        GenerateConfig("push", random_max_tilt=95)
+    with pytest.raises(DatasetError, match="applies to the hybrid sampler only"):
+        GenerateConfig("push", sampler="heuristic", random_max_tilt=60.0)

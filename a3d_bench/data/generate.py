@@ -25,6 +25,7 @@ from tqdm.auto import tqdm
 
 from ..methods import list_methods, make_method
 from ..methods.hybrid import check_weights
+from ..methods.random import DEFAULT_MAX_TILT
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from .chunks import FinishedPrefix, chunk_name, finished_chunks
@@ -48,6 +49,7 @@ class GenerateConfig:
     out: str = "datasets"
     task_overrides: dict = field(default_factory=dict)
     side_weight: float = 0.0  # hybrid: probability of the side sampler per attempt (last: positional callers)
+    random_max_tilt: float = DEFAULT_MAX_TILT  # hybrid: the random source's largest tilt from the normal (deg)
 
     def __post_init__(self):
         if self.task not in TASKS:
@@ -67,6 +69,11 @@ class GenerateConfig:
             raise DatasetError(str(e)) from None
         if self.side_weight and self.method_name != "hybrid":
             raise DatasetError(f"side_weight {self.side_weight} applies to the hybrid sampler only, not {self.sampler!r}")
+        if not 0.0 <= self.random_max_tilt <= 90.0:
+            raise DatasetError(f"random_max_tilt must be in [0, 90] deg, got {self.random_max_tilt}")
+        if self.random_max_tilt != DEFAULT_MAX_TILT and self.method_name != "hybrid":
+            raise DatasetError(f"random_max_tilt {self.random_max_tilt} applies to the hybrid sampler only, not "
+                               f"{self.sampler!r} (the random method takes --method-arg max_tilt=...)")
         from ..tasks import ENV_CLASSES, ConfigError
 
         try:
@@ -91,7 +98,8 @@ class GenerateConfig:
         """The sampler's constructor arguments: `make_method(cfg.method_name, **cfg.sampler_kwargs)`."""
         kwargs = {"seed": self.seed}
         if self.method_name == "hybrid":
-            kwargs.update(random_weight=self.random_weight, side_weight=self.side_weight)
+            kwargs.update(random_weight=self.random_weight, side_weight=self.side_weight,
+                          random_max_tilt=self.random_max_tilt)
         return kwargs
 
     def episode_seed(self, i: int) -> int:
@@ -108,6 +116,8 @@ class GenerateConfig:
         d.pop("out")
         if not d["side_weight"]:  # datasets <= 3.0.0 predate it: their identity (and bytes) stay as they were
             d.pop("side_weight")
+        if d["random_max_tilt"] == DEFAULT_MAX_TILT:  # datasets <= 3.1.0 predate it: the same
+            d.pop("random_max_tilt")
         d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d

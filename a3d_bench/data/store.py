@@ -112,6 +112,8 @@ def reproduce_command(config: dict, name: str, version: str) -> str:  # noqa: AR
         parts.append(f"--random-weight {config['random_weight']}")
         if config.get("side_weight"):
             parts.append(f"--side-weight {config['side_weight']}")
+        if config.get("random_max_tilt") is not None:
+            parts.append(f"--random-max-tilt {config['random_max_tilt']}")
     parts.append(f"--seed {config['seed']}")
     if config.get("name"):  # the name is recorded in the file: passing a default name changes its bytes
         parts.append(f"--name {config['name']}")
@@ -131,7 +133,9 @@ def write_card(d: Path) -> None:
              f"- samples (support attempts): {man['samples']} in {man['episodes']} episodes; "
              f"successes {man['successes']} ({100 * man['success_ratio']:.1f} %)",
              f"- sampler: {c['sampler']} (random weight {c['random_weight']}"
-             + (f", side weight {c['side_weight']}" if c.get("side_weight") else "") + f"); seed {c['seed']}",
+             + (f", side weight {c['side_weight']}" if c.get("side_weight") else "")
+             + (f", random tilt <= {c['random_max_tilt']} deg" if c.get("random_max_tilt") is not None else "")
+             + f"); seed {c['seed']}",
              f"- samples by furniture type: {man['samples_by_furniture']}",
              f"- samples by sampler: {man['samples_by_sampler']}",
              f"- size: {man['bytes'] / 1e6:.2f} MB ({man['bytes_per_sample'] / 1e3:.1f} kB per sample); "

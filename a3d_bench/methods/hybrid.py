@@ -2,14 +2,20 @@
 sampler with probability `random_weight`, from the side sampler (methods/side.py: blocks from the
 side, the paper's "designated regions" beyond the heuristic's) with probability `side_weight`, else
 from the heuristic. `last_source` says which. With `side_weight` 0 (the default) the draws are those of
-the two-source sampler of datasets <= 3.0.0, bit for bit."""
+the two-source sampler of datasets <= 3.0.0, bit for bit.
+
+`random_max_tilt` is the random source's largest angle between a support's direction and the
+surface normal at its point (the random baseline's 30 deg by default). A wider one decorrelates the
+direction from the face: with 30 deg a top-face point never gets a direction tilted 45 deg toward
+the push, so nothing in the data says that such a support fails, and a critic trained on it rates
+that pair like the back-face blocks that succeed (docs/results.md, "A3D on push")."""
 from __future__ import annotations
 
 import numpy as np
 
 from .base import Decision, SupportMethod
 from .heuristic import HeuristicSupport
-from .random import RandomSupport
+from .random import DEFAULT_MAX_TILT, RandomSupport
 from .registry import register_method
 from .side import SideSampler
 
@@ -26,12 +32,15 @@ def check_weights(random_weight: float, side_weight: float) -> None:
 @register_method("hybrid")
 class HybridSampler(SupportMethod):
     name = "hybrid"
-    arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0)}
+    arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0), "random_max_tilt": (0.0, 90.0)}
 
-    def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0):
+    def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0,
+                 random_max_tilt: float = DEFAULT_MAX_TILT):
         check_weights(random_weight, side_weight)
         self.seed, self.random_weight, self.side_weight = seed, random_weight, side_weight
-        self.random, self.heuristic, self.side = RandomSupport(seed), HeuristicSupport(seed), SideSampler(seed)
+        self.random_max_tilt = float(random_max_tilt)
+        self.random = RandomSupport(seed, max_tilt=self.random_max_tilt)
+        self.heuristic, self.side = HeuristicSupport(seed), SideSampler(seed)
         self.rng = np.random.default_rng(seed)
         self.last_source = ""
 
@@ -55,4 +64,6 @@ class HybridSampler(SupportMethod):
         out = {"seed": self.seed, "random_weight": self.random_weight}
         if self.side_weight:
             out["side_weight"] = self.side_weight
+        if self.random_max_tilt != DEFAULT_MAX_TILT:
+            out["random_max_tilt"] = self.random_max_tilt
         return out

@@ -8,6 +8,9 @@ from .base import Decision, SupportMethod
 from .registry import register_method
 
 
+DEFAULT_MAX_TILT = 30.0  # deg: the random baseline's and the data sampler's default
+
+
 def perturb_direction(n: np.ndarray, max_tilt_deg: float, rng: np.random.Generator) -> np.ndarray:
     """Rotate unit n by a uniform angle in [0, max_tilt] about a random axis perpendicular to n.
     Works for vertical normals too (no atan2 of a zero horizontal component); the result is
@@ -28,7 +31,7 @@ class RandomSupport(SupportMethod):
     name = "random"
     arg_ranges = {"max_tilt": (0.0, 90.0)}  # deg from the normal
 
-    def __init__(self, seed: int = 0, max_tilt: float = 30.0):
+    def __init__(self, seed: int = 0, max_tilt: float = DEFAULT_MAX_TILT):
         self.seed, self.max_tilt = seed, max_tilt
         self.rng = np.random.default_rng(seed)
 
