@@ -53,18 +53,19 @@ def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
             raise BreakdownError(f"the results hold no {col!r} labels: they predate benchmark v0.3's hidden "
                                  f"parameters; evaluate again")
         cut = _bins(param, bins)
+        values = eps[col].to_numpy(float)
         if cut is None:
-            label = eps[col].map(lambda v: f"{v:g}")
             order = [f"{c:g}" for c in param.choices]
+            idx = np.argmin(np.abs(values[:, None] - np.asarray(param.choices, dtype=float)[None]), axis=1)
         else:
             edges, order = cut
-            idx = np.clip(np.searchsorted(edges, eps[col].to_numpy(float), side="right") - 1, 0, bins - 1)
-            label = pd.Series(np.asarray(order, dtype=object)[idx], index=eps.index)
-        g = (eps.assign(parameter=param.name, bin=pd.Categorical(label, categories=order, ordered=True))
-             .groupby(["parameter", "bin", "method", "split"], observed=True)
+            idx = np.clip(np.searchsorted(edges, values, side="right") - 1, 0, bins - 1)
+        g = (eps.assign(parameter=param.name, bin_index=idx)
+             .groupby(["parameter", "bin_index", "method", "split"])
              .agg(episodes=("success", "size"), success=("success", "mean"),
                   first_attempt_success=("first_attempt_success", "mean"))
              .reset_index())
+        g.insert(2, "bin", [order[i] for i in g["bin_index"]])
         parts.append(g)
     out = pd.concat(parts, ignore_index=True)
     out[["success", "first_attempt_success"]] *= 100.0
@@ -80,17 +81,18 @@ def to_markdown(table: pd.DataFrame) -> str:
     """Per split, one Markdown table: a row per (parameter, bin) with its episodes per method, a
     column per method holding `success (first attempt)`."""
     blocks = []
-    for split, t in table.groupby("split", sort=True):
+    for split in sorted(table["split"].unique(), key=lambda s: (s != "train", s)):
+        t = table[table["split"] == split]
         methods = sorted(t["method"].unique(), key=_method_key)
         t = t.assign(cell=[f"{s:.0f} ({f:.0f})" for s, f in zip(t["success"], t["first_attempt_success"])])
-        wide = t.pivot_table(index=["parameter", "bin"], columns="method", values="cell", aggfunc="first",
-                             observed=True)
-        n = t.groupby(["parameter", "bin"], observed=True)["episodes"].agg(lambda s: "/".join(map(str, sorted(set(s)))))
+        keys = ["parameter", "bin_index", "bin"]
+        wide = t.pivot_table(index=keys, columns="method", values="cell", aggfunc="first").sort_index()
+        n = t.groupby(keys)["episodes"].agg(lambda s: "/".join(map(str, sorted(set(s)))))
         header = "| parameter | bin | episodes | " + " | ".join(methods) + " |"
         lines = [f"{'Test' if split == 'test' else 'Train'} split (success % (first-attempt %)):", "", header,
                  "|" + "---|" * (3 + len(methods))]
-        for (param, b), row in wide.iterrows():
-            cells = [str(row.get(m)) if isinstance(row.get(m), str) else "" for m in methods]
-            lines.append(f"| {param} | {b} | {n.loc[(param, b)]} | " + " | ".join(cells) + " |")
+        for key, row in wide.iterrows():
+            cells = [row.get(m) if isinstance(row.get(m), str) else "" for m in methods]
+            lines.append(f"| {key[0]} | {key[2]} | {n.loc[key]} | " + " | ".join(cells) + " |")
         blocks.append("\n".join(lines))
     return "\n\n".join(blocks)
