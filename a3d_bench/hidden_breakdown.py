@@ -24,13 +24,15 @@ class BreakdownError(ValueError):
     """Results that cannot be broken down as asked (no episodes of the task, no hidden labels)."""
 
 
-def _bins(param, bins: int) -> tuple[np.ndarray, list[str]] | None:
-    """(edges, labels) of a range parameter; None for a choice parameter."""
+def _bin_of(param, values: np.ndarray, bins: int) -> tuple[np.ndarray, list[str]]:
+    """(each value's bin index, the bins' labels): equal-width bins of a range parameter's prior
+    range, one bin per choice of a choice parameter."""
     if param.choices:
-        return None
+        choices = np.asarray(param.choices, dtype=float)
+        return np.abs(values[:, None] - choices[None]).argmin(1), [f"{c:g}" for c in param.choices]
     edges = np.linspace(param.lo, param.hi, bins + 1)
     labels = [f"[{a:.3g}, {b:.3g}{']' if i == bins - 1 else ')'}" for i, (a, b) in enumerate(zip(edges, edges[1:]))]
-    return edges, labels
+    return np.clip(np.searchsorted(edges, values, side="right") - 1, 0, bins - 1), labels
 
 
 def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
@@ -52,14 +54,7 @@ def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
         if col not in eps:
             raise BreakdownError(f"the results hold no {col!r} labels: they predate benchmark v0.3's hidden "
                                  f"parameters; evaluate again")
-        cut = _bins(param, bins)
-        values = eps[col].to_numpy(float)
-        if cut is None:
-            order = [f"{c:g}" for c in param.choices]
-            idx = np.argmin(np.abs(values[:, None] - np.asarray(param.choices, dtype=float)[None]), axis=1)
-        else:
-            edges, order = cut
-            idx = np.clip(np.searchsorted(edges, values, side="right") - 1, 0, bins - 1)
+        idx, order = _bin_of(param, eps[col].to_numpy(float), bins)
         g = (eps.assign(parameter=param.name, bin_index=idx)
              .groupby(["parameter", "bin_index", "method", "split"])
              .agg(episodes=("success", "size"), success=("success", "mean"),
