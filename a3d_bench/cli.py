@@ -248,6 +248,8 @@ def benchmark(
     method_arg: list[str] = typer.Option([], "--method-arg", help="METHOD:key=value for one method "
                                          "(repeatable), e.g. a3d:checkpoint=runs/a3d/model.pt"),
     retry_not_run: bool = typer.Option(False, "--retry-not-run", help="try cells marked 'not run' again"),
+    rerun_stale: bool = typer.Option(False, "--rerun-stale", help="replace the results of stale cells (made with "
+                                     "another checkpoint or config than would run now) by a fresh run"),
     backend: str = typer.Option("local", "--backend", help="local (cells on --workers processes) | ray (each "
                                 "cell's episodes on --workers Ray actors; the extra a3d-bench[ray])"),
     address: Optional[str] = _address_opt(),
@@ -277,8 +279,10 @@ def benchmark(
             require_ray()
         except BackendError as e:
             _fail(str(e))
-    df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run)
+    df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run, rerun_stale=rerun_stale)
     typer.echo(format_cells(df))
+    if (df["state"] == "stale").any():
+        typer.echo("stale cells were left as they are: --rerun-stale replaces them with a run of what is configured now")
     typer.echo(f"results: {out}; table: a3d-bench report --runs {out} --paper")
     if (df["state"] == "failed").any():
         raise typer.Exit(1)
@@ -530,7 +534,8 @@ def dataset_list(root: Path = typer.Option(Path("datasets"), help="datasets root
 def dataset_info(path: Path) -> None:
     """Print a dataset's manifest; exit 1 with a warning when the data file differs from it."""
     from .data.schema import DatasetError
-    from .data.store import read_manifest, resolve, sha256_file
+    from .data.store import read_manifest, resolve
+    from .digest import sha256_file
 
     try:
         man = read_manifest(path)

@@ -17,11 +17,11 @@ NOT_RUN = "not run"
 SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
 
 
-def _flat(d: dict, prefix: str = "") -> dict:
+def flatten(d: dict, prefix: str = "") -> dict:
     out = {}
     for k, v in d.items():
         if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
+            out.update(flatten(v, f"{prefix}{k}."))
         else:
             out[f"{prefix}{k}"] = v
     return out
@@ -50,7 +50,7 @@ def _shipped_checkpoint_as_default(method_config, task):
         return method_config
     path = Path(str(method_config["checkpoint"]))
     if path.parent.name == "checkpoints" and path.parent.parent.name == "assets" and path.stem.endswith(f"-{task}"):
-        mc = {k: v for k, v in method_config.items() if k not in ("checkpoint", "dataset")}
+        mc = {k: v for k, v in method_config.items() if k not in ("checkpoint", "checkpoint_sha256", "dataset")}
         mc["checkpoint"] = f"shipped ({path.stem[: -len(task) - 1]}-TASK.pt)"
         return mc
     return method_config
@@ -83,7 +83,7 @@ def load_summaries(root: Path, warnings: list[str] | None = None) -> pd.DataFram
 
 
 def _differences(a: dict, b: dict) -> list[str]:
-    fa, fb = _flat(a), _flat(b)
+    fa, fb = flatten(a), flatten(b)
     return sorted(k for k in set(fa) | set(fb) if fa.get(k) != fb.get(k))
 
 

@@ -262,6 +262,7 @@ def test_shipped_checkpoint_matches_its_card(task):
     m = make_method("a3d")
     m.bind(task)
     assert m.config()["trained_on_benchmark"] == "0.3" == card["benchmark_version"]
+    assert m.config()["checkpoint_sha256"] == card["sha256"], "a stored cell names the checkpoint's content"
     assert not any(isinstance(mod, torch.nn.BatchNorm1d) for mod in m.model.modules()), "folded at load"
     assert m.model.cfg == model.cfg
 

@@ -76,6 +76,28 @@ def test_the_benchmark_equals_evaluate_cell_by_cell(bench, tmp_path):
     assert stored["seed"].tolist() == res["episodes"]["seed"].tolist()
 
 
+def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(bench, tmp_path):
+    """A finished cell whose method config differs from what would run now (here random's max_tilt;
+    in practice a replaced checkpoint) is reported stale and kept; --rerun-stale replaces it."""
+    import shutil
+
+    out = tmp_path / "b"
+    shutil.copytree(bench[0] / "screw-train-random", out / "screw-train-random")
+    before = (out / "screw-train-random" / "summary.json").read_text()
+    same = BenchmarkConfig(str(out), ("random",), ("screw",), ("train",), 2, 2, workers=1)
+    assert run_benchmark(same, progress=False)["state"].tolist() == ["done"]
+    other = BenchmarkConfig(str(out), ("random",), ("screw",), ("train",), 2, 2, workers=1,
+                            method_kwargs={"random": {"max_tilt": 10.0}})
+    df = run_benchmark(other, progress=False)
+    assert df["state"].tolist() == ["stale"] and "max_tilt" in df["reason"][0] and "30" in df["reason"][0]
+    assert (out / "screw-train-random" / "summary.json").read_text() == before, "a stale cell is left as it is"
+    df = run_benchmark(other, progress=False, rerun_stale=True)
+    assert df["state"].tolist() == ["done"]
+    stored = json.loads((out / "screw-train-random" / "config.json").read_text())
+    assert stored["identity"]["method_config"]["max_tilt"] == 10.0
+    assert run_benchmark(other, progress=False)["state"].tolist() == ["done"]
+
+
 def test_publish_writes_the_papers_table(bench, tmp_path):
     out = bench[0]
     values = paper_values(out)

@@ -8,7 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from a3d_bench.cli import app
-from a3d_bench.parts.catalog import SPLITS, Catalog, build_catalog, sha256
+from a3d_bench.digest import sha256_file
+from a3d_bench.parts.catalog import SPLITS, Catalog, build_catalog
 from a3d_bench.parts.furniture import furniture_types, get_furniture_type
 from a3d_bench.parts.spec import CatalogError
 
@@ -114,7 +115,7 @@ def test_build_twice_identical_hashes(tmp_path):
     ja, jb = json.loads((a / "catalog.json").read_text()), json.loads((b / "catalog.json").read_text())
     assert ja == jb
     for f in (a / "meshes").iterdir():
-        assert sha256(f) == sha256(b / "meshes" / f.name)
+        assert sha256_file(f) == sha256_file(b / "meshes" / f.name)
 
 
 def test_verify_names_changed_file(built_catalog):

@@ -104,7 +104,8 @@ def test_a_methods_shipped_checkpoint_per_task_is_one_config():
 
     def cfg(task, ckpt):
         return {"identity": {"eval": {"task": task}, "task_config": {},
-                             "method_config": {"checkpoint": ckpt, "seed": 0, "dataset": {"name": f"a3d-{task}"}}}}
+                             "method_config": {"checkpoint": ckpt, "seed": 0, "dataset": {"name": f"a3d-{task}"},
+                                               "checkpoint_sha256": f"{task}-digest"}}}
     screw = config_key(cfg("screw", "/x/assets/checkpoints/dp3-screw.pt"))
     push = config_key(cfg("push", "/x/assets/checkpoints/dp3-push.pt"))
     assert screw == push  # each task's own shipped file: one row in the table

@@ -7,7 +7,6 @@ manifest.json: counts, success ratio, sizes and the sha256 of data.h5.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from pathlib import Path
@@ -16,20 +15,13 @@ import h5py
 import numpy as np
 
 from .. import BENCHMARK_VERSION, __version__, benchmark_of
+from ..digest import sha256_file
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
 from .schema import FIELDS, HIDDEN_PREFIX, SCHEMA_VERSION, STR, DatasetError, check_compatible, hidden_field, row_fields
 
 CHUNK_ROWS = 64
-
-
-def sha256_file(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def finalize(cfg, chunk_dir: Path) -> Path:

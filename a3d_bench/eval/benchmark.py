@@ -3,7 +3,10 @@ one `evaluate` of rounds x episodes into OUT/TASK-SPLIT-METHOD/, run on a pool o
 processes (one cell per process at a time, one torch thread each) so that both cores work.
 
 Resumable at two levels: a cell with its summary.json is done and skipped; a cell that was killed
-halfway resumes from its stored episodes (the evaluation's own crash-safe store). A cell whose
+halfway resumes from its stored episodes (the evaluation's own crash-safe store). A done cell made
+with another method config (a replaced checkpoint: its sha256 or training dataset), task config or
+benchmark version than the one that would run now is "stale": reported with what changed and left
+as it is, or replaced with `rerun_stale` (`--rerun-stale`). A cell whose
 method cannot run here (the `llm` method without an endpoint, a learned method without a
 checkpoint for this benchmark version) is marked "not run" with the reason in
 OUT/CELL/not_run.json; nothing else is written for it and `report --paper` writes "not run".
@@ -14,6 +17,7 @@ from __future__ import annotations
 import json
 import multiprocessing as mp
 import queue as queue_mod
+import shutil
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import asdict, dataclass, field
@@ -22,13 +26,17 @@ from pathlib import Path
 import pandas as pd
 from tqdm.auto import tqdm
 
+from .. import BENCHMARK_VERSION
 from ..methods import list_methods
 from ..parts.catalog import SPLIT_NAMES
-from ..report import PAPER_ROWS, TASK_ORDER
+from ..report import PAPER_ROWS, TASK_ORDER, flatten
 from ..tasks.config import ConfigError
 from .results_store import write_atomic
 
 NOT_RUN_FILE = "not_run.json"
+STALE_KEYS = ("task_config", "method_config", "benchmark_version")  # what makes a stored cell another experiment
+# where a file lives is not what it holds (a clone elsewhere); its content is in checkpoint_sha256 / dataset.sha256
+STALE_IGNORED = {"method_config.checkpoint", "method_config.dataset.path"}
 METHOD_SETS = {"paper": tuple(PAPER_ROWS)}  # --methods paper (default) | all | a comma list
 
 
@@ -113,6 +121,40 @@ def cell_state(cfg: BenchmarkConfig, cell: Cell) -> str:
     return "todo"
 
 
+def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
+    """The STALE_KEYS of the identity `evaluate` would store for this cell now, as they read back
+    from config.json. Raises what binding the method raises (a missing checkpoint or endpoint)."""
+    from ..methods import make_method
+    from ..tasks import ENV_CLASSES
+
+    method = make_method(cell.method, **cfg.method_kwargs.get(cell.method, {}))
+    method.bind(cell.task)
+    ident = {"task_config": ENV_CLASSES[cell.task].default_config.to_dict(), "method_config": method.config(),
+             "benchmark_version": BENCHMARK_VERSION}
+    return json.loads(json.dumps(ident, default=str))
+
+
+def stale_reason(cfg: BenchmarkConfig, cell: Cell) -> str | None:
+    """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
+    A key the stored cell lacks (recorded before that key existed) is not a difference."""
+    try:
+        stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
+    except (OSError, ValueError, KeyError):
+        return None
+    try:
+        now = current_identity(cfg, cell)
+    except _cant_run_errors():
+        return None  # the method cannot be built here now: nothing to compare the stored cell with
+    old = flatten({k: stored.get(k) for k in STALE_KEYS})
+    new = flatten(now)
+    changed = sorted(k for k in old if k not in STALE_IGNORED and old[k] != new.get(k))
+    if not changed:
+        return None
+    shown = "; ".join(f"{k}: stored {str(old[k])[:16]}, now {str(new.get(k))[:16]}" for k in changed[:3])
+    more = f" (+{len(changed) - 3} more)" if len(changed) > 3 else ""
+    return f"made with another config: {shown}{more}"
+
+
 def _cant_run_errors() -> tuple[type, ...]:
     """Errors that mean the method cannot run on this machine / benchmark version (the row is
     'not run'), as opposed to a failure."""
@@ -156,10 +198,11 @@ def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
     return _evaluate_cell(cfg, cell, report)
 
 
-def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bool = False) -> pd.DataFrame:
-    """Run every cell not yet done; one row per cell (state done / not run / failed, success, the
-    error). `retry_not_run` tries cells marked "not run" again (an endpoint or checkpoint since
-    provided)."""
+def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bool = False,
+                  rerun_stale: bool = False) -> pd.DataFrame:
+    """Run every cell not yet done; one row per cell (state done / stale / not run / failed, success,
+    the reason). `retry_not_run` tries cells marked "not run" again (an endpoint or checkpoint since
+    provided); `rerun_stale` deletes each stale cell's results and runs it again."""
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "benchmark.json", json.dumps(asdict(cfg), indent=1))
@@ -170,7 +213,13 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
         if state == "not run" and retry_not_run:
             (out / c.name / NOT_RUN_FILE).unlink()
             state = cell_state(cfg, c)
-        if state == "done":
+        stale = stale_reason(cfg, c) if state == "done" else None
+        if stale and rerun_stale:
+            shutil.rmtree(out / c.name)
+            todo.append(c)
+        elif stale:
+            rows.append({**asdict(c), "state": "stale", "reason": stale, **_stored_success(out / c.name)})
+        elif state == "done":
             rows.append({**asdict(c), "state": "done", **_stored_success(out / c.name)})
         elif state == "not run":
             rows.append({**asdict(c), "state": "not run",

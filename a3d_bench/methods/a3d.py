@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from ..digest import sha256_file
 from ..models.inputs import observation_inputs
 from ..models.pointnet2 import fuse_batchnorm
 from ..tasks.support import SupportAction, make_action, rotation_from_axes
@@ -61,6 +62,7 @@ class A3DSupport(SupportMethod):
         fuse_batchnorm(self.model)  # exact in eval mode: each Linear -> BatchNorm pair becomes one Linear
         self.task = task
         self.path = path
+        self.checkpoint_sha256 = sha256_file(path)
 
     def reset(self, episode_seed: int) -> None:
         self.generator = torch.Generator().manual_seed(self.seed * 1_000_003 + int(episode_seed))
@@ -99,6 +101,8 @@ class A3DSupport(SupportMethod):
              "top_k": self.top_k or (self.model.cfg.top_k if self.model else None),
              "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
              "use_topk": self.use_topk, "use_context": self.use_context}
+        if getattr(self, "checkpoint_sha256", None):
+            c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:
             from ..training.checkpoint import checkpoint_benchmark
 

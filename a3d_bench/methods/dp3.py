@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from ..digest import sha256_file
 from ..tasks.support import make_action
 from .a3d import CHECKPOINT_DIR
 from .base import Decision, SupportMethod
@@ -42,6 +43,7 @@ class DP3Support(SupportMethod):
                                   f"`a3d-bench train --method dp3` and pass --method-arg checkpoint=PATH")
         self.model, self.meta = load_dp3(path, task)
         self.task, self.path = task, path
+        self.checkpoint_sha256 = sha256_file(path)
 
     def reset(self, episode_seed: int) -> None:
         self.generator = torch.Generator().manual_seed(self.seed * 1_000_003 + int(episode_seed))
@@ -69,6 +71,8 @@ class DP3Support(SupportMethod):
     def config(self) -> dict:
         c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
              "steps": self.steps or (self.model.cfg.inference_steps if self.model else None)}
+        if getattr(self, "checkpoint_sha256", None):
+            c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:
             c["dataset"] = self.meta.get("dataset")
             c["trained_on_benchmark"] = self.meta.get("benchmark_version")

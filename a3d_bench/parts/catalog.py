@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..digest import sha256_file
 from .furniture import furniture_types, get_furniture_type
 from .meshes import obj_bytes, part_mesh, prism_mesh
 from .spec import TASK_CATEGORIES, AssemblySpec, CatalogError, PartSpec, Primitive
@@ -37,10 +38,6 @@ CATALOG_HISTORY: dict[str, dict[str, str]] = {
 
 class CatalogMismatch(CatalogError):
     """A dataset, checkpoint or run made on other catalog content than the one loaded."""
-
-
-def sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def generate_specs() -> tuple[list[PartSpec], list[AssemblySpec]]:
@@ -77,12 +74,12 @@ def build_catalog(root: Path = DEFAULT_ROOT) -> Path:
         files = {}
         rel = f"meshes/{part.id}.obj"
         (root / rel).write_bytes(obj_bytes(part_mesh(part)))
-        files[rel] = sha256(root / rel)
+        files[rel] = sha256_file(root / rel)
         for i, prim in enumerate(part.primitives):
             if prim.kind == "prism":
                 rel = f"collision/{part.id}-{i}.obj"
                 (root / rel).write_bytes(obj_bytes(prism_mesh(prim.polygon, prim.size[0], prim.pos)))
-                files[rel] = sha256(root / rel)
+                files[rel] = sha256_file(root / rel)
         part_entries.append(_part_json(part, files))
     doc = {
         "schema_version": SCHEMA_VERSION, "catalog_version": CATALOG_VERSION,
@@ -193,6 +190,6 @@ class Catalog:
                 path = self.root / rel
                 if not path.exists():
                     problems.append(f"{rel}: missing (part {pid})")
-                elif sha256(path) != digest:
-                    problems.append(f"{rel}: sha256 mismatch (part {pid}): catalog {digest[:12]}, file {sha256(path)[:12]}")
+                elif sha256_file(path) != digest:
+                    problems.append(f"{rel}: sha256 mismatch (part {pid}): catalog {digest[:12]}, file {sha256_file(path)[:12]}")
         return problems
