@@ -484,8 +484,9 @@ def generate(
     random_weight: float = typer.Option(0.5, help="hybrid: probability of the random sampler per attempt"),
     side_weight: float = typer.Option(0.0, help="hybrid: probability of the side sampler (blocks from the side) per "
                                                 "attempt; the heuristic gets the rest"),
-    random_max_tilt: float = typer.Option(30.0, help="hybrid: the random source's largest angle (deg) between "
-                                                     "a support's direction and the surface normal"),
+    random_max_tilt: Optional[float] = typer.Option(None, help="hybrid: the random source's largest angle (deg) "
+                                                    "between a support's direction and the surface normal "
+                                                    "(default: the random baseline's max_tilt)"),
     workers: int = typer.Option(1, help="worker processes, each with its own env"),
     seed: int = typer.Option(0, help="dataset seed (episode i uses env seed 1e9+seed*1000003+i, disjoint from evaluation seeds)"),
     out: Path = typer.Option(Path("datasets"), help="datasets root: OUT/NAME/VERSION/"),
@@ -506,7 +507,8 @@ def generate(
     opts = _ray_options(backend, address, workers, cpus_per_worker, torch_threads)
     try:
         cfg = GenerateConfig(task, split, samples, sampler, random_weight, workers, seed, name, version, str(out),
-                             _parse_pairs(set_, "--set"), side_weight, random_max_tilt)
+                             _parse_pairs(set_, "--set"), side_weight,
+                             **({} if random_max_tilt is None else {"random_max_tilt": random_max_tilt}))
         d = run_generate(cfg, progress=not quiet, backend=backend, ray_options=opts)
         man = json.loads((d / "manifest.json").read_text())
     except (DatasetError, BackendError) as e:
