@@ -134,16 +134,23 @@ def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
     return json.loads(json.dumps(ident, default=str))
 
 
-def stale_reason(cfg: BenchmarkConfig, cell: Cell) -> str | None:
+def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = None) -> str | None:
     """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
-    A key the stored cell lacks (recorded before that key existed) is not a difference."""
+    A key the stored cell lacks (recorded before that key existed) is not a difference.
+    `identities` caches current_identity per (method, task): both splits share it."""
     try:
         stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
     except (OSError, ValueError, KeyError):
         return None
-    try:
-        now = current_identity(cfg, cell)
-    except _cant_run_errors():
+    identities = {} if identities is None else identities
+    key = (cell.method, cell.task)
+    if key not in identities:
+        try:
+            identities[key] = current_identity(cfg, cell)
+        except _cant_run_errors():
+            identities[key] = None
+    now = identities[key]
+    if now is None:
         return None  # the method cannot be built here now: nothing to compare the stored cell with
     old = flatten({k: stored.get(k) for k in STALE_KEYS})
     new = flatten(now)
@@ -207,13 +214,13 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "benchmark.json", json.dumps(asdict(cfg), indent=1))
     cells = cfg.cells()
-    rows, todo = [], []
+    rows, todo, identities = [], [], {}
     for c in cells:
         state = cell_state(cfg, c)
         if state == "not run" and retry_not_run:
             (out / c.name / NOT_RUN_FILE).unlink()
             state = cell_state(cfg, c)
-        stale = stale_reason(cfg, c) if state == "done" else None
+        stale = stale_reason(cfg, c, identities) if state == "done" else None
         if stale and rerun_stale:
             shutil.rmtree(out / c.name)
             todo.append(c)

@@ -47,6 +47,7 @@ class A3DSupport(SupportMethod):
         self.model = None
         self.meta: dict = {}
         self.task = None
+        self.checkpoint_sha256: str | None = None
         self.generator = torch.Generator().manual_seed(self.seed)
 
     def bind(self, task: str) -> None:
@@ -101,7 +102,7 @@ class A3DSupport(SupportMethod):
              "top_k": self.top_k or (self.model.cfg.top_k if self.model else None),
              "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
              "use_topk": self.use_topk, "use_context": self.use_context}
-        if getattr(self, "checkpoint_sha256", None):
+        if self.checkpoint_sha256:
             c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:
             from ..training.checkpoint import checkpoint_benchmark

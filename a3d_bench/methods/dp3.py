@@ -31,6 +31,7 @@ class DP3Support(SupportMethod):
         self.checkpoint, self.seed = checkpoint, int(seed)
         self.steps = int(steps) if steps else None
         self.model, self.meta, self.task = None, {}, None
+        self.checkpoint_sha256: str | None = None
         self.generator = torch.Generator().manual_seed(self.seed)
 
     def bind(self, task: str) -> None:
@@ -71,7 +72,7 @@ class DP3Support(SupportMethod):
     def config(self) -> dict:
         c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
              "steps": self.steps or (self.model.cfg.inference_steps if self.model else None)}
-        if getattr(self, "checkpoint_sha256", None):
+        if self.checkpoint_sha256:
             c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:
             c["dataset"] = self.meta.get("dataset")
