@@ -299,6 +299,8 @@ def train(
     lr: Optional[float] = typer.Option(None, help="learning rate (default a3d: Adam 1e-3; dp3: AdamW 1e-4)"),
     seed: int = typer.Option(0, help="batch sampling and validation split seed"),
     threads: int = typer.Option(0, help="torch CPU threads (0 = torch's default)"),
+    augment_yaw: float = typer.Option(0.0, help="a3d: turn each training row about gravity by up to this many "
+                                      "deg (0 = off; 180 = any yaw; docs/design.md 'Yaw augmentation')"),
     set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
     config: Optional[Path] = typer.Option(None, "--config", help="JSON file of A3D model config keys"),
     quiet: bool = typer.Option(False, help="no progress bar"),
@@ -311,6 +313,8 @@ def train(
     from .training.train import TrainConfig, train as run_train
 
     if method == "dp3":
+        if augment_yaw:
+            _fail(f"--augment-yaw {augment_yaw} is an A3D training option; DP3 trains without it (pass 0 or leave it out)")
         return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config, quiet)
     if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
         _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint), dp3")
@@ -324,7 +328,7 @@ def train(
         keys.update(parse_overrides(set_))
         mcfg = A3DConfig.from_dict(keys)
         tcfg = TrainConfig(str(dataset), str(out), tuple(int(s) for s in steps.split(",")), batch_size, lr,
-                           seed=seed, threads=threads)
+                           seed=seed, threads=threads, augment_yaw=augment_yaw)
         path = run_train(mcfg, tcfg, progress=not quiet)
     except (ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))

@@ -43,7 +43,7 @@ else:
                 training_seconds_measured=round(sum(timed), 1), steps_without_timing=len(rows) - len(timed),
                 seconds_per_step_median=sorted(timed)[len(timed) // 2] if timed else None,
                 command=f"a3d-bench train --method a3d --dataset {dataset} --out RUN --steps {steps} "
-                        f"--seed {tc['seed']}",
+                        f"--seed {tc['seed']}" + (f" --augment-yaw {tc['augment_yaw']:g}" if tc.get("augment_yaw") else ""),
                 trained_on=f"the 2-core CPU machine (torch {torch.__version__}), {tc.get('threads') or 'default'} "
                            f"thread(s), beside other jobs")
 pt.with_suffix(".json").write_text(json.dumps(card, indent=1) + "\n")

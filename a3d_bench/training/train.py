@@ -20,6 +20,7 @@ from tqdm.auto import tqdm
 from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
+from .augment import random_yaw, turn_inputs
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
 from .losses import LOSSES, STAGES, network_of, stage_rows
@@ -43,6 +44,7 @@ class TrainConfig:
     checkpoint_every: int = 50
     seed: int = 0
     threads: int = 0  # 0 = torch's default
+    augment_yaw: float = 0.0  # deg: each training row turned about z by U(-a, a) (training/augment.py); 0 = off
     extra: dict = field(default_factory=dict)  # free-form notes stored with the checkpoint
 
     def __post_init__(self):
@@ -57,6 +59,8 @@ class TrainConfig:
                 errs.append(f"{k} must be >= 1, got {getattr(self, k)}")
         if not 0 <= self.val_fraction < 1:
             errs.append(f"val_fraction must be in [0, 1), got {self.val_fraction}")
+        if not 0 <= self.augment_yaw <= 180:
+            errs.append(f"augment_yaw must be in [0, 180] deg, got {self.augment_yaw}")
         if self.lr <= 0 or not 0 < self.lr_gamma <= 1:
             errs.append(f"need lr > 0 and 0 < lr_gamma <= 1, got {self.lr}, {self.lr_gamma}")
         if errs:
@@ -142,6 +146,8 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             t_step = time.perf_counter()
             g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + si * 100_003 + step)
             x, y = _batch(data, rows, cfg.batch_size, g)
+            if cfg.augment_yaw:
+                x = turn_inputs(x, random_yaw(cfg.batch_size, cfg.augment_yaw, g), model_cfg)
             model.eval()
             net.train()
             loss, metrics = LOSSES[stage](model, x, y, g)
