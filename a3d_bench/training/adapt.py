@@ -6,7 +6,8 @@ turns every attempt into a dataset row (the same `attempt_row` as `generate`), a
 collected online (all rounds so far) + `offline_batch` rows of the offline dataset. Fresh rows
 are kept as chunk files under OUT/fresh/, the model in OUT/last.pt after every round, so an
 interrupted run resumes at the next round with the same fresh data. OUT/model.pt is the result;
-OUT/adapt.json the per-round success of the collected episodes and the losses.
+OUT/adapt.json the per-round success of the collected episodes and the losses. A checkpoint trained
+with yaw augmentation (`train --augment-yaw`) is fine-tuned with the same turns (training/augment.py).
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from tqdm.auto import tqdm
 
 from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..models.config import ConfigError
+from .augment import random_yaw, turn_inputs
 from .checkpoint import CheckpointError, load_model, save_checkpoint
 from .losses import LOSSES, STAGES, network_of, stage_rows
 from .prepared import COLUMNS, dataset_identity, inputs_from_columns, prepare, select_rows
@@ -95,6 +97,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     method = A3DSupport(seed=cfg.seed)
     method.model, method.task, method.meta = model, mcfg.task, ck
     n_pts = u.cfg.points_per_part
+    yaw = float((ck.get("train_config") or {}).get("augment_yaw", 0.0))
     bar = tqdm(total=cfg.rounds, initial=start, desc="adapt", unit="round", disable=not progress)
     try:
         for r in range(start, cfg.rounds):
@@ -109,7 +112,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
             write_chunk(fresh_dir / f"round-{r:04d}.h5", rows, n_pts)
             col = _fresh_columns(sorted(fresh_dir.glob("round-*.h5")))
             fresh_in, fresh_y = inputs_from_columns(col, lambda idx: col["points"][idx], mcfg)
-            losses = _update(model, cfg, opts, offline, fresh_in, fresh_y, r)
+            losses = _update(model, cfg, opts, offline, fresh_in, fresh_y, r, yaw)
             log.append({"round": r, "episodes": cfg.episodes, "success": succ / cfg.episodes,
                         "fresh_rows": int(len(fresh_y["reward"])), **losses})
             _save(last, model, ck, cfg, log, opts)
@@ -124,7 +127,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     return final
 
 
-def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_index: int) -> dict:
+def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_index: int, yaw: float = 0.0) -> dict:
     losses = {}
     all_off = torch.arange(len(offline))
     all_fresh = torch.arange(len(fresh_y["reward"]))
@@ -146,6 +149,8 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
                 continue
             x = {key: torch.cat([p[key] for p in parts_x]) for key in parts_x[0]}
             y = {key: torch.cat([p[key] for p in parts_y]) for key in parts_y[0]}
+            if yaw:
+                x = turn_inputs(x, random_yaw(len(y["reward"]), yaw, g), model.cfg)
             model.eval()
             net.train()
             loss, _ = LOSSES[stage](model, x, y, g)
