@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from a3d_bench.eval.runner import make_env
-from a3d_bench.tasks.base_env import AttemptResult
+from a3d_bench.tasks.attempt import AttemptResult
 
 
 @pytest.fixture(scope="module")

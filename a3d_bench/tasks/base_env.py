@@ -15,17 +15,17 @@ collection per reset, robot visuals decimated once per env (sim/visual_lod.py). 
      there with the stiff root PD (the support model: a stiff, blocking hand with a small preload);
   3. run the operation (task-specific: the operated part is driven as if held by the tool;
      the base is a free body moved only by physics) while tracking the base's motion;
-     stop early when it passes `max_translation` / `max_rotation`;
+     stop early when it passes `max_translation` / `max_rotation` (tasks/operation.py);
   4. back off (the support gripper retracts, the tool returns the part to its start: every
      attempt performs the whole operation), measure m = the base's relative SE(3) over the
-     attempt, compute goal completion and the reward, take a new observation.
+     attempt, compute goal completion and the reward (tasks/attempt.py), take a new observation.
 
 Cameras render only in `observe()` (4 cameras, once per attempt), never during physics steps.
 """
 from __future__ import annotations
 
 import gc
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import sapien
@@ -35,7 +35,7 @@ from mani_skill.sensors.camera import CameraConfig
 from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
 
-from ..geometry import pose_to_mat, quat_to_mat, relative_transform, rotation_angle_deg, world_motion
+from ..geometry import pose_to_mat, quat_to_mat
 from ..parts.catalog import Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import actor_pose, build_part, build_table
@@ -43,9 +43,11 @@ from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
+from .attempt import AttemptResult, score_attempt
 from .config import TaskConfig
 from .hidden_physics import HiddenDynamics
 from .observation import Observation, PartNotVisible, fuse_camera_points
+from .operation import OperationRun
 from .spaces import action_space, observation_space
 from .support import InvalidAction, validate_action
 from .support_execution import GRIPPER_PARK, SupportGripperExecution
@@ -54,39 +56,6 @@ from .tool_mount import ToolArmMount
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
 TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
 FINGER_PAIR_BIT = 30  # PhysX group-2 bit: shapes sharing it never collide (the support's two fingers)  # load pose only: every episode mounts the arm at its operation
-
-
-@dataclass(eq=False)
-class AttemptResult:
-    """The outcome of one support attempt (what the protocol records)."""
-
-    valid: bool
-    reason: str                     # "ok", "displaced", "goal_missed", or the invalid-action code
-    success: bool = False
-    goal_completion: float = 0.0    # fraction of the operation achieved, cumulative over the episode
-    translation: float = 0.0        # m, base origin moved over the attempt
-    rotation: float = 0.0           # deg, base rotation angle over the attempt
-    yaw: float = 0.0                # deg, unwrapped yaw over the attempt (can exceed 180)
-    max_translation: float = 0.0    # largest values seen during the operation
-    max_rotation: float = 0.0
-    m: np.ndarray = field(default_factory=lambda: np.eye(4)[:3].copy())  # (3, 4) relative SE(3)
-    motion: np.ndarray = field(default_factory=lambda: np.zeros(6))     # world frame: translation, rotvec
-    # per control step of the operation: time (s), base translation (m), rotation (deg), goal completion;
-    # for recordings only (not in summary(), results or datasets)
-    trace: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
-    reward: float = 0.0
-    contact_force: float = 0.0      # N at the end of the approach
-    contact_with: str = ""          # what the gripper touched first
-    sim_time: float = 0.0
-
-    def summary(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("m", "motion", "trace")}
-        d["m"] = self.m.reshape(-1).tolist()
-        d["motion"] = np.asarray(self.motion).reshape(-1).tolist()
-        return d
-
-    def __eq__(self, other) -> bool:  # field by field, the (3, 4) array `m` included
-        return isinstance(other, AttemptResult) and self.summary() == other.summary()
 
 
 @dataclass
@@ -99,7 +68,7 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
-class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, UnscoredEnv):
+class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, OperationRun, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
     SUPPORTED_ROBOTS = [("panda", "a3d_support_gripper")]
@@ -433,90 +402,4 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Unsco
         return self._cached_obs[1]
 
     def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
-        end = self.base_pose()
-        res.m = relative_transform(start, end)
-        res.motion = world_motion(start, end)
-        res.translation = float(np.linalg.norm(end[:3] - start[:3]))
-        res.rotation = rotation_angle_deg(res.m[:, :3])
-        res.goal_completion = float(np.clip(self.progress / self.goal_amount(), 0.0, 1.0))
-        within = res.max_translation <= self.cfg.max_translation and res.max_rotation <= self.cfg.max_rotation
-        goal = res.goal_completion >= 1.0 - self.cfg.goal_tolerance
-        res.success = bool(res.valid and within and goal)
-        if res.valid and res.reason == "ok" and not res.success:
-            res.reason = "goal_missed"
-        g_d = max(res.max_translation / self.cfg.max_translation, res.max_rotation / self.cfg.max_rotation)
-        g_c = 1.0 - res.goal_completion
-        res.reward = float(np.clip(1.0 - (self.cfg.reward_alpha * g_d + self.cfg.reward_beta * g_c), 0.0, 1.0))
-        if not res.valid:
-            res.reward = 0.0
-        return res
-
-    # operation
-    def goal_amount(self) -> float:
-        return self.active.spec.coupling.amount
-
-    def _run_operation(self, res: AttemptResult, start: np.ndarray):
-        cfg = self.cfg
-        dt = 1.0 / cfg.sim_freq
-        substeps = cfg.sim_freq // cfg.control_freq
-        prev_yaw, yaw_acc = 0.0, 0.0
-        t, t_max = 0.0, 2.0 * self.goal_amount() / self.op_speed + 1.0
-        self._begin_operation()
-        trace = []
-        while self.progress < self.goal_amount() * (1 - 1e-6) and t < t_max:
-            for _ in range(substeps):
-                self._operation_step(dt)
-                self.scene.step()
-                t += dt
-            self._follow_with_tool()
-            if self._tool_touches_support():
-                res.reason = "arm_collision"  # the tool arm stops on contact, as a real one would
-                break
-            self.progress = self._measure_progress()
-            dp, rel = self._deviation(start, self.base_pose())
-            y = float(np.degrees(np.arctan2(rel[1, 0], rel[0, 0])))
-            yaw_acc += (y - prev_yaw + 180.0) % 360.0 - 180.0
-            prev_yaw = y
-            res.yaw = yaw_acc
-            res.max_translation = max(res.max_translation, float(np.linalg.norm(dp)))
-            res.max_rotation = max(res.max_rotation, rotation_angle_deg(rel), abs(yaw_acc))
-            trace.append((t, float(np.linalg.norm(dp)), max(rotation_angle_deg(rel), abs(yaw_acc)),
-                          min(self.progress / self.goal_amount(), 1.0)))
-            if res.max_translation > cfg.max_translation or res.max_rotation > cfg.max_rotation:
-                res.reason = "displaced"
-                break
-        self._end_operation()
-        res.sim_time = t
-        res.trace = np.asarray(trace, dtype=float).reshape(-1, 4)
-
-    # hooks for the tasks
-    def _deviation(self, start: np.ndarray, cur: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The base's unwanted motion since `start`: (3,) translation, (3, 3) rotation (start frame)."""
-        T0, T1 = pose_to_mat(start), pose_to_mat(cur)
-        return T1[:3, 3] - T0[:3, 3], T0[:3, :3].T @ T1[:3, :3]
-
-    def _init_operation(self):
-        """Put the operated part at its start relative to the current base pose (e.g. the drawer
-        open for push); called at reset and before every attempt."""
-        a = self.active
-        if a.operated is not None:
-            b = self.base_pose()
-            a.operated.set_pose(sapien.Pose(p=b[:3], q=b[3:]) * sapien.Pose(p=list(self._operated_start_local())))
-
-    def _operated_start_local(self) -> np.ndarray:
-        return np.asarray(self.active.spec.operated_pos)
-
-    def _begin_operation(self):
-        pass
-
-    def _operation_step(self, dt: float):
-        raise NotImplementedError
-
-    def _measure_progress(self) -> float:
-        raise NotImplementedError
-
-    def _end_operation(self):
-        pass
-
-    def _back_off(self):
-        pass
+        return score_attempt(res, start, self.base_pose(), self.progress / self.goal_amount(), self.cfg)
