@@ -94,3 +94,15 @@ def test_training_with_yaw_augmentation_records_it(push_data, tmp_path):
     train(A3DConfig(task="push", **SMALL), cfg, progress=False)
     ck = read_checkpoint(tmp_path / "model.pt")
     assert ck["train_config"]["augment_yaw"] == 180.0
+
+
+def test_the_cli_refuses_yaw_augmentation_for_dp3(push_data, tmp_path):
+    from typer.testing import CliRunner
+
+    from a3d_bench.cli import app
+
+    res = CliRunner().invoke(app, ["train", "--method", "dp3", "--dataset", str(push_data), "--out",
+                                   str(tmp_path / "run"), "--augment-yaw", "90"])
+    assert res.exit_code != 0
+    assert "--augment-yaw 90.0 is an A3D training option" in res.output
+    assert not (tmp_path / "run").exists(), "refused before anything is written"
