@@ -21,7 +21,7 @@ from tqdm.auto import tqdm
 
 from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..models.config import ConfigError
-from .augment import random_yaw, turn_inputs
+from .augment import augment_batch
 from .checkpoint import CheckpointError, load_model, save_checkpoint
 from .losses import LOSSES, STAGES, network_of, stage_rows
 from .prepared import COLUMNS, dataset_identity, inputs_from_columns, prepare, select_rows
@@ -149,8 +149,7 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
                 continue
             x = {key: torch.cat([p[key] for p in parts_x]) for key in parts_x[0]}
             y = {key: torch.cat([p[key] for p in parts_y]) for key in parts_y[0]}
-            if yaw:
-                x = turn_inputs(x, random_yaw(len(y["reward"]), yaw, g), model.cfg)
+            x = augment_batch(x, yaw, g, model.cfg)
             model.eval()
             net.train()
             loss, _ = LOSSES[stage](model, x, y, g)

@@ -60,3 +60,12 @@ def turn_inputs(x: dict[str, torch.Tensor], angles: torch.Tensor, cfg: A3DConfig
         turned = torch.cat([_turn(m[..., :3].contiguous(), r), _turn(m[..., 3:].contiguous(), r)], -1)
         out["ctx_m"] = turned.clamp(-cfg.displacement_clip, cfg.displacement_clip)
     return out
+
+
+def augment_batch(x: dict[str, torch.Tensor], max_deg: float, generator: torch.Generator,
+                  cfg: A3DConfig) -> dict[str, torch.Tensor]:
+    """A training batch turned by fresh angles in [-max_deg, max_deg] (drawn from `generator`, so a
+    resumed run draws the same), or `x` itself when max_deg is 0."""
+    if not max_deg:
+        return x
+    return turn_inputs(x, random_yaw(x["points"].shape[0], max_deg, generator), cfg)

@@ -20,7 +20,7 @@ from tqdm.auto import tqdm
 from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
-from .augment import random_yaw, turn_inputs
+from .augment import augment_batch
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
 from .losses import LOSSES, STAGES, network_of, stage_rows
@@ -146,8 +146,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             t_step = time.perf_counter()
             g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + si * 100_003 + step)
             x, y = _batch(data, rows, cfg.batch_size, g)
-            if cfg.augment_yaw:
-                x = turn_inputs(x, random_yaw(cfg.batch_size, cfg.augment_yaw, g), model_cfg)
+            x = augment_batch(x, cfg.augment_yaw, g, model_cfg)
             model.eval()
             net.train()
             loss, metrics = LOSSES[stage](model, x, y, g)
