@@ -9,6 +9,9 @@
 The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt);
 pass `--method-arg checkpoint=PATH` for your own. The orientation is completed from the chosen
 direction as the protocol defines (roll 0; pick-up: fingers across the wall, as the heuristic).
+Candidates whose gripper start pose would hold an observed point or go below the table are
+dropped before the argmax (methods/start_pose.py: the executor refuses those and the attempt is
+spent); `--method-arg start_check=0` ranks all of them, as the paper's pipeline does.
 """
 from __future__ import annotations
 
@@ -20,9 +23,11 @@ import torch
 from ..digest import sha256_file
 from ..models.inputs import observation_inputs
 from ..models.pointnet2 import fuse_batchnorm
-from ..tasks.support import SupportAction, make_action, rotation_from_axes
+from ..tasks.support import SupportAction, make_action, rotation_from_axes, rotations_from_axes, \
+    rotations_from_directions
 from .base import Decision, SupportMethod
 from .registry import register_method
+from .start_pose import start_pose_clear
 
 CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
 
@@ -39,8 +44,9 @@ class A3DSupport(SupportMethod):
     use_context = True
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
-                 proposals: int | None = None, allow_other_benchmark: bool = False):
+                 proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True):
         self.checkpoint = checkpoint
+        self.start_check = bool(start_check)
         self.allow_other_benchmark = bool(allow_other_benchmark)
         self.seed = int(seed)
         self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
@@ -76,17 +82,39 @@ class A3DSupport(SupportMethod):
         out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
                                 use_context=self.use_context, generator=self.generator)
         cloud = x["points"][0, :, :3] + x["center"][0]
-        i = int(out["point_idx"][0])
+        best = self._best_startable(obs, cloud, out) if self.start_check else 0
+        i = int(out["candidate_idx"][0, best]) if self.start_check else int(out["point_idx"][0])
+        d = (out["candidate_dir"][0, best] if self.start_check else out["direction"][0]).numpy().astype(np.float64)
         p = cloud[i].numpy().astype(np.float64)
-        d = out["direction"][0].numpy().astype(np.float64)
         if obs.task == "pickup":
-            radial = p - obs.base_points[:, :3].mean(axis=0)
-            radial[2] = 0.0
-            action = SupportAction(p, rotation_from_axes(d, radial))
+            action = SupportAction(p, rotation_from_axes(d, self._radial(obs, p[None])[0]))
         else:
             action = make_action(p, d)
         return Decision(action, scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
                         candidates=cloud[out["top_points"][0]].numpy())
+
+    @staticmethod
+    def _radial(obs, p: np.ndarray) -> np.ndarray:
+        """(C, 3) horizontal directions from the base's centroid: pick-up's finger axis."""
+        radial = p - obs.base_points[:, :3].mean(axis=0)
+        radial[:, 2] = 0.0
+        return radial
+
+    def _best_startable(self, obs, cloud: torch.Tensor, out: dict) -> int:
+        """Index (into the candidates) of the best-scored one whose start pose is clear, or of the best
+        one if none is (the attempt is then refused, as without the check)."""
+        from ..tasks import ENV_CLASSES
+
+        env_cls = ENV_CLASSES[obs.task]
+        p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)
+        d = out["candidate_dir"][0].numpy().astype(np.float64)
+        R = rotations_from_axes(d, self._radial(obs, p)) if obs.task == "pickup" else rotations_from_directions(d)
+        clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, R,
+                                 env_cls.default_config.support_clearance, env_cls.support_finger_start)
+        scores = out["candidate_score"][0].clone()
+        if clear.any():
+            scores[~torch.as_tensor(clear)] = -torch.inf
+        return int(scores.argmax())
 
     @staticmethod
     def _scores_on_cloud(obs, x, aff: torch.Tensor) -> np.ndarray:
@@ -101,7 +129,7 @@ class A3DSupport(SupportMethod):
         c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
              "top_k": self.top_k or (self.model.cfg.top_k if self.model else None),
              "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
-             "use_topk": self.use_topk, "use_context": self.use_context}
+             "use_topk": self.use_topk, "use_context": self.use_context, "start_check": self.start_check}
         if self.checkpoint_sha256:
             c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:

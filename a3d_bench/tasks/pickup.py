@@ -38,6 +38,7 @@ class PickUpEnv(A3DSupportEnv):
     env_id = "A3D-PickUp-v2"
     default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
     default_op_speed = 0.1  # m/s
+    support_finger_start = OPEN  # the support approaches with open fingers and closes them on the object
     hidden_prior = (
         HiddenParam("com_offset", 0.0, 0.0, 0.9, doc="horizontal centre-of-mass shift / half-extent"),
         HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),
@@ -81,9 +82,6 @@ class PickUpEnv(A3DSupportEnv):
             raw = actor_pose(self.anchor)
             return sapien.Pose(p=raw[:3], q=raw[3:])
         return sapien.Pose(p=self.operation_point().tolist())
-
-    def _gripper_finger_target(self) -> float:
-        return OPEN
 
     def _centre_local(self) -> np.ndarray:
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()

@@ -2,7 +2,8 @@
 
 Convention: d is the unit direction from the surface toward where the gripper comes from
 (usually the surface normal); the gripper's approach axis (hand z) is -d. R is the hand's
-orientation in the world: R[:, 2] = -d, and R[:, 0] (the finger-opening axis) is set by roll.
+orientation in the world: R[:, 2] = -d, and roll turns R[:, 1], the finger-opening axis (the
+Panda hand's finger joints slide along its y), about d.
 """
 from __future__ import annotations
 
@@ -58,15 +59,39 @@ def rotation_from_direction(d, roll: float = 0.0) -> np.ndarray:
 
 
 def rotation_from_axes(d, finger_axis) -> np.ndarray:
-    """R with R[:, 2] = -d and the finger-opening axis R[:, 0] as close as possible to finger_axis."""
+    """R with R[:, 2] = -d and the finger-opening axis R[:, 1] as close as possible to finger_axis."""
     z = -np.asarray(d, dtype=np.float64)
     z /= np.linalg.norm(z)
-    x = np.asarray(finger_axis, dtype=np.float64)
-    x = x - x.dot(z) * z
-    if np.linalg.norm(x) < 1e-6:
+    y = np.asarray(finger_axis, dtype=np.float64)
+    y = y - y.dot(z) * z
+    if np.linalg.norm(y) < 1e-6:
         return rotation_from_direction(d)
-    x /= np.linalg.norm(x)
-    return np.stack([x, np.cross(z, x), z], axis=1)
+    y /= np.linalg.norm(y)
+    return np.stack([np.cross(y, z), y, z], axis=1)
+
+
+def rotations_from_directions(d: np.ndarray) -> np.ndarray:
+    """(C, 3) directions -> (C, 3, 3): `rotation_from_direction` with roll 0, for many at once."""
+    d = np.asarray(d, dtype=np.float64)
+    z = -d / np.linalg.norm(d, axis=1, keepdims=True)
+    ref = np.where((np.abs(z[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    x = np.cross(ref, z)
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    return np.stack([x, np.cross(z, x), z], axis=2)
+
+
+def rotations_from_axes(d: np.ndarray, finger_axis: np.ndarray) -> np.ndarray:
+    """(C, 3) directions and finger axes -> (C, 3, 3): `rotation_from_axes` for many at once."""
+    z = -np.asarray(d, dtype=np.float64)
+    z = z / np.linalg.norm(z, axis=1, keepdims=True)
+    y = np.asarray(finger_axis, dtype=np.float64)
+    y = y - np.einsum("ci,ci->c", y, z)[:, None] * z
+    n = np.linalg.norm(y, axis=1)
+    out = rotations_from_directions(d)
+    ok = n >= 1e-6
+    y = y[ok] / n[ok, None]
+    out[ok] = np.stack([np.cross(y, z[ok]), y, z[ok]], axis=2)
+    return out
 
 
 def make_action(point, direction, roll: float = 0.0) -> SupportAction:

@@ -18,10 +18,12 @@ from ..sim.support_gripper import TCP_OFFSET
 from .support import InvalidAction, SupportAction
 
 GRIPPER_PARK = sapien.Pose(p=[0.0, -2.5, 1.0])  # off the table, outside every camera's view
+START_CONTACT_N = 1e-3  # a start pose with more contact force than this is refused ("collision")
 
 
 class SupportGripperExecution:
     """Mixin: the support gripper's park pose, drive targets, contact sensing and approach."""
+    support_finger_start = 0.0  # finger opening (m) at the start pose: closed fingers press; pick-up opens them
 
     def _park_gripper(self):
         self.support.robot.set_root_pose(GRIPPER_PARK)
@@ -62,30 +64,43 @@ class SupportGripperExecution:
             bodies |= self.tool_arm.bodies
         return bodies
 
-    def _gripper_finger_target(self) -> float:
-        return 0.0  # closed fingers press; pick-up opens them
-
-    def _execute_support(self, act: SupportAction) -> tuple[float, str]:
-        cfg = self.cfg
-        R = act.rotation
-        z = R[:, 2]
-        tcp_start = act.point - cfg.support_clearance * z
+    def _place_at_start(self, act: SupportAction) -> tuple[float, str, dict]:
+        """Put the gripper at u's start pose and step once: (contact force, first body touched, the
+        state before), the state for the caller to restore if the pose is refused."""
+        z = act.rotation[:, 2]
+        tcp_start = act.point - self.cfg.support_clearance * z
         hand = tcp_start - TCP_OFFSET * z
         if hand[2] < 0.02 or tcp_start[2] < 0.0:
             raise InvalidAction("unreachable", "the gripper would start below the table (approach from below)")
         before = self.get_state_dict()  # a colliding start pose must not push the parts around
-        self.support.robot.set_root_pose(sapien.Pose(p=hand.tolist(), q=mat_to_quat(R).tolist()))
-        finger = self._gripper_finger_target()
+        self.support.robot.set_root_pose(sapien.Pose(p=hand.tolist(), q=mat_to_quat(act.rotation).tolist()))
+        finger = self.support_finger_start
         n = len(self._root_joints) + len(self._finger_joints)
         self.support.robot.set_qpos(torch.as_tensor(np.r_[np.zeros(6), finger, finger][None], dtype=torch.float32))
         self.support.robot.set_qvel(torch.zeros(1, n))
         self._set_gripper_targets(np.zeros(6), finger)
         self.scene.step()
-        bodies = self._scene_bodies()
-        f0, who = self._contact(bodies)
-        if f0 > 1e-3:
+        f0, who = self._contact(self._scene_bodies())
+        return f0, who, before
+
+    def start_pose_refusal(self, act: SupportAction) -> str:
+        """Why the executor would refuse u's start pose ("collision", "unreachable"), or "" if it
+        would not; a dry run: the scene is restored either way."""
+        try:
+            f0, _, before = self._place_at_start(act)
+        except InvalidAction as e:
+            return e.reason
+        self.set_state_dict(before)
+        return "collision" if f0 > START_CONTACT_N else ""
+
+    def _execute_support(self, act: SupportAction) -> tuple[float, str]:
+        cfg = self.cfg
+        finger = self.support_finger_start
+        f0, who, before = self._place_at_start(act)
+        if f0 > START_CONTACT_N:
             self.set_state_dict(before)
             raise InvalidAction("collision", f"the gripper's start pose collides with {who}")
+        bodies = self._scene_bodies()
         per_step = cfg.support_speed / cfg.sim_freq
         s_max = cfg.support_clearance + cfg.support_max_overshoot
         s, force, touched = 0.0, 0.0, ""

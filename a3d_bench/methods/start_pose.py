@@ -1,0 +1,49 @@
+"""Which support candidates would start with the gripper inside the observed scene.
+
+The executor refuses a start pose in contact ("collision", tasks/support_execution.py) and the
+attempt is spent. A method that ranks many candidates can drop those first, from what it sees:
+the gripper's collision pieces (sim/gripper_shape.py) placed at each candidate's start pose
+(`support_clearance` off p_sp along d, hand `TCP_OFFSET` further) against the observed cloud of
+every part and the table top. The cloud is partial (cameras), so this finds the collisions the
+cameras can show, not all of them; a pose it passes may still be refused.
+"""
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from ..sim.gripper_shape import gripper_pieces
+from ..sim.support_gripper import TCP_OFFSET
+
+TABLE_TOP_Z = 0.0  # the table's top face (world z), where every part rests
+
+
+def start_pose_clear(cloud_xyz: np.ndarray, points: np.ndarray, rotations: np.ndarray, clearance: float,
+                     finger: float, margin: float = 0.0, chunk: int = 512) -> np.ndarray:
+    """(C,) bool: True where the gripper at candidate c's start pose holds no cloud point (within
+    `margin` m of a piece) and stays above the table. cloud_xyz (N, 3); points (C, 3) p_sp;
+    rotations (C, 3, 3) R (hand frame in the world); `finger` the fingers' opening (m)."""
+    pieces = gripper_pieces(float(finger))
+    verts = np.concatenate([p.vertices for p in pieces])
+    lo, hi = verts.min(0) - margin, verts.max(0) + margin
+    R = np.asarray(rotations, dtype=np.float64)
+    hand = np.asarray(points, dtype=np.float64) - (clearance + TCP_OFFSET) * R[:, :, 2]
+    clear = (hand[:, 2] + np.einsum("cj,vj->cv", R[:, 2], verts).min(1)) > TABLE_TOP_Z  # row 2 of R @ v
+    cloud = torch.as_tensor(np.asarray(cloud_xyz, dtype=np.float64))
+    lo_t, hi_t = torch.as_tensor(lo), torch.as_tensor(hi)
+    planes = [(torch.tensor(p.normals), torch.tensor(p.offsets + margin)) for p in pieces]
+    for s in range(0, len(R), chunk):
+        Rc, hc = torch.as_tensor(R[s:s + chunk]), torch.as_tensor(hand[s:s + chunk])
+        q = torch.einsum("cni,cij->cnj", cloud[None] - hc[:, None], Rc)  # points in each hand frame
+        near = ((q >= lo_t) & (q <= hi_t)).all(-1)                        # inside the gripper's box
+        c_idx, n_idx = near.nonzero(as_tuple=True)
+        if len(c_idx) == 0:
+            continue
+        qn = q[c_idx, n_idx]
+        hit = torch.zeros(len(qn), dtype=torch.bool)
+        for normals, offsets in planes:
+            hit |= ((qn @ normals.T) <= offsets).all(-1)
+        bad = torch.zeros(len(Rc), dtype=torch.bool)
+        bad[c_idx[hit]] = True
+        clear[s:s + chunk] &= ~bad.numpy()
+    return clear
