@@ -98,6 +98,29 @@ def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(be
     assert run_benchmark(other, progress=False)["state"].tolist() == ["done"]
 
 
+def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatch):
+    """A method whose behaviour changed without a config key (a fixed bug) bumps its revision for
+    the task: a cell stored before, including one stored before revisions existed, reads stale."""
+    import shutil
+
+    from a3d_bench.methods.random import RandomSupport
+
+    out = tmp_path / "b"
+    shutil.copytree(bench[0] / "screw-train-random", out / "screw-train-random")
+    cfg = BenchmarkConfig(str(out), ("random",), ("screw",), ("train",), 2, 2, workers=1)
+    config = out / "screw-train-random" / "config.json"
+    stored = json.loads(config.read_text())
+    assert stored["identity"]["method_config"]["revision"] == 1
+    del stored["identity"]["method_config"]["revision"]  # as cells stored before revisions read
+    config.write_text(json.dumps(stored))
+    assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
+    monkeypatch.setattr(RandomSupport, "revisions", {"screw": 2})
+    df = run_benchmark(cfg, progress=False)
+    assert df["state"].tolist() == ["stale"] and "revision: stored 1, now 2" in df["reason"][0]
+    monkeypatch.setattr(RandomSupport, "revisions", {"pickup": 2})  # another task's fix: not this cell
+    assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
+
+
 def test_publish_writes_the_papers_table(bench, tmp_path):
     out = bench[0]
     values = paper_values(out)

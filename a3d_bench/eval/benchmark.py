@@ -129,14 +129,15 @@ def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
 
     method = make_method(cell.method, **cfg.method_kwargs.get(cell.method, {}))
     method.bind(cell.task)
-    ident = {"task_config": ENV_CLASSES[cell.task].default_config.to_dict(), "method_config": method.config(),
+    ident = {"task_config": ENV_CLASSES[cell.task].default_config.to_dict(), "method_config": method.identity(cell.task),
              "benchmark_version": BENCHMARK_VERSION}
     return json.loads(json.dumps(ident, default=str))
 
 
 def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = None) -> str | None:
     """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
-    A key the stored cell lacks (recorded before that key existed) is not a difference.
+    A key the stored cell lacks (recorded before that key existed) is not a difference, except the
+    method's revision, which such a cell has at 1.
     `identities` caches current_identity per (method, task): both splits share it."""
     try:
         stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
@@ -153,6 +154,7 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
     if now is None:
         return None  # the method cannot be built here now: nothing to compare the stored cell with
     old = flatten({k: stored.get(k) for k in STALE_KEYS})
+    old.setdefault("method_config.revision", 1)  # cells stored before revisions existed: the first
     new = flatten(now)
     changed = sorted(k for k in old if k not in STALE_IGNORED and old[k] != new.get(k))
     if not changed:

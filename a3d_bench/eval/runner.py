@@ -162,7 +162,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         method = make_method(cfg.method, **cfg.method_kwargs)
         method.bind(cfg.task)
         seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
-        identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.config(),
+        identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.identity(cfg.task),
                     "catalog_version": u.catalog.catalog_version,
                     "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
                     "benchmark_version": BENCHMARK_VERSION}

@@ -42,6 +42,8 @@ class A3DSupport(SupportMethod):
     arg_ranges = {"top_k": (1, None), "proposals": (1, None)}
     use_topk = True
     use_context = True
+    # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1])
+    revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
                  proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True):

@@ -37,6 +37,9 @@ class SupportMethod(ABC):
 
     name = "method"
     needs_env = False
+    # per task, how many times the method's behaviour changed in ways its config() does not show
+    # (a fixed bug, a new default); part of a stored cell's identity, so older cells read as stale
+    revisions: dict[str, int] = {}
 
     def bind(self, task: str) -> None:
         """Called once before the first episode with the task it will run on: load what depends on
@@ -51,3 +54,7 @@ class SupportMethod(ABC):
 
     def config(self) -> dict:
         return {}
+
+    def identity(self, task: str) -> dict:
+        """What a stored result on `task` was made with: config() plus the task's revision."""
+        return {**self.config(), "revision": self.revisions.get(task, 1)}

@@ -79,6 +79,7 @@ def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
 class HeuristicSupport(SupportMethod):
     name = "heuristic"
     arg_ranges = {"avoid_radius": (0.0, None)}  # m
+    revisions = {"pickup": 2}  # 2: the fingers open along the radial (R[:, 1]), across the wall as meant
 
     def __init__(self, seed: int = 0, avoid_radius: float = 0.05):
         self.avoid_radius = avoid_radius
