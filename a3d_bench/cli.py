@@ -455,16 +455,21 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
             typer.echo(f"wrote {out}")
         return
     warnings: list[str] = []
+    from .eval.benchmark import stale_folders
+
+    stale = stale_folders(runs)  # cells made with another revision / config than would run now
+    for folder, why in stale.items():
+        warnings.append(f"{folder} is stale ({why}); marked † in the table")
     if publish is not None:
         from .report_formats import publish as write_tables
 
-        values = paper_values(runs, warnings)
+        values = paper_values(runs, warnings, stale)
         if values.success.isna().all().all():
             _fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
         for p in write_tables(values, publish):
             typer.echo(f"wrote {p}")
     try:
-        table = results_table(runs, metric, warnings, paper=paper)
+        table = results_table(runs, metric, warnings, paper=paper, stale=stale)
     except ReportError as e:
         _fail(str(e))
     for w in warnings:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
@@ -114,14 +114,15 @@ def _cell(metric: str, row) -> str:
 
 
 def results_table(root: Path, metric: str = "success", warnings: list[str] | None = None,
-                  paper: bool = False) -> pd.DataFrame:
+                  paper: bool = False, stale: dict | None = None) -> pd.DataFrame:
     """Rows: methods; columns: (split, task); cells: `metric` (success: 'mean ± std' in percent over
     rounds, or 'value (n=episodes)' for one round). Cells are grouped by their full config: when a
     method's folders ran under different configs (a `--set` override, another method argument or
     benchmark version), each config gets its own row, `method @config_id`, and a warning names the
     folders and the fields that differ; two folders of one config and cell also get a warning.
     `paper`: the paper's Table 1 layout: its seven method rows and eight columns always, a cell
-    without stored results written "not run" (never 0), other methods' rows after them."""
+    without stored results written "not run" (never 0), other methods' rows after them.
+    `stale` ({folder: reason}): those cells are marked STALE_MARK (see _label_rows)."""
     warnings = warnings if warnings is not None else []
     if metric not in METRICS:
         raise ReportError(f"unknown metric {metric!r}; valid: {', '.join(METRICS)}")
@@ -131,7 +132,8 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
     if METRICS[metric][0] not in df.columns:
         df[METRICS[metric][0]] = float("nan")
     df["cell"] = [_cell(metric, row) for _, row in df.iterrows()]
-    _label_rows(df, warnings)
+    _label_rows(df, warnings, stale)
+    df["cell"] = [c + STALE_MARK if why and c else c for c, why in zip(df["cell"], df["stale"])]
     table = df.pivot_table(index="row", columns=["split", "task"], values="cell", aggfunc="last")
     cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
     order = {m: i for i, m in enumerate(METHOD_ORDER)}
@@ -140,15 +142,26 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
     return _paper_layout(table) if paper else table
 
 
-def _label_rows(df: pd.DataFrame, warnings: list[str]) -> None:
+def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None) -> None:
     """df["row"]: the method, or `method @config_id` where a method's folders ran under several
     configs (a warning names the folders and the differing fields); a warning for two folders of
-    one config and cell (the last is used)."""
+    one config and cell (the last is used). `stale` ({folder: reason}, eval/benchmark.py's
+    stale_folders): a stale folder's config does not split its method's row when the method's
+    other folders share one config; it joins that row, marked STALE_MARK by the caller."""
+    stale = stale or {}
     labels = {}
     for method, g in df.groupby("method"):
-        ids = list(dict.fromkeys(g["config_id"]))
+        fresh = g[~g["folder"].isin(list(stale))]
+        ids = list(dict.fromkeys(fresh["config_id"] if len(fresh) else g["config_id"]))
         for cid in ids:
             labels[(method, cid)] = method if len(ids) == 1 else f"{method} @{cid}"
+        if len(fresh) and len(ids) == 1:
+            for cid in set(g["config_id"]) - set(ids):
+                labels[(method, cid)] = method
+        else:
+            for cid in dict.fromkeys(g["config_id"]):
+                labels.setdefault((method, cid), f"{method} @{cid}")
+            ids = list(dict.fromkeys(g["config_id"]))
         if len(ids) > 1:
             first = g[g["config_id"] == ids[0]].iloc[0]
             for cid in ids[1:]:
@@ -157,6 +170,7 @@ def _label_rows(df: pd.DataFrame, warnings: list[str]) -> None:
                                 f"(differ in {', '.join(_differences(first['config_key'], other['config_key']))}); "
                                 f"shown as separate rows")
     df["row"] = [labels[(m, c)] for m, c in zip(df["method"], df["config_id"])]
+    df["stale"] = [stale.get(f, "") for f in df["folder"]]
     for (row, sp, t), g in df.groupby(["row", "split", "task"]):
         if len(g) > 1:
             warnings.append(f"{row} on {t}/{sp}: {len(g)} folders with the same config "
@@ -164,6 +178,7 @@ def _label_rows(df: pd.DataFrame, warnings: list[str]) -> None:
 
 
 COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split
+STALE_MARK = " †"  # a cell made with another revision or config of its method than would run now
 
 
 def column_of(split: str, task: str) -> str:
@@ -182,19 +197,23 @@ class PaperValues:
     episodes: pd.DataFrame         # episodes per cell (all rounds)
     rounds: pd.DataFrame
     not_run: dict                  # (row, column) -> the reason a cell was not run (its not_run.json)
+    stale: dict = field(default_factory=dict)  # (row, column) -> why the stored cell is stale
 
     def paper_rows(self) -> list[str]:
         return [r for r in self.success.index if r.split(" @")[0] in PAPER_ROWS]
 
 
-def paper_values(root: Path, warnings: list[str] | None = None) -> PaperValues:
-    """Numbers of the paper's layout from the results below `root` (see results_table)."""
+def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | None = None) -> PaperValues:
+    """Numbers of the paper's layout from the results below `root` (see results_table); `stale`
+    ({folder: reason}) marks those cells."""
     warnings = warnings if warnings is not None else []
     df = load_summaries(root, warnings)
     frames = {}
+    stale_cells = {}
     if not df.empty:
-        _label_rows(df, warnings)
+        _label_rows(df, warnings, stale)
         df["column"] = [column_of(sp, t) for sp, t in zip(df["split"], df["task"])]
+        stale_cells = {(r, c): why for r, c, why in zip(df["row"], df["column"], df["stale"]) if why}
         for key in ("success_mean", "success_std", "first_attempt_success", "mean_attempts"):
             if key not in df.columns:
                 df[key] = float("nan")
@@ -219,7 +238,7 @@ def paper_values(root: Path, warnings: list[str] | None = None) -> PaperValues:
         return f.reindex(index=rows, columns=COLUMNS).astype(float)
 
     return PaperValues(shaped("success_mean"), shaped("success_std"), shaped("first_attempt_success"),
-                       shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run)
+                       shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run, stale_cells)
 
 
 def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:

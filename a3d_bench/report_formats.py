@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .report import COLUMNS, NOT_RUN, PaperValues
+from .report import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
 
 TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md")
 
@@ -36,7 +36,7 @@ def _fmt(mean: float, std: float | None, rounds: float | None, digits: int = 1) 
 
 
 def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, bold: str, digits: int = 1,
-           higher: bool = True) -> pd.DataFrame:
+           higher: bool = True, mark: str = STALE_MARK) -> pd.DataFrame:
     best = _best(values, frame, higher)
     out = pd.DataFrame(index=frame.index, columns=COLUMNS, dtype=object)
     for r in frame.index:
@@ -44,6 +44,8 @@ def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, b
             text = _fmt(frame.loc[r, c], None if std is None else std.loc[r, c], values.rounds.loc[r, c], digits)
             if text != NOT_RUN and r in best.get(c, ()):
                 text = bold.format(text)
+            if text != NOT_RUN and (r, c) in values.stale:
+                text += mark
             out.loc[r, c] = text
     return out
 
@@ -57,8 +59,17 @@ def _md(cells: pd.DataFrame, values: PaperValues, legend: str) -> str:
             lines.append("| *reference rows (not in the paper)* |" + " |" * len(COLUMNS))
             separated = True
         lines.append(f"| {r} | " + " | ".join(cells.loc[r]) + " |")
-    notes = _not_run_notes(values)
+    notes = "\n".join(n for n in (_not_run_notes(values), _stale_notes(values)) if n)
     return "\n".join(lines) + "\n\n" + legend + ("\n\n" + notes if notes else "") + "\n"
+
+
+def _stale_notes(values: PaperValues) -> str:
+    if not values.stale:
+        return ""
+    lines = [f"-{STALE_MARK.strip()} stale: made with another revision or config of the method than would run now "
+             f"(`a3d-bench benchmark --rerun-stale` re-runs it):"]
+    lines += [f"  - {r} {c}: {why}" for (r, c), why in sorted(values.stale.items())]
+    return "\n".join(lines)
 
 
 def _not_run_notes(values: PaperValues) -> str:
@@ -103,7 +114,7 @@ def success_csv(values: PaperValues) -> str:
 
 
 def success_latex(values: PaperValues) -> str:
-    cells = _cells(values, values.success, values.success_std, r"\textbf{{{}}}")
+    cells = _cells(values, values.success, values.success_std, r"\textbf{{{}}}", mark=r"$^\dagger$")
     cells = cells.map(lambda s: s.replace("±", r"$\pm$") if isinstance(s, str) else s)
     head = " & ".join(["Method"] + [c.replace("*", "$^*$") for c in COLUMNS]) + r" \\"
     lines = [r"\begin{tabular}{l" + "c" * len(COLUMNS) + "}", r"\toprule",

@@ -14,10 +14,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from a3d_bench.eval.benchmark import BenchmarkConfig, cell_state, parse_methods, run_benchmark
+from a3d_bench.eval.benchmark import BenchmarkConfig, cell_state, parse_methods, run_benchmark, stale_folders
 from a3d_bench.faults import KILL_AFTER_ENV
 from a3d_bench.report import COLUMNS, paper_values
-from a3d_bench.report_formats import TABLE_FILES, publish
+from a3d_bench.report_formats import TABLE_FILES, publish, success_markdown
 from a3d_bench.tasks.config import ConfigError
 
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
@@ -117,6 +117,14 @@ def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatc
     monkeypatch.setattr(RandomSupport, "revisions", {"screw": 2})
     df = run_benchmark(cfg, progress=False)
     assert df["state"].tolist() == ["stale"] and "revision: stored 1, now 2" in df["reason"][0]
+    stale = stale_folders(out)
+    assert list(stale) == [str(out / "screw-train-random")]
+    values = paper_values(out, stale=stale)
+    assert ("random", "screw") in values.stale
+    md = success_markdown(values)
+    assert "random | " in md and " †" in md.split("random | ")[1].split("\n")[0], "the stale cell is marked"
+    assert "stale:" in md and "revision: stored 1, now 2" in md
+    assert paper_values(out).stale == {}, "without the check nothing is marked"
     monkeypatch.setattr(RandomSupport, "revisions", {"pickup": 2})  # another task's fix: not this cell
     assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
 

@@ -134,7 +134,8 @@ def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
     return json.loads(json.dumps(ident, default=str))
 
 
-def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = None) -> str | None:
+def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = None,
+                 keys: tuple[str, ...] = STALE_KEYS) -> str | None:
     """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
     A key the stored cell lacks (recorded before that key existed) is not a difference, except the
     method's revision, which such a cell has at 1.
@@ -153,7 +154,7 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
     now = identities[key]
     if now is None:
         return None  # the method cannot be built here now: nothing to compare the stored cell with
-    old = flatten({k: stored.get(k) for k in STALE_KEYS})
+    old = flatten({k: stored.get(k) for k in keys})
     old.setdefault("method_config.revision", 1)  # cells stored before revisions existed: the first
     new = flatten(now)
     changed = sorted(k for k in old if k not in STALE_IGNORED and old[k] != new.get(k))
@@ -162,6 +163,35 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
     shown = "; ".join(f"{k}: stored {str(old[k])[:16]}, now {str(new.get(k))[:16]}" for k in changed[:3])
     more = f" (+{len(changed) - 3} more)" if len(changed) > 3 else ""
     return f"made with another config: {shown}{more}"
+
+
+def stale_folders(root: Path) -> dict[str, str]:
+    """{folder: why it is stale} for the benchmark-layout cells directly below `root` (folders
+    named TASK-SPLIT-METHOD whose config.json says so), each checked as `benchmark` checks it with
+    the method arguments it was run with, on the method's config and the benchmark version: a
+    `--set` task override is another experiment (its own row in the report), not a stale one.
+    Other folders are not judged."""
+    out: dict[str, str] = {}
+    caches: dict[str, dict] = {}
+    for config in sorted(Path(root).glob("*/config.json")):
+        try:
+            ev = json.loads(config.read_text())["identity"]["eval"]
+            cell = Cell(ev["method"], ev["task"], ev["split"])
+            kwargs = dict(ev.get("method_kwargs") or {})
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        if cell.name != config.parent.name or ev["method"] not in list_methods():
+            continue
+        try:
+            cfg = BenchmarkConfig(str(root), (cell.method,), (cell.task,), (cell.split,),
+                                  method_kwargs={cell.method: kwargs} if kwargs else {})
+        except ConfigError:
+            continue
+        why = stale_reason(cfg, cell, caches.setdefault(json.dumps(kwargs, sort_keys=True, default=str), {}),
+                           keys=("method_config", "benchmark_version"))
+        if why:
+            out[str(config.parent)] = why
+    return out
 
 
 def _cant_run_errors() -> tuple[type, ...]:
