@@ -151,24 +151,19 @@ def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None
     stale = stale or {}
     labels = {}
     for method, g in df.groupby("method"):
-        fresh = g[~g["folder"].isin(list(stale))]
-        ids = list(dict.fromkeys(fresh["config_id"] if len(fresh) else g["config_id"]))
+        ids = list(dict.fromkeys(g["config_id"]))
+        fresh_ids = set(g.loc[~g["folder"].isin(list(stale)), "config_id"])
+        if len(fresh_ids) == 1:  # one current config: its row, which the stale folders join
+            labels.update({(method, cid): method for cid in ids})
+            continue
         for cid in ids:
             labels[(method, cid)] = method if len(ids) == 1 else f"{method} @{cid}"
-        if len(fresh) and len(ids) == 1:
-            for cid in set(g["config_id"]) - set(ids):
-                labels[(method, cid)] = method
-        else:
-            for cid in dict.fromkeys(g["config_id"]):
-                labels.setdefault((method, cid), f"{method} @{cid}")
-            ids = list(dict.fromkeys(g["config_id"]))
-        if len(ids) > 1:
-            first = g[g["config_id"] == ids[0]].iloc[0]
-            for cid in ids[1:]:
-                other = g[g["config_id"] == cid].iloc[0]
-                warnings.append(f"{method}: {first['folder']} and {other['folder']} ran with different configs "
-                                f"(differ in {', '.join(_differences(first['config_key'], other['config_key']))}); "
-                                f"shown as separate rows")
+        first = g[g["config_id"] == ids[0]].iloc[0]
+        for cid in ids[1:]:
+            other = g[g["config_id"] == cid].iloc[0]
+            warnings.append(f"{method}: {first['folder']} and {other['folder']} ran with different configs "
+                            f"(differ in {', '.join(_differences(first['config_key'], other['config_key']))}); "
+                            f"shown as separate rows")
     df["row"] = [labels[(m, c)] for m, c in zip(df["method"], df["config_id"])]
     df["stale"] = [stale.get(f, "") for f in df["folder"]]
     for (row, sp, t), g in df.groupby(["row", "split", "task"]):

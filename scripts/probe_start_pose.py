@@ -1,11 +1,8 @@
-"""How well the observation-side start-pose check (methods/start_pose.py) predicts the executor's
-refusal of a support start pose in contact (tasks/support_execution.py), per task.
+"""Per task, how well the observation-side start-pose check predicts the executor's refusal of a
+support start pose in contact (a3d_bench/eval/start_pose_probe.py says how it is measured).
 
-For `--episodes` resets of each task, `--candidates` support candidates on the observed base cloud
-(half along the point's normal tilted up to 45 deg, half a random upper-hemisphere direction; the
-orientation as the methods complete it) are judged by the check and then placed in the real scene
-(one physics step at the start pose, the state restored after each). Prints, per task, how many the
-executor refused, how many of those the check caught, and how many accepted poses it blocked.
+Prints one JSON line per task: how many candidates the scene refused, how many of those the check
+caught, how many accepted poses it blocked, and the agreement.
 
 Usage: python scripts/probe_start_pose.py [--tasks screw,push,pull,pickup] [--episodes 4]
        [--candidates 60] [--margin 0.0]
@@ -15,45 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 
-import numpy as np
-
-from a3d_bench.eval.runner import make_env
-from a3d_bench.methods.start_pose import start_pose_clear
-from a3d_bench.tasks.support import SupportAction, rotations_from_axes, rotations_from_directions
-
-
-def candidate_actions(obs, rng, n: int) -> tuple[np.ndarray, np.ndarray]:
-    base = obs.base_points
-    idx = rng.integers(0, len(base), n)
-    p, nrm = base[idx, :3].astype(np.float64), base[idx, 3:6].astype(np.float64)
-    d = rng.normal(size=(n, 3))
-    d[:, 2] = np.abs(d[:, 2])
-    half = n // 2
-    d[:half] = nrm[:half] + np.tan(np.deg2rad(rng.uniform(0, 45, half)))[:, None] * rng.normal(size=(half, 3)) / np.sqrt(3)
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    if obs.task == "pickup":
-        radial = p - base[:, :3].mean(0)
-        radial[:, 2] = 0.0
-        return p, rotations_from_axes(d, radial)
-    return p, rotations_from_directions(d)
-
-
-def probe_task(task: str, episodes: int, candidates: int, margin: float, seed: int = 0) -> dict:
-    env = make_env(task, "train")
-    u = env.unwrapped
-    rng = np.random.default_rng(seed)
-    pred, truth = [], []
-    for e in range(episodes):
-        obs, _ = env.reset(seed=seed + e)
-        p, R = candidate_actions(obs, rng, candidates)
-        cloud = obs.points[:, :, :3].reshape(-1, 3)
-        pred.append(start_pose_clear(cloud, p, R, u.cfg.support_clearance, u.support_finger_start, margin))
-        truth.append(np.array([bool(u.start_pose_refusal(SupportAction(p[i], R[i]))) for i in range(len(p))]))
-    env.close()
-    clear, refused = np.concatenate(pred), np.concatenate(truth)
-    return {"task": task, "candidates": int(len(clear)), "refused": int(refused.sum()),
-            "refused_caught": int((refused & ~clear).sum()), "accepted_blocked": int((~refused & ~clear).sum()),
-            "agreement": round(float(np.mean(clear != refused)), 3)}
+from a3d_bench.eval.start_pose_probe import probe_task
 
 
 def main() -> None:

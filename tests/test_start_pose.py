@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from a3d_bench.eval.runner import make_env
+from a3d_bench.eval.start_pose_probe import probe_task
 from a3d_bench.methods import make_method
-from a3d_bench.methods.start_pose import start_pose_clear
 from a3d_bench.sim.gripper_shape import gripper_pieces
-from a3d_bench.tasks.support import (SupportAction, rotation_from_axes, rotation_from_direction,
-                                     rotations_from_axes, rotations_from_directions)
+from a3d_bench.tasks.support import (rotation_from_axes, rotation_from_direction, rotations_from_axes,
+                                     rotations_from_directions)
 
 
 def finger_positions(u) -> dict[str, np.ndarray]:
@@ -63,32 +63,14 @@ def test_pickup_grasp_fingers_straddle_the_wall(pickup_env):
 
 @pytest.mark.parametrize("task", ["pickup", "push"])
 def test_start_pose_check_agrees_with_the_executor(task):
-    """Random candidates on the observed cloud: the check from the observation and the scene's own
-    refusal agree on at least 90 % (measured 95 % pick-up, 100 % push, scripts/probe_start_pose.py),
-    and the check blocks at least 80 % of the poses the scene refuses (the rest touch surfaces the
+    """scripts/probe_start_pose.py's draw at small size: the check from the observation and the
+    scene's own refusal agree on at least 90 % (measured on 4 x 60: 93 % pick-up, 99 % push), and
+    the check blocks at least 80 % of the poses the scene refuses (the rest touch surfaces the
     cameras do not see)."""
-    env = make_env(task, "train")
-    u = env.unwrapped
-    rng = np.random.default_rng(1)
-    obs, _ = env.reset(seed=0)
-    base = obs.base_points
-    idx = rng.integers(0, len(base), 40)
-    p = base[idx, :3].astype(np.float64)
-    d = base[idx, 3:6] + rng.normal(scale=0.5, size=(40, 3))
-    d[:, 2] = np.abs(d[:, 2])
-    if task == "pickup":
-        radial = p - base[:, :3].mean(0)
-        radial[:, 2] = 0.0
-        R = rotations_from_axes(d, radial)
-    else:
-        R = rotations_from_directions(d)
-    clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, R, u.cfg.support_clearance,
-                             u.support_finger_start)
-    refused = np.array([bool(u.start_pose_refusal(SupportAction(p[i], R[i]))) for i in range(40)])
-    env.close()
-    assert 5 <= refused.sum() <= 35, refused.sum()  # the draw holds both kinds
-    assert np.mean(clear != refused) >= 0.9
-    assert (refused & ~clear).sum() >= 0.8 * refused.sum()
+    r = probe_task(task, episodes=1, candidates=40)
+    assert 5 <= r["refused"] <= 35, r  # the draw holds both kinds
+    assert r["agreement"] >= 0.9, r
+    assert r["refused_caught"] >= 0.8 * r["refused"], r
 
 
 def test_a3d_start_check_picks_only_startable_supports():

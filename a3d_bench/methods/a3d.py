@@ -23,9 +23,7 @@ import torch
 from ..digest import sha256_file
 from ..models.inputs import observation_inputs
 from ..models.pointnet2 import fuse_batchnorm
-from ..tasks.support import SupportAction, make_action, rotation_from_axes, rotations_from_axes, \
-    rotations_from_directions
-from .base import Decision, SupportMethod
+from .base import Decision, SupportMethod, protocol_action, protocol_rotations
 from .registry import register_method
 from .start_pose import start_pose_clear
 
@@ -84,39 +82,26 @@ class A3DSupport(SupportMethod):
         out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
                                 use_context=self.use_context, generator=self.generator)
         cloud = x["points"][0, :, :3] + x["center"][0]
-        best = self._best_startable(obs, cloud, out) if self.start_check else 0
-        i = int(out["candidate_idx"][0, best]) if self.start_check else int(out["point_idx"][0])
-        d = (out["candidate_dir"][0, best] if self.start_check else out["direction"][0]).numpy().astype(np.float64)
-        p = cloud[i].numpy().astype(np.float64)
-        if obs.task == "pickup":
-            action = SupportAction(p, rotation_from_axes(d, self._radial(obs, p[None])[0]))
-        else:
-            action = make_action(p, d)
-        return Decision(action, scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
+        p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)  # (C, 3): every candidate
+        d = out["candidate_dir"][0].numpy().astype(np.float64)
+        scores = out["candidate_score"][0].clone()
+        if self.start_check:
+            scores[~torch.as_tensor(self._startable(obs, p, d))] = -torch.inf
+        best = int(scores.argmax())  # unchecked: the model's own choice (decide's best)
+        return Decision(protocol_action(obs, p[best], d[best]),
+                        scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
                         candidates=cloud[out["top_points"][0]].numpy())
 
     @staticmethod
-    def _radial(obs, p: np.ndarray) -> np.ndarray:
-        """(C, 3) horizontal directions from the base's centroid: pick-up's finger axis."""
-        radial = p - obs.base_points[:, :3].mean(axis=0)
-        radial[:, 2] = 0.0
-        return radial
-
-    def _best_startable(self, obs, cloud: torch.Tensor, out: dict) -> int:
-        """Index (into the candidates) of the best-scored one whose start pose is clear, or of the best
-        one if none is (the attempt is then refused, as without the check)."""
+    def _startable(obs, p: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """(C,) bool: the candidates whose start pose is clear, or all of them if none is (the best
+        one is then tried and refused, as without the check)."""
         from ..tasks import ENV_CLASSES
 
         env_cls = ENV_CLASSES[obs.task]
-        p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)
-        d = out["candidate_dir"][0].numpy().astype(np.float64)
-        R = rotations_from_axes(d, self._radial(obs, p)) if obs.task == "pickup" else rotations_from_directions(d)
-        clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, R,
+        clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, protocol_rotations(obs, p, d),
                                  env_cls.default_config.support_clearance, env_cls.support_finger_start)
-        scores = out["candidate_score"][0].clone()
-        if clear.any():
-            scores[~torch.as_tensor(clear)] = -torch.inf
-        return int(scores.argmax())
+        return clear if clear.any() else np.ones_like(clear)
 
     @staticmethod
     def _scores_on_cloud(obs, x, aff: torch.Tensor) -> np.ndarray:

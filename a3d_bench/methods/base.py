@@ -1,4 +1,5 @@
-"""The method interface: observation + interaction context -> support action (+ optional per-point scores)."""
+"""The method interface: observation + interaction context -> support action (+ optional per-point
+scores), and the protocol's completion of an orientation from a support point and direction."""
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
@@ -7,7 +8,38 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..tasks.observation import Observation
-from ..tasks.support import SupportAction
+from ..tasks.support import SupportAction, rotation_from_axes, rotation_from_direction, rotations_from_axes, \
+    rotations_from_directions
+
+
+def _fingers_radial(task: str) -> bool:
+    from ..tasks import ENV_CLASSES  # lazily: the envs import ManiSkill
+
+    return ENV_CLASSES[task].support_fingers_radial
+
+
+def _radial(obs: Observation, points: np.ndarray) -> np.ndarray:
+    """(C, 3) horizontal directions from the base's observed centroid to the points."""
+    radial = np.asarray(points, dtype=np.float64) - obs.base_points[:, :3].mean(axis=0)
+    radial[:, 2] = 0.0
+    return radial
+
+
+def protocol_action(obs: Observation, point, direction) -> SupportAction:
+    """The support action at p_sp = point approached from `direction`, its orientation completed as
+    the protocol defines: roll 0, or, on a task whose support grasps across a wall (pick-up's
+    `support_fingers_radial`), the fingers opening along the radial from the base's centroid."""
+    p = np.asarray(point, dtype=np.float64)
+    if _fingers_radial(obs.task):
+        return SupportAction(p, rotation_from_axes(direction, _radial(obs, p[None])[0]))
+    return SupportAction(p, rotation_from_direction(direction))
+
+
+def protocol_rotations(obs: Observation, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(C, 3, 3): `protocol_action`'s orientations for many candidates at once."""
+    if _fingers_radial(obs.task):
+        return rotations_from_axes(directions, _radial(obs, points))
+    return rotations_from_directions(directions)
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,8 @@ import numpy as np
 import torch
 
 from ..digest import sha256_file
-from ..tasks.support import make_action
 from .a3d import CHECKPOINT_DIR
-from .base import Decision, SupportMethod
+from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 
 
@@ -26,6 +25,7 @@ from .registry import register_method
 class DP3Support(SupportMethod):
     name = "dp3"
     arg_ranges = {"steps": (1, 1000)}
+    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, steps: int | None = None):
         self.checkpoint, self.seed = checkpoint, int(seed)
@@ -67,7 +67,7 @@ class DP3Support(SupportMethod):
         d = d / np.linalg.norm(d)
         if d[2] < 0:
             d[2] = -d[2]
-        return Decision(make_action(cloud[i], d), candidates=np.asarray([cloud[i]], dtype=np.float64))
+        return Decision(protocol_action(obs, cloud[i], d), candidates=np.asarray([cloud[i]], dtype=np.float64))
 
     def config(self) -> dict:
         c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,

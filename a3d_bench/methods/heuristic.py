@@ -16,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import quat_to_mat
-from ..tasks.support import SupportAction, make_action, rotation_from_axes
-from .base import Decision, SupportMethod
+from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -95,11 +94,7 @@ class HeuristicSupport(SupportMethod):
         if not np.isfinite(score).any():
             return Decision(None)
         i = int(np.argmax(score))
-        action = make_action(xyz[i], dirs[i])
-        if obs.task == "pickup":  # fingers across the wall: open along the radial direction
-            radial = xyz[i] - xyz.mean(axis=0)
-            radial[2] = 0.0
-            action = SupportAction(np.asarray(xyz[i], dtype=np.float64), rotation_from_axes(dirs[i], radial))
+        action = protocol_action(obs, xyz[i], dirs[i])  # pick-up: fingers across the wall
         finite = np.isfinite(score)
         vis = np.zeros(len(score))
         if finite.any():

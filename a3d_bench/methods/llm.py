@@ -26,8 +26,8 @@ from ..llm.client import ChatClient, Endpoint, LLMRequestError
 from ..llm.parse import AnswerError, parse_answer
 from ..llm.prompt import VIEW_ORDER, build_prompt
 from ..llm.views import ViewCameras, pixel_to_point
-from ..tasks.support import InvalidAction, make_action
-from .base import Decision, SupportMethod
+from ..tasks.support import InvalidAction
+from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 
 
@@ -45,6 +45,7 @@ class LLMGuidedSupport(SupportMethod):
     needs_env = True  # renders its own views; never reads the env's privileged state
     arg_ranges = {"width": (64, 1920), "height": (64, 1080), "timeout": (0.1, None), "retries": (0, 10),
                   "budget": (1, None), "snap_tolerance": (0.0, None)}
+    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
 
     def __init__(self, seed: int = 0, width: int = 640, height: int = 360, timeout: float = 60.0, retries: int = 3,
                  budget: int = 1000, snap_tolerance: float = 0.02, cache: str | None = None):
@@ -91,7 +92,7 @@ class LLMGuidedSupport(SupportMethod):
             where = "no surface" if not np.isfinite(dist) else f"a surface {dist * 100:.1f} cm from the base part"
             return self._fail("off_object", f"pixel (row {a.row}, col {a.col}) of the {view.name} view shows {where}")
         p = obs.base_points[i]
-        return Decision(make_action(p[:3], p[3:6]), candidates=p[None, :3].astype(np.float64),
+        return Decision(protocol_action(obs, p[:3], p[3:6]), candidates=p[None, :3].astype(np.float64),
                         record=dict(self.last_record))
 
     def _fail(self, reason: str, message: str) -> Decision:

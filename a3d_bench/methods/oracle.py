@@ -10,8 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..tasks.support import make_action
-from .base import Decision, SupportMethod
+from .base import Decision, SupportMethod, protocol_action
 from .heuristic import heuristic_scores, tilt_up
 from .random import perturb_direction
 from .registry import register_method
@@ -22,6 +21,7 @@ class OracleSupport(SupportMethod):
     name = "oracle"
     arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None)}
     needs_env = True
+    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
 
     def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16):
         self.seed, self.n_random, self.n_heuristic, self.n_spread = seed, n_random, n_heuristic, n_spread
@@ -34,16 +34,16 @@ class OracleSupport(SupportMethod):
         pts = obs.base_points.astype(np.float64)
         out = []
         for i in self.rng.integers(len(pts), size=self.n_random):
-            out.append(make_action(pts[i, :3], perturb_direction(pts[i, 3:6], 30.0, self.rng)))
+            out.append(protocol_action(obs, pts[i, :3], perturb_direction(pts[i, 3:6], 30.0, self.rng)))
         score, dirs = heuristic_scores(obs)
         order = np.argsort(-score)
         top = [i for i in order[: max(1, 4 * self.n_heuristic)] if np.isfinite(score[i])]
         for k, i in enumerate(top[:: max(1, len(top) // max(1, self.n_heuristic))][: self.n_heuristic]):
             d = dirs[i] if k == 0 else perturb_direction(dirs[i], 20.0, self.rng)
-            out.append(make_action(pts[i, :3], d))
+            out.append(protocol_action(obs, pts[i, :3], d))
         spread = pts[: self.n_spread]  # the cloud is in farthest-point order: a prefix is spread out
         for p, d in zip(spread[:, :3], tilt_up(spread[:, 3:6], 45.0)):
-            out.append(make_action(p, d))
+            out.append(protocol_action(obs, p, d))
         return out
 
     def act(self, obs, context, env=None) -> Decision:

@@ -9,6 +9,8 @@ cameras can show, not all of them; a pose it passes may still be refused.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import torch
 
@@ -18,20 +20,26 @@ from ..sim.support_gripper import TCP_OFFSET
 TABLE_TOP_Z = 0.0  # the table's top face (world z), where every part rests
 
 
+@lru_cache(maxsize=8)
+def _piece_tensors(finger: float, margin: float):
+    """The gripper's vertices, its bounding box grown by `margin` and each convex piece's planes
+    (normals, offsets + margin), built once per finger opening (every decision asks again)."""
+    pieces = gripper_pieces(finger)
+    verts = np.concatenate([p.vertices for p in pieces])
+    lo, hi = torch.as_tensor(verts.min(0) - margin), torch.as_tensor(verts.max(0) + margin)
+    return verts, lo, hi, tuple((torch.tensor(p.normals), torch.tensor(p.offsets + margin)) for p in pieces)
+
+
 def start_pose_clear(cloud_xyz: np.ndarray, points: np.ndarray, rotations: np.ndarray, clearance: float,
                      finger: float, margin: float = 0.0, chunk: int = 512) -> np.ndarray:
     """(C,) bool: True where the gripper at candidate c's start pose holds no cloud point (within
     `margin` m of a piece) and stays above the table. cloud_xyz (N, 3); points (C, 3) p_sp;
     rotations (C, 3, 3) R (hand frame in the world); `finger` the fingers' opening (m)."""
-    pieces = gripper_pieces(float(finger))
-    verts = np.concatenate([p.vertices for p in pieces])
-    lo, hi = verts.min(0) - margin, verts.max(0) + margin
+    verts, lo_t, hi_t, planes = _piece_tensors(float(finger), float(margin))
     R = np.asarray(rotations, dtype=np.float64)
     hand = np.asarray(points, dtype=np.float64) - (clearance + TCP_OFFSET) * R[:, :, 2]
     clear = (hand[:, 2] + np.einsum("cj,vj->cv", R[:, 2], verts).min(1)) > TABLE_TOP_Z  # row 2 of R @ v
     cloud = torch.as_tensor(np.asarray(cloud_xyz, dtype=np.float64))
-    lo_t, hi_t = torch.as_tensor(lo), torch.as_tensor(hi)
-    planes = [(torch.tensor(p.normals), torch.tensor(p.offsets + margin)) for p in pieces]
     for s in range(0, len(R), chunk):
         Rc, hc = torch.as_tensor(R[s:s + chunk]), torch.as_tensor(hand[s:s + chunk])
         q = torch.einsum("cni,cij->cnj", cloud[None] - hc[:, None], Rc)  # points in each hand frame

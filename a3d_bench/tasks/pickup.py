@@ -39,6 +39,7 @@ class PickUpEnv(A3DSupportEnv):
     default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
     default_op_speed = 0.1  # m/s
     support_finger_start = OPEN  # the support approaches with open fingers and closes them on the object
+    support_fingers_radial = True  # a rim grasp: one finger inside the wall, one outside
     hidden_prior = (
         HiddenParam("com_offset", 0.0, 0.0, 0.9, doc="horizontal centre-of-mass shift / half-extent"),
         HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),

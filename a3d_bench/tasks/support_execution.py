@@ -24,6 +24,7 @@ START_CONTACT_N = 1e-3  # a start pose with more contact force than this is refu
 class SupportGripperExecution:
     """Mixin: the support gripper's park pose, drive targets, contact sensing and approach."""
     support_finger_start = 0.0  # finger opening (m) at the start pose: closed fingers press; pick-up opens them
+    support_fingers_radial = False  # True: the protocol opens the fingers across the wall (methods/base.py)
 
     def _park_gripper(self):
         self.support.robot.set_root_pose(GRIPPER_PARK)
