@@ -6,8 +6,11 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -168,6 +171,55 @@ def test_a_killed_benchmark_resumes_where_it_stopped(tmp_path):
     assert {f: f.stat().st_mtime_ns for f in stored} == stored, "stored episodes are kept, not re-run"
     assert all(cell_state(BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1), c) == "done"
                for c in BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1).cells())
+
+
+def alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has exited
+    except FileNotFoundError:
+        return False
+
+
+def children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            ppid = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        if ppid == pid and alive(int(stat.parent.name)):
+            out.append(int(stat.parent.name))
+    return out
+
+
+def test_a_killed_driver_leaves_no_worker_running(tmp_path):
+    """SIGKILL of the driver alone (a closed session) while its workers are inside an episode: they
+    and the progress queue's server exit within seconds (scale/parent_watch.py). Without the watch
+    a worker runs on to the end of its episode (an oracle decision simulates 40 candidates: tens
+    of seconds) and only then fails to report it."""
+    out = tmp_path / "b"
+    args = ["benchmark", "--methods", "oracle", "--tasks", "push", "--splits", "train,test", "--episodes", "5",
+            "--rounds", "1", "--workers", "2", "--out", str(out), "--quiet"]
+    driver = subprocess.Popen(CLI + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.time() + 240
+        while len(list(out.glob("*/config.json"))) < 2 and time.time() < deadline and driver.poll() is None:
+            time.sleep(0.5)
+        time.sleep(3.0)  # both workers are in their first episode
+        workers = children(driver.pid)
+        assert len(workers) >= 3, workers  # two cell workers and the queue's manager
+        driver.kill()
+        driver.wait(timeout=10)
+        t0 = time.time()
+        while any(alive(w) for w in workers) and time.time() < t0 + 30:
+            time.sleep(0.2)
+        waited = time.time() - t0
+        assert waited < 8, f"workers {[w for w in workers if alive(w)]} outlived the killed driver by {waited:.1f} s"
+    finally:
+        try:
+            os.killpg(driver.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
 
 
 def test_bad_benchmark_input_is_named(tmp_path):

@@ -137,9 +137,12 @@ def episode_rows(env, method, cfg: GenerateConfig, i: int) -> tuple[list[dict], 
 def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
     from ..eval.runner import make_env
     from ..faults import unit_written
+    from ..scale.parent_watch import die_with_parent
     from .samples import write_chunk
 
     import torch
+
+    die_with_parent()  # a killed driver leaves no orphan generating on; its chunks resume the next run
 
     torch.set_num_threads(1)  # one core per worker: torch's default pool oversubscribes the machine
     cfg = GenerateConfig(**cfg_dict)

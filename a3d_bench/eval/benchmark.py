@@ -21,6 +21,7 @@ import shutil
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import asdict, dataclass, field
+from multiprocessing.managers import SyncManager
 from pathlib import Path
 
 import pandas as pd
@@ -30,6 +31,7 @@ from .. import BENCHMARK_VERSION
 from ..methods import list_methods
 from ..parts.catalog import SPLIT_NAMES
 from ..report import PAPER_ROWS, TASK_ORDER, flatten
+from ..scale.parent_watch import die_with_parent
 from ..tasks.config import ConfigError
 from .results_store import write_atomic
 
@@ -312,7 +314,8 @@ def _run_on_ray(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[
 
 def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[dict]:
     ctx = mp.get_context("spawn")
-    manager = ctx.Manager()
+    manager = SyncManager(ctx=ctx)
+    manager.start(die_with_parent)  # the workers and the queue's server end with a killed driver
     q = manager.Queue()
     total = len(todo) * cfg.episodes * cfg.rounds
     overall = tqdm(total=total, desc=f"benchmark ({len(todo)} cells)", unit="ep", position=0, disable=not progress)
@@ -320,7 +323,8 @@ def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[di
     free_positions = list(range(1, cfg.workers + 1))
     rows: list[dict] = []
     try:
-        with ProcessPoolExecutor(max_workers=min(cfg.workers, len(todo)), mp_context=ctx) as pool:
+        with ProcessPoolExecutor(max_workers=min(cfg.workers, len(todo)), mp_context=ctx,
+                                 initializer=die_with_parent) as pool:
             futures = {pool.submit(_run_cell, asdict(cfg), c, q): c for c in todo}
             pending = set(futures)
             while pending:
