@@ -14,16 +14,19 @@ from a3d_bench.methods.heuristic import heuristic_scores
 from a3d_bench.tasks.support import make_action
 
 # tolerances: PhysX keeps solver warm-start history across set_state_dict, which is not part of the
-# state; after a whole attempt plus the tool's re-grasp we measured 0.12 mm on a 7 mm translation
-NUMERIC = {"goal_completion": 0.01, "translation": 5e-4, "rotation": 0.05, "yaw": 0.05,
-           "max_translation": 5e-4, "max_rotation": 0.05, "reward": 0.01}
+# state; after a whole attempt plus the tool's re-grasp we measured 0.12 mm on a 7 mm translation,
+# and on a fresh install of 2026-12-16 0.059 deg on a 0.76 deg rotation (m: 1.02e-3). A restore that
+# leaked the unsupported attempt would differ by its displacement: > 2 cm or > 5 deg.
+NUMERIC = {"goal_completion": 0.01, "translation": 5e-4, "rotation": 0.1, "yaw": 0.1,
+           "max_translation": 5e-4, "max_rotation": 0.1, "reward": 0.01}
+M_ATOL = 2e-3
 
 
 def _same_attempt(a, b) -> None:
     assert (a.valid, a.reason, a.success) == (b.valid, b.reason, b.success), (a.summary(), b.summary())
     for k, tol in NUMERIC.items():
         assert abs(getattr(a, k) - getattr(b, k)) < tol, (k, getattr(a, k), getattr(b, k))
-    assert np.allclose(a.m, b.m, atol=1e-3)
+    assert np.allclose(a.m, b.m, atol=M_ATOL)
 
 
 def test_restore_undoes_an_attempt_that_moved_the_base():
