@@ -39,8 +39,24 @@ def config_key(config: dict) -> dict:
     if task in ENV_CLASSES:
         default = json.loads(json.dumps(ENV_CLASSES[task].default_config.to_dict(), default=str))
         cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
-    return {"task_overrides": cfg, "method_config": _shipped_checkpoint_as_default(ident.get("method_config"), task),
+    method_config = _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task),
+                                                 (ident.get("eval") or {}).get("method"), task)
+    return {"task_overrides": cfg, "method_config": method_config,
             "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version")}
+
+
+def _current_revision_as_default(method_config, method, task):
+    """A method's revisions count per task (the heuristic is at 2 on pick-up, 1 elsewhere): a cell at
+    its task's current revision reads "current", so that the count does not split the method into
+    rows; an older one keeps its number, another experiment. A cell stored before revisions existed
+    has none: revision 1, as the stale check reads it."""
+    from .methods import registry
+
+    if not isinstance(method_config, dict):
+        return method_config
+    revision = method_config.get("revision", 1)
+    current = registry.method_revision(str(method), str(task))
+    return {**method_config, "revision": "current" if revision == current else revision}
 
 
 def _shipped_checkpoint_as_default(method_config, task):

@@ -131,6 +131,25 @@ def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatc
     assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
 
 
+def test_revisions_count_per_task_and_do_not_split_a_methods_row(bench, monkeypatch):
+    """The heuristic is at revision 2 on pick-up and 1 elsewhere: cells at their task's current
+    revision share the method's row key; a cell of an older revision does not."""
+    from a3d_bench.methods.random import RandomSupport
+    from a3d_bench.report import config_key
+    from a3d_bench.tasks import ENV_CLASSES
+
+    screw = json.loads((bench[0] / "screw-train-random" / "config.json").read_text())
+    push = json.loads(json.dumps(screw))
+    push["identity"]["eval"]["task"] = "push"
+    push["identity"]["task_config"] = json.loads(json.dumps(ENV_CLASSES["push"].default_config.to_dict(), default=str))
+    monkeypatch.setattr(RandomSupport, "revisions", {"push": 2})
+    push["identity"]["method_config"]["revision"] = 2
+    del screw["identity"]["method_config"]["revision"]  # stored before revisions existed: 1
+    assert config_key(screw) == config_key(push)
+    push["identity"]["method_config"]["revision"] = 1
+    assert config_key(screw) != config_key(push)
+
+
 def test_publish_writes_the_papers_table(bench, tmp_path):
     out = bench[0]
     values = paper_values(out)

@@ -82,6 +82,12 @@ def list_methods() -> list[str]:
     return sorted(_METHODS)
 
 
+def method_revision(name: str, task: str) -> int | None:
+    """The revision `name` runs at on `task` now (SupportMethod.revisions), None for an unknown method."""
+    factory = _METHODS.get(name)
+    return None if factory is None else getattr(factory, "revisions", {}).get(task, 1)
+
+
 def make_method(name: str, **kwargs: Any) -> SupportMethod:
     check_method_args(name, kwargs)
     return _METHODS[name](**kwargs)
