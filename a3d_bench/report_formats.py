@@ -66,7 +66,7 @@ def _md(cells: pd.DataFrame, values: PaperValues, legend: str) -> str:
 def _stale_notes(values: PaperValues) -> str:
     if not values.stale:
         return ""
-    lines = [f"-{STALE_MARK.strip()} stale: made with another revision or config of the method than would run now "
+    lines = [f"- {STALE_MARK.strip()} stale: made with another revision or config of the method than would run now "
              f"(`a3d-bench benchmark --rerun-stale` re-runs it):"]
     lines += [f"  - {r} {c}: {why}" for (r, c), why in sorted(values.stale.items())]
     return "\n".join(lines)
