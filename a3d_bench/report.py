@@ -49,12 +49,13 @@ def _current_revision_as_default(method_config, method, task):
     """A method's revisions count per task (the heuristic is at 2 on pick-up, 1 elsewhere): a cell at
     its task's current revision reads "current", so that the count does not split the method into
     rows; an older one keeps its number, another experiment. A cell stored before revisions existed
-    has none: revision 1, as the stale check reads it."""
+    has none: methods.base.stored_revision reads it, as the stale check does."""
     from .methods import registry
+    from .methods.base import stored_revision
 
     if not isinstance(method_config, dict):
         return method_config
-    revision = method_config.get("revision", 1)
+    revision = stored_revision(method_config)
     current = registry.method_revision(str(method), str(task))
     return {**method_config, "revision": "current" if revision == current else revision}
 

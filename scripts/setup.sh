@@ -2,7 +2,8 @@
 # Idempotent set-up for a fresh Debian 12 machine: the Vulkan software renderer (only when
 # no GPU Vulkan driver exists), a virtualenv in .venv, torch (CPU build unless one is
 # already importable or TORCH_SPEC overrides it) and the package with its dev and ray extras
-# (the tests run the Ray backend on a local head).
+# (the tests run the Ray backend on a local head), at the exact versions of constraints.txt (the
+# ranges in pyproject.toml say what works; the constraints say what the published results ran on).
 # A second run with nothing changed takes about a second (stamp file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,7 +35,7 @@ fi
 
 [ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
 stamp="$VENV/.a3d-setup-stamp"
-want=$(cat pyproject.toml scripts/setup.sh | sha256sum | cut -c1-16)
+want=$(cat pyproject.toml constraints.txt scripts/setup.sh | sha256sum | cut -c1-16)
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
   exit 0
 fi
@@ -44,5 +45,5 @@ if ! "$VENV/bin/python" -c "import torch" 2>/dev/null; then
   "$VENV/bin/python" -m pip install -q "$TORCH_SPEC"
 fi
 echo "[setup] installing a3d-bench and its dependencies into $VENV"
-"$VENV/bin/python" -m pip install -q -e ".[dev,ray]"
+"$VENV/bin/python" -m pip install -q -e ".[dev,ray]" -c constraints.txt
 echo "$want" > "$stamp"

@@ -19,8 +19,7 @@ from a3d_bench.models.inputs import index_inputs
 from a3d_bench.training.checkpoint import CheckpointError, load_model, read_checkpoint, save_checkpoint
 from a3d_bench.training.prepared import context_arrays, prepare
 from a3d_bench.training.train import TrainConfig, train
-
-SMALL = dict(n_points=256, top_k=8, proposals=6, aff_points=8, aff_directions=8, aff_topk=3)
+from sizes import SMALL_A3D as SMALL
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +33,7 @@ def trained(tiny_dataset, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("run")
     cfg = TrainConfig(str(tiny_dataset), str(out), steps=(40, 40, 40), batch_size=16, val_fraction=0.0,
                       val_every=20, checkpoint_every=10)
-    train(A3DConfig(**SMALL), cfg, progress=False)
+    train(A3DConfig.from_dict(SMALL), cfg, progress=False)
     return out
 
 
@@ -121,7 +120,7 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
     with pytest.raises(CheckpointError, match="trained for task 'screw', not 'push'"):
         load_model(trained / "model.pt", task="push")
     with pytest.raises(CheckpointError, match="n_points"):
-        load_model(trained / "model.pt", expect=A3DConfig(**{**SMALL, "n_points": 512}))
+        load_model(trained / "model.pt", expect=A3DConfig.from_dict({**SMALL, "n_points": 512}))
     ck = read_checkpoint(trained / "model.pt")
     ck["dataset"] = {**ck["dataset"], "schema_version": "2.0"}
     save_checkpoint(tmp_path / "future.pt", {k: v for k, v in ck.items() if k not in ("format", "format_version")})
@@ -137,18 +136,18 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
     with pytest.raises(DatasetError, match="for task 'screw'"):
         prepare(tiny_dataset, A3DConfig(task="push"))
     with pytest.raises(CheckpointError, match="different model config"):  # resume with another architecture
-        train(A3DConfig(**{**SMALL, "n_points": 128}), TrainConfig(str(tiny_dataset), str(trained)), progress=False)
+        train(A3DConfig.from_dict({**SMALL, "n_points": 128}), TrainConfig(str(tiny_dataset), str(trained)), progress=False)
 
 
 def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
     from a3d_bench.faults import KILL_AFTER_ENV
 
-    steps, mcfg = (6, 12, 6), A3DConfig(**SMALL)
+    steps, mcfg = (6, 12, 6), A3DConfig.from_dict(SMALL)
     ref = tmp_path / "ref"
     train(mcfg, TrainConfig(str(tiny_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
     run = tmp_path / "run"
     code = (f"from a3d_bench.training.train import TrainConfig, train; from a3d_bench.models.config import A3DConfig; "
-            f"train(A3DConfig(**{SMALL!r}), TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, steps={steps!r}, "
+            f"train(A3DConfig.from_dict({SMALL!r}), TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, steps={steps!r}, "
             f"batch_size=8, checkpoint_every=3), False)")
     # checkpoints of this run: scoring step 3, then proposal steps 3 and 6: killed right after the third
     p = subprocess.run([sys.executable, "-c", code], start_new_session=True, env={**os.environ, KILL_AFTER_ENV: "3"})
@@ -286,16 +285,16 @@ def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_dataset, tmp_pa
     raw[len(raw) // 2] ^= 0xFF
     (flipped / "data.h5").write_bytes(bytes(raw))
     with pytest.raises(DatasetError, match="failed verification: .*sha256"):
-        train(A3DConfig(**SMALL), TrainConfig(str(flipped), str(tmp_path / "run1"), steps=(1, 1, 1)), progress=False)
+        train(A3DConfig.from_dict(SMALL), TrainConfig(str(flipped), str(tmp_path / "run1"), steps=(1, 1, 1)), progress=False)
     card_only = tmp_path / "card" / "a3d-screw-train" / "1.0.0"
     shutil.copytree(tiny_dataset, card_only)
     (card_only / "data.h5").unlink()
     with pytest.raises(DatasetError, match="no data.h5 .*rebuild it with the command"):
-        train(A3DConfig(**SMALL), TrainConfig(str(card_only), str(tmp_path / "run2"), steps=(1, 1, 1)), progress=False)
+        train(A3DConfig.from_dict(SMALL), TrainConfig(str(card_only), str(tmp_path / "run2"), steps=(1, 1, 1)), progress=False)
     with pytest.raises(ConfigError, match="untrained model"):
         TrainConfig(str(tiny_dataset), str(tmp_path / "run3"), steps=(0, 0, 0))
     with pytest.raises(ConfigError, match="leaves no validation rows"):
-        train(A3DConfig(**SMALL), TrainConfig(str(tiny_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
+        train(A3DConfig.from_dict(SMALL), TrainConfig(str(tiny_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
                                               val_fraction=0.01), progress=False)
 
 

@@ -17,8 +17,8 @@ from a3d_bench.training.augment import random_yaw, turn_inputs, yaw_matrices
 from a3d_bench.training.checkpoint import read_checkpoint
 from a3d_bench.training.prepared import prepare
 from a3d_bench.training.train import TrainConfig, train
+from sizes import SMALL_A3D as SMALL
 
-SMALL = dict(n_points=256, top_k=8, proposals=6, aff_points=8, aff_directions=8, aff_topk=3)
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +29,7 @@ def push_data(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def prepared(push_data, tmp_path_factory):
-    cfg = A3DConfig(task="push", **SMALL)
+    cfg = A3DConfig.from_dict({**SMALL, "task": "push"})
     return cfg, prepare(str(push_data), cfg, cache_dir=tmp_path_factory.mktemp("cache"), progress=False)
 
 
@@ -91,7 +91,7 @@ def test_training_with_yaw_augmentation_records_it(push_data, tmp_path):
         TrainConfig(str(push_data), str(tmp_path), steps=(1, 1, 1), augment_yaw=200)
     cfg = TrainConfig(str(push_data), str(tmp_path), steps=(6, 6, 6), batch_size=8, val_fraction=0.0,
                       val_every=3, checkpoint_every=3, augment_yaw=180.0)
-    train(A3DConfig(task="push", **SMALL), cfg, progress=False)
+    train(A3DConfig.from_dict({**SMALL, "task": "push"}), cfg, progress=False)
     ck = read_checkpoint(tmp_path / "model.pt")
     assert ck["train_config"]["augment_yaw"] == 180.0
 

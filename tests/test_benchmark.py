@@ -114,6 +114,7 @@ def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatc
     stored = json.loads(config.read_text())
     assert stored["identity"]["method_config"]["revision"] == 1
     del stored["identity"]["method_config"]["revision"]  # as cells stored before revisions read
+    stored["environment"]["numpy"] = "0.0"  # run on other packages: recorded, not another experiment
     config.write_text(json.dumps(stored))
     assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
     monkeypatch.setattr(RandomSupport, "revisions", {"screw": 2})

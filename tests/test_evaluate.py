@@ -29,6 +29,11 @@ def test_evaluate_writes_results_and_rerun(tmp_path):
     cfg = json.loads((out / "config.json").read_text())
     assert cfg["eval"]["method"] == "heuristic" and len(cfg["seeds"]) == 4
     assert cfg["task_config"]["support_stiffness"] == 1e4
+    from importlib.metadata import version
+
+    # the packages it ran on, so that a number that moved with an upgrade can be traced
+    assert cfg["environment"]["sapien"] == version("sapien") and cfg["environment"]["torch"] == version("torch")
+    assert "environment" not in cfg["identity"], "a package upgrade is recorded, it does not make a cell stale"
     eps = pd.read_csv(out / "episodes.csv")
     att = pd.read_csv(out / "attempts.csv")
     assert len(eps) == 4 and set(eps["round"]) == {0, 1}

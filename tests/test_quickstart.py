@@ -11,7 +11,8 @@ from pathlib import Path
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "quickstart.md"
 SMALL = [(r"--episodes \d+", "--episodes 1"), (r"--samples \d+", "--samples 30"), (r"--steps [\d,]+", "--steps 2,2,2"),
-         (r"--rounds \d+", "--rounds 1"), (r"--workers \d+", "--workers 1")]
+         (r"--rounds \d+", "--rounds 1"), (r"--workers \d+", "--workers 1"),
+         (r"--updates \d+", "--updates 1")]
 
 
 def blocks(kind: str) -> list[str]:

@@ -29,6 +29,7 @@ from tqdm.auto import tqdm
 
 from .. import BENCHMARK_VERSION
 from ..methods import list_methods
+from ..methods.base import stored_revision
 from ..parts.catalog import SPLIT_NAMES
 from ..report import PAPER_ROWS, TASK_ORDER, flatten
 from ..scale.parent_watch import die_with_parent
@@ -140,7 +141,7 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
                  keys: tuple[str, ...] = STALE_KEYS) -> str | None:
     """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
     A key the stored cell lacks (recorded before that key existed) is not a difference, except the
-    method's revision, which such a cell has at 1.
+    method's revision, which such a cell has at methods.base.FIRST_REVISION.
     `identities` caches current_identity per (method, task): both splits share it."""
     try:
         stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
@@ -157,7 +158,7 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
     if now is None:
         return None  # the method cannot be built here now: nothing to compare the stored cell with
     old = flatten({k: stored.get(k) for k in keys})
-    old.setdefault("method_config.revision", 1)  # cells stored before revisions existed: the first
+    old["method_config.revision"] = stored_revision(stored.get("method_config") or {})
     new = flatten(now)
     changed = sorted(k for k in old if k not in STALE_IGNORED and old[k] != new.get(k))
     if not changed:

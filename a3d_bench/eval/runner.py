@@ -22,6 +22,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .. import BENCHMARK_VERSION, __version__
+from ..environment import package_versions
 from ..faults import unit_written
 from ..results import write_tables
 from ..methods import list_methods, make_method
@@ -169,7 +170,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
         store = None
         if out is not None:
-            store = ResultsStore(Path(out), {**identity, "python": platform.python_version(), "seeds": seeds},
+            store = ResultsStore(Path(out), {**identity, "python": platform.python_version(),
+                                                 "environment": package_versions(), "seeds": seeds},
                                  identity, resume=resume, overwrite=overwrite)
         recorder = None
         if rerun is not None:

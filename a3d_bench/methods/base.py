@@ -12,6 +12,14 @@ from ..tasks.support import SupportAction, rotation_from_axes, rotation_from_dir
     rotations_from_directions
 
 
+FIRST_REVISION = 1  # a method's revision on a task it never changed on, and that of a cell stored before revisions
+
+
+def stored_revision(method_config: dict) -> int:
+    """The revision a stored cell's method config was made at (FIRST_REVISION when it has none)."""
+    return method_config.get("revision", FIRST_REVISION)
+
+
 def _fingers_radial(task: str) -> bool:
     from ..tasks import ENV_CLASSES  # lazily: the envs import ManiSkill
 
@@ -87,6 +95,11 @@ class SupportMethod(ABC):
     def config(self) -> dict:
         return {}
 
+    @classmethod
+    def revision_on(cls, task: str) -> int:
+        """The revision this method runs at on `task` now."""
+        return cls.revisions.get(task, FIRST_REVISION)
+
     def identity(self, task: str) -> dict:
         """What a stored result on `task` was made with: config() plus the task's revision."""
-        return {**self.config(), "revision": self.revisions.get(task, 1)}
+        return {**self.config(), "revision": self.revision_on(task)}

@@ -8,7 +8,7 @@ import types
 import typing
 from typing import Any, Callable
 
-from .base import SupportMethod
+from .base import FIRST_REVISION, SupportMethod
 
 _METHODS: dict[str, Callable[..., SupportMethod]] = {}
 
@@ -85,7 +85,9 @@ def list_methods() -> list[str]:
 def method_revision(name: str, task: str) -> int | None:
     """The revision `name` runs at on `task` now (SupportMethod.revisions), None for an unknown method."""
     factory = _METHODS.get(name)
-    return None if factory is None else getattr(factory, "revisions", {}).get(task, 1)
+    if factory is None:
+        return None
+    return factory.revision_on(task) if hasattr(factory, "revision_on") else FIRST_REVISION
 
 
 def make_method(name: str, **kwargs: Any) -> SupportMethod:
