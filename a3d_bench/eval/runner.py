@@ -11,7 +11,6 @@ Output folder (crash-safe and resumable: eval/results_store.py):
 from __future__ import annotations
 
 import json
-import platform
 import signal
 import threading
 from dataclasses import asdict, dataclass, field
@@ -170,8 +169,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
         store = None
         if out is not None:
-            store = ResultsStore(Path(out), {**identity, "python": platform.python_version(),
-                                                 "environment": package_versions(), "seeds": seeds},
+            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds},
                                  identity, resume=resume, overwrite=overwrite)
         recorder = None
         if rerun is not None:
