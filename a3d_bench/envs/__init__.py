@@ -1,2 +1,11 @@
-"""ManiSkill3 environments of a3d-bench, registered with `@register_env` on import."""
+"""Every ManiSkill3 env of a3d-bench, registered with Gymnasium on import (as `import mani_skill.envs`).
+
+The four task envs live in a3d_bench/tasks/ (one file per task: screw.py, push.py, pull.py,
+pickup.py, on the shared scene of tasks/base_env.py); this package adds the asset-check env
+`A3D-PartDrop-v1` (part_drop.py). `a3d_bench.tasks` itself stays light (task names, configs,
+actions, observations) and loads the env classes on first use of `ENV_CLASSES`.
+"""
+from ..tasks import ENV_CLASSES
 from . import part_drop  # noqa: F401
+
+ENV_IDS = tuple(cls.env_id for cls in ENV_CLASSES.values()) + ("A3D-PartDrop-v1",)

@@ -9,9 +9,10 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, fields, replace
 
+from ..tasks.registration import TASKS as TASK_ENV_IDS
 from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
 
-TASKS = ("screw", "push", "pull", "pickup")
+TASKS = tuple(TASK_ENV_IDS)
 # how an attempt's base displacement enters the context encoder (the model's E_disp input)
 DISPLACEMENTS = {
     "motion": 6,   # world-frame motion (the clouds' frame): translation / translation_scale, rotvec / rotation_scale

@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 import sapien
-from mani_skill.utils.registration import register_env
 
 from ..sim.builders import actor_pose
 from ..geometry import pose_to_mat, quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv
 from .config import TaskConfig
+from .registration import register_task
 from ..sim.builders import rigid_component
 from .coupling import ball_joint, remove_joint, set_kinematic_target
 from .hidden import BASE_HIDDEN, HiddenParam
@@ -32,10 +32,8 @@ from .hidden import BASE_HIDDEN, HiddenParam
 OPEN, CLOSED = 0.04, -0.01
 
 
-@register_env("A3D-PickUp-v2")  # no TimeLimit wrapper: an episode ends by its attempts (terminated)
+@register_task("pickup")  # registers TASKS["pickup"], without the TimeLimit wrapper
 class PickUpEnv(A3DSupportEnv):
-    task_category = "pickup"
-    env_id = "A3D-PickUp-v2"
     default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
     default_op_speed = 0.1  # m/s
     support_finger_start = OPEN  # the support approaches with open fingers and closes them on the object

@@ -21,23 +21,21 @@ from __future__ import annotations
 
 import numpy as np
 import sapien
-from mani_skill.utils.registration import register_env
 
 from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
 from .config import TaskConfig
+from .registration import register_task
 from .coupling import screw_joint, set_kinematic_target, set_twist_friction
 from .hidden import BASE_HIDDEN, HiddenParam
 
 GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free end
 
 
-@register_env("A3D-Screw-v2")  # no TimeLimit wrapper: an episode ends by its attempts (terminated)
+@register_task("screw")  # registers TASKS["screw"], without the TimeLimit wrapper
 class ScrewEnv(A3DSupportEnv):
-    task_category = "screw"
-    env_id = "A3D-Screw-v2"
     # the preload is the support model's bound: calibrated so that pressing alone does not win
     # across the hidden torque range (docs/results.md, benchmark v0.3)
     default_config = TaskConfig(support_preload=8.0)
