@@ -1,5 +1,5 @@
 """Small rigid-body helpers on numpy arrays: quaternions (wxyz), rotation errors, relative poses,
-displacement."""
+displacement, and the support hand's orientation from an approach direction (and finger axis)."""
 from __future__ import annotations
 
 import math
@@ -100,3 +100,56 @@ def pose_delta(raw0, raw1) -> tuple[float, float]:
 def yaw(raw) -> float:
     R = quat_to_mat(np.asarray(raw, dtype=float)[3:7])
     return float(np.arctan2(R[1, 0], R[0, 0]))
+
+
+def rotation_from_direction(d, roll: float = 0.0) -> np.ndarray:
+    """The support hand's orientation for approach direction d (d points from the surface toward
+    the hand; tasks/support.py): R with R[:, 2] = -d; roll (rad) turns the finger axis about d. Handles vertical d."""
+    d = np.asarray(d, dtype=np.float64)
+    n = np.linalg.norm(d)
+    if not np.isfinite(n) or n < 1e-9:
+        raise ValueError(f"direction must be a finite non-zero vector, got {d}")
+    z = -d / n
+    ref = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = np.cross(ref, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    c, s = np.cos(roll), np.sin(roll)
+    x, y = c * x + s * y, -s * x + c * y
+    return np.stack([x, y, z], axis=1)
+
+
+def rotation_from_axes(d, finger_axis) -> np.ndarray:
+    """R with R[:, 2] = -d and the finger-opening axis R[:, 1] as close as possible to finger_axis."""
+    z = -np.asarray(d, dtype=np.float64)
+    z /= np.linalg.norm(z)
+    y = np.asarray(finger_axis, dtype=np.float64)
+    y = y - y.dot(z) * z
+    if np.linalg.norm(y) < 1e-6:
+        return rotation_from_direction(d)
+    y /= np.linalg.norm(y)
+    return np.stack([np.cross(y, z), y, z], axis=1)
+
+
+def rotations_from_directions(d: np.ndarray) -> np.ndarray:
+    """(C, 3) directions -> (C, 3, 3): `rotation_from_direction` with roll 0, for many at once."""
+    d = np.asarray(d, dtype=np.float64)
+    z = -d / np.linalg.norm(d, axis=1, keepdims=True)
+    ref = np.where((np.abs(z[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    x = np.cross(ref, z)
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    return np.stack([x, np.cross(z, x), z], axis=2)
+
+
+def rotations_from_axes(d: np.ndarray, finger_axis: np.ndarray) -> np.ndarray:
+    """(C, 3) directions and finger axes -> (C, 3, 3): `rotation_from_axes` for many at once."""
+    z = -np.asarray(d, dtype=np.float64)
+    z = z / np.linalg.norm(z, axis=1, keepdims=True)
+    y = np.asarray(finger_axis, dtype=np.float64)
+    y = y - np.einsum("ci,ci->c", y, z)[:, None] * z
+    n = np.linalg.norm(y, axis=1)
+    out = rotations_from_directions(d)
+    ok = n >= 1e-6
+    y = y[ok] / n[ok, None]
+    out[ok] = np.stack([np.cross(y, z[ok]), y, z[ok]], axis=2)
+    return out

@@ -9,7 +9,7 @@ from a3d_bench.eval.runner import make_env
 from a3d_bench.eval.start_pose_probe import probe_task
 from a3d_bench.methods import make_method
 from a3d_bench.sim.gripper_shape import gripper_pieces
-from a3d_bench.tasks.support import (rotation_from_axes, rotation_from_direction, rotations_from_axes,
+from a3d_bench.geometry import (rotation_from_axes, rotation_from_direction, rotations_from_axes,
                                      rotations_from_directions)
 
 

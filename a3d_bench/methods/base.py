@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry import rotation_from_axes, rotation_from_direction, rotations_from_axes, rotations_from_directions
 from ..tasks.observation import Observation
-from ..tasks.support import SupportAction, rotation_from_axes, rotation_from_direction, rotations_from_axes, \
-    rotations_from_directions
+from ..tasks.support import SupportAction
 
 
 FIRST_REVISION = 1  # a method's revision on a task it never changed on, and that of a cell stored before revisions

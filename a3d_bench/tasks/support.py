@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry import rotation_from_direction
+
 
 @dataclass(frozen=True)
 class SupportAction:
@@ -42,60 +44,14 @@ class InvalidAction(ValueError):
         self.reason = reason
 
 
-def rotation_from_direction(d, roll: float = 0.0) -> np.ndarray:
-    """R with R[:, 2] = -d; roll (rad) turns the finger axis about d. Handles vertical d."""
-    d = np.asarray(d, dtype=np.float64)
+def make_action(point, direction, roll: float = 0.0) -> SupportAction:
+    """The support at `point` approached from `direction` (d, module docstring), fingers turned by
+    `roll` (rad) about d."""
+    d = np.asarray(direction, dtype=np.float64)
     n = np.linalg.norm(d)
     if not np.isfinite(n) or n < 1e-9:
         raise InvalidAction("direction", f"direction must be a finite non-zero vector, got {d}")
-    z = -d / n
-    ref = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = np.cross(ref, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    c, s = np.cos(roll), np.sin(roll)
-    x, y = c * x + s * y, -s * x + c * y
-    return np.stack([x, y, z], axis=1)
-
-
-def rotation_from_axes(d, finger_axis) -> np.ndarray:
-    """R with R[:, 2] = -d and the finger-opening axis R[:, 1] as close as possible to finger_axis."""
-    z = -np.asarray(d, dtype=np.float64)
-    z /= np.linalg.norm(z)
-    y = np.asarray(finger_axis, dtype=np.float64)
-    y = y - y.dot(z) * z
-    if np.linalg.norm(y) < 1e-6:
-        return rotation_from_direction(d)
-    y /= np.linalg.norm(y)
-    return np.stack([np.cross(y, z), y, z], axis=1)
-
-
-def rotations_from_directions(d: np.ndarray) -> np.ndarray:
-    """(C, 3) directions -> (C, 3, 3): `rotation_from_direction` with roll 0, for many at once."""
-    d = np.asarray(d, dtype=np.float64)
-    z = -d / np.linalg.norm(d, axis=1, keepdims=True)
-    ref = np.where((np.abs(z[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
-    x = np.cross(ref, z)
-    x /= np.linalg.norm(x, axis=1, keepdims=True)
-    return np.stack([x, np.cross(z, x), z], axis=2)
-
-
-def rotations_from_axes(d: np.ndarray, finger_axis: np.ndarray) -> np.ndarray:
-    """(C, 3) directions and finger axes -> (C, 3, 3): `rotation_from_axes` for many at once."""
-    z = -np.asarray(d, dtype=np.float64)
-    z = z / np.linalg.norm(z, axis=1, keepdims=True)
-    y = np.asarray(finger_axis, dtype=np.float64)
-    y = y - np.einsum("ci,ci->c", y, z)[:, None] * z
-    n = np.linalg.norm(y, axis=1)
-    out = rotations_from_directions(d)
-    ok = n >= 1e-6
-    y = y[ok] / n[ok, None]
-    out[ok] = np.stack([np.cross(y, z[ok]), y, z[ok]], axis=2)
-    return out
-
-
-def make_action(point, direction, roll: float = 0.0) -> SupportAction:
-    return SupportAction(np.asarray(point, dtype=np.float64), rotation_from_direction(direction, roll))
+    return SupportAction(np.asarray(point, dtype=np.float64), rotation_from_direction(d, roll))
 
 
 def validate_action(action, base_points: np.ndarray, tolerance: float) -> SupportAction:
