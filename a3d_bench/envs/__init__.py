@@ -6,6 +6,6 @@ pickup.py, on the shared scene of tasks/base_env.py); this package adds the asse
 actions, observations) and loads the env classes on first use of `ENV_CLASSES`.
 """
 from ..tasks import ENV_CLASSES
-from . import part_drop  # noqa: F401
+from .part_drop import ENV_ID as PART_DROP_ENV_ID
 
-ENV_IDS = tuple(cls.env_id for cls in ENV_CLASSES.values()) + ("A3D-PartDrop-v1",)
+ENV_IDS = tuple(cls.env_id for cls in ENV_CLASSES.values()) + (PART_DROP_ENV_ID,)

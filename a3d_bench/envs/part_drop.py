@@ -22,8 +22,12 @@ from ..sim.builders import build_part, build_table
 from ..sim.unscored_env import UnscoredEnv
 
 
-@register_env("A3D-PartDrop-v1", max_episode_steps=200)
+ENV_ID = "A3D-PartDrop-v1"
+
+
+@register_env(ENV_ID, max_episode_steps=200)
 class PartDropEnv(UnscoredEnv):
+    env_id = ENV_ID
     SUPPORTED_ROBOTS = ["a3d_support_gripper"]
 
     def __init__(self, *args, part_ids: list[str], catalog: Catalog | None = None, drop_height: float = 0.01,
@@ -99,7 +103,7 @@ def settle(part_ids: list[str], catalog: Catalog | None = None, settle_s: float 
     change over the following measure_s of simulated time."""
     import gymnasium as gym
 
-    env = gym.make("A3D-PartDrop-v1", part_ids=list(part_ids), catalog=catalog, drop_height=drop_height,
+    env = gym.make(ENV_ID, part_ids=list(part_ids), catalog=catalog, drop_height=drop_height,
                    obs_mode="none", render_mode=None, sim_backend="physx_cpu", render_backend="none")
     try:
         env.reset(seed=0)

@@ -15,9 +15,9 @@ def render_parts(catalog: Catalog, part_ids: list[str], size: int = 160) -> list
     other parts hidden, on a table wide enough to fill every view (no background wedges)."""
     import gymnasium as gym
 
-    from ..envs.part_drop import PartDropEnv  # noqa: F401  (registers the env)
+    from ..envs.part_drop import ENV_ID  # importing it registers the env
 
-    env = gym.make("A3D-PartDrop-v1", part_ids=part_ids, catalog=catalog, camera_size=size, drop_height=0.0,
+    env = gym.make(ENV_ID, part_ids=part_ids, catalog=catalog, camera_size=size, drop_height=0.0,
                    table_margin=6.0, obs_mode="none", render_mode=None, sim_backend="physx_cpu",
                    render_backend="cpu")
     try:

@@ -11,19 +11,18 @@ import importlib
 from .config import ConfigError, TaskConfig  # noqa: F401  (re-exported)
 from .registration import TASKS  # noqa: F401
 
-_ENV_MODULES = {"screw": ("screw", "ScrewEnv"), "push": ("push", "PushEnv"),
-                "pull": ("pull", "PullEnv"), "pickup": ("pickup", "PickUpEnv")}
-_CLASS_TO_TASK = {cls_name: task for task, (_, cls_name) in _ENV_MODULES.items()}
+# task -> the class its module a3d_bench/tasks/<task>.py defines
+_ENV_CLASS_NAMES = {"screw": "ScrewEnv", "push": "PushEnv", "pull": "PullEnv", "pickup": "PickUpEnv"}
 
 
 def _env_class(task: str):
-    module, cls_name = _ENV_MODULES[task]
-    return getattr(importlib.import_module(f".{module}", __name__), cls_name)
+    return getattr(importlib.import_module(f".{task}", __name__), _ENV_CLASS_NAMES[task])
 
 
 def __getattr__(name: str):
     if name == "ENV_CLASSES":
         return {task: _env_class(task) for task in TASKS}
-    if name in _CLASS_TO_TASK:
-        return _env_class(_CLASS_TO_TASK[name])
+    for task, cls_name in _ENV_CLASS_NAMES.items():
+        if name == cls_name:
+            return _env_class(task)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

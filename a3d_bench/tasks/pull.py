@@ -1,7 +1,6 @@
 """`A3D-Pull-v2`: the tool pulls a drawer box (or sliding door) out along its rails by its travel."""
 from __future__ import annotations
 
-
 from .config import TaskConfig
 from .registration import register_task
 from .rail import RailEnv

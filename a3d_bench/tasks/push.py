@@ -1,7 +1,6 @@
 """`A3D-Push-v2`: the tool pushes a drawer box (or sliding door) along its rails until closed."""
 from __future__ import annotations
 
-
 from .config import TaskConfig
 from .registration import register_task
 from .rail import RailEnv
