@@ -3,6 +3,9 @@
 VENV ?= .venv
 BIN := $(VENV)/bin
 DEMO_OUT ?= runs/demo
+# pytest-xdist processes for `make test` (TEST_WORKERS=0 runs in one process). Whole files go to a
+# worker (--dist loadfile) so a module's fixtures (a Ray head, a small dataset) are built once.
+TEST_WORKERS ?= 2
 
 .PHONY: setup demo test test-slow benchmark clean-venv
 
@@ -32,7 +35,7 @@ benchmark: setup
 	$(BIN)/python benchmarks/dp3.py
 
 test: setup
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 test-slow: setup
 	$(BIN)/python -m pytest -m slow
