@@ -60,14 +60,24 @@ def _strip(df):
     return df.drop(columns=[c for c in TIMING if c in df.columns]).reset_index(drop=True)
 
 
-def test_evaluation_tables_are_identical_on_either_backend(head, tmp_path):
-    cfg = EvalConfig("push", "heuristic", "train", episodes=3, rounds=2, seed=4)
-    local = evaluate(cfg, out=tmp_path / "local", progress=False)
+REFERENCE = EvalConfig("push", "heuristic", "train", episodes=3, rounds=2, seed=4)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """REFERENCE evaluated on the local backend (out: the folder it was written to)."""
+    out = tmp_path_factory.mktemp("reference") / "local"
+    return evaluate(REFERENCE, out=out, progress=False), out
+
+
+def test_evaluation_tables_are_identical_on_either_backend(head, reference, tmp_path):
+    cfg = REFERENCE
+    local, local_out = reference
     remote = evaluate(cfg, out=tmp_path / "ray", progress=False, backend="ray",
                       ray_options=RayOptions(address=head, workers=2))
     assert _strip(local["episodes"]).equals(_strip(remote["episodes"]))
     assert _strip(local["attempts"]).equals(_strip(remote["attempts"]))
-    a = json.loads((tmp_path / "local" / "summary.json").read_text())
+    a = json.loads((local_out / "summary.json").read_text())
     b = json.loads((tmp_path / "ray" / "summary.json").read_text())
     assert a == b
     # the table runner's way: cells of one task and split share the actors of one RayPools
@@ -90,10 +100,11 @@ def test_a_dataset_has_the_same_sha256_on_either_backend(head, tmp_path):
     assert sha[0] == sha[1]
 
 
-def test_a_killed_worker_is_restarted_and_its_units_rerun(head):
+def test_a_killed_worker_is_restarted_and_its_units_rerun(head, reference):
     """SIGKILL one actor's process after the first result: Ray restarts it and re-runs what it held;
     every unit comes back exactly once with the result of an undisturbed run."""
-    units = [("heuristic", {}, 0, 0, i) for i in range(5)]
+    keys = [(r, i) for r in range(REFERENCE.rounds) for i in range(REFERENCE.episodes)]
+    units = [("heuristic", {}, REFERENCE.seed, r, i) for r, i in keys]
     opts = RayOptions(address=head, workers=2, in_flight=2)
     with RaySession(opts), RayPool(opts, "push", "train") as pool:
         before = pool.pids()
@@ -105,11 +116,11 @@ def test_a_killed_worker_is_restarted_and_its_units_rerun(head):
                 os.kill(killed, signal.SIGKILL)
         after = pool.pids()
     assert killed not in after, "the killed worker was replaced by a new process"
-    assert sorted(got) == [(0, i) for i in range(5)]
-    ref = evaluate(EvalConfig("push", "heuristic", "train", episodes=5, rounds=1), progress=False)
-    for i in range(5):
-        ours = {k: v for k, v in got[(0, i)]["episode"].items()}
-        theirs = {k: v for k, v in ref["episodes"].iloc[i].to_dict().items()}
+    assert sorted(got) == keys
+    ref = reference[0]["episodes"].set_index(["round", "episode"])
+    for key in keys:
+        ours = got[key]["episode"]
+        theirs = ref.loc[key].to_dict()
         assert ours["success"] == theirs["success"] and ours["seed"] == theirs["seed"]
         assert ours["max_translation"] == pytest.approx(theirs["max_translation"], abs=1e-12)
 
