@@ -115,3 +115,25 @@ def test_unwritable_outputs_fail_before_the_first_episode(tmp_path):
                                 str(blocker / "run")], capture_output=True, text=True)
     assert res.returncode == 2 and "cannot write results" in res.stderr and "Traceback" not in res.stderr
     assert time.time() - t0 < 120
+
+
+def test_a_resume_on_other_packages_keeps_the_first_runs_environment_and_records_its_own(tmp_path):
+    import json
+
+    from a3d_bench.environment import package_versions
+
+    out = tmp_path / "run"
+    cfg = EvalConfig("push", "none", "train", episodes=2, rounds=1, seed=5)
+    evaluate(cfg, out=out, progress=False)
+    sorted((out / "episodes").glob("*.json"))[-1].unlink()  # as a run killed after its first episode
+    path = out / "config.json"
+    first = json.loads(path.read_text())
+    first["environment"]["numpy"] = "0.0"  # the first run's install
+    path.write_text(json.dumps(first))
+    evaluate(cfg, out=out, progress=False, resume=True)
+    stored = json.loads(path.read_text())
+    assert stored["environment"]["numpy"] == "0.0", "the first run's packages are kept"
+    assert stored["resumed"] == [{"episodes_stored": 1, "environment": package_versions()}]
+    assert stored["identity"] == first["identity"] and stored["seeds"] == first["seeds"]
+    evaluate(cfg, out=out, progress=False, resume=True)  # the same install again: nothing new to record
+    assert json.loads(path.read_text())["resumed"] == stored["resumed"]

@@ -8,7 +8,9 @@ Layout (eval/runner.py writes the tables at the end):
     episodes.csv, attempts.csv, summary.json   the tables, rebuilt from the episode files
 
 An existing folder is refused unless the run is resumed with the same identity (`resume=True`)
-or replaced (`overwrite=True`).
+or replaced (`overwrite=True`). A resumed run keeps config.json as the first run wrote it; where
+its other fields differ (another install: `environment`), it appends them to `resumed`, with the
+number of episodes stored before it, so that every episode's software stays traceable.
 """
 from __future__ import annotations
 
@@ -68,12 +70,26 @@ class ResultsStore:
                     diff = sorted(k for k in set(old) | set(identity) if old.get(k) != identity.get(k))
                     raise ResultsError(f"cannot resume {self.out}: it holds a run with another config (differs in "
                                        f"{', '.join(diff)}); use --overwrite to replace it or another --out")
+                config = self._resumed_config(json.loads(existing.read_text()), config)
         try:
             self.episodes_dir.mkdir(parents=True, exist_ok=True)
             write_atomic(self.out / "config.json", json.dumps({**config, "identity": identity}, indent=1,
                                                               default=str))
         except OSError as e:
             raise ResultsError(f"cannot write results to {self.out}: {e.strerror or e}") from e
+
+    def _resumed_config(self, stored: dict, config: dict) -> dict:
+        """`stored` (the first run's config.json) with a `resumed` entry for this run where its
+        `config` differs outside the identity."""
+        plain = json.loads(json.dumps(config, default=str))  # as it reads back
+        latest = dict(stored)  # what the last run that stored episodes had
+        for entry in stored.get("resumed", []):
+            latest.update(entry)
+        changed = {k: v for k, v in plain.items() if k not in ("identity", "resumed") and latest.get(k) != v}
+        out = {k: v for k, v in stored.items() if k != "identity"}
+        if changed:
+            out["resumed"] = [*stored.get("resumed", []), {"episodes_stored": len(self.done()), **changed}]
+        return out
 
     @staticmethod
     def _read_identity(path: Path) -> dict:
