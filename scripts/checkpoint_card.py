@@ -4,8 +4,10 @@ with which command, and what training cost. Usage:
     .venv/bin/python scripts/checkpoint_card.py assets/checkpoints/{a3d,dp3}-TASK.pt RUN_DIR
 
 RUN_DIR is the training run (its last.pt holds the history). The training cost is the sum of the
-steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0; for steps without
-a record the card says how many are missing) and the thread count.
+steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
+for steps without a record the card says how many are missing) and, in core-hours, each step's
+seconds times the torch threads it ran with (recorded per step, so a run resumed with another
+--threads counts right; older records fall back to the run's --threads).
 """
 from __future__ import annotations
 
@@ -27,24 +29,37 @@ card = {"file": pt.name, "method": method, "task": ck["model_config"]["task"],
         "model_config": ck["model_config"], "train_config": {k: v for k, v in tc.items() if k not in ("dataset", "out")},
         "dataset": ck["dataset"]}
 dataset = f"datasets/{ck['dataset']['name']}/{ck['dataset']['version']}"
+
+
+def cost(rows: list[dict]) -> dict:
+    """What the steps of `rows` took: measured seconds, core-hours and the thread counts they ran with."""
+    timed = [r for r in rows if "seconds" in r]
+    threads = [r.get("threads", tc.get("threads") or None) for r in timed]
+    counts: dict[str, int] = {}
+    for t in threads:
+        counts[str(t or "default")] = counts.get(str(t or "default"), 0) + 1
+    known = all(threads)
+    return {"training_seconds_measured": round(sum(r["seconds"] for r in timed), 1),
+            "steps_without_timing": len(rows) - len(timed),
+            "seconds_per_step_median": sorted(r["seconds"] for r in timed)[len(timed) // 2] if timed else None,
+            "steps_by_threads": counts,
+            "core_hours": round(sum(r["seconds"] * t for r, t in zip(timed, threads)) / 3600, 4) if known else None}
+
+
 if method == "dp3":
     card.update(benchmark_version=ck["benchmark_version"], examples=ck["examples"], weights="EMA of the training weights",
                 loss_first_100=sum(h["loss"] for h in hist[:100]) / 100,
-                loss_last_100=sum(h["loss"] for h in hist[-100:]) / 100,
+                loss_last_100=sum(h["loss"] for h in hist[-100:]) / 100, **cost(hist),
                 command=f"a3d-bench train --method dp3 --dataset {dataset} --out RUN --steps {tc['steps']} "
-                        f"--seed {tc['seed']} --threads 1",
-                trained_on="the 2-core CPU machine (torch CPU), single thread")
+                        f"--seed {tc['seed']} --threads {tc.get('threads') or 0}",
+                trained_on=f"the 2-core CPU machine (torch {torch.__version__})")
 else:
     steps = ",".join(str(s) for s in tc["steps"])
     rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist.get(stage, [])]
-    timed = [r["seconds"] for r in rows if "seconds" in r]
     card.update(benchmark_version=ck["dataset"].get("benchmark_version"), validation=ck.get("val"),
-                steps_run={s: len(hist.get(s, [])) for s in ("scoring", "proposal", "affordance")},
-                training_seconds_measured=round(sum(timed), 1), steps_without_timing=len(rows) - len(timed),
-                seconds_per_step_median=sorted(timed)[len(timed) // 2] if timed else None,
+                steps_run={s: len(hist.get(s, [])) for s in ("scoring", "proposal", "affordance")}, **cost(rows),
                 command=f"a3d-bench train --method a3d --dataset {dataset} --out RUN --steps {steps} "
                         f"--seed {tc['seed']}" + (f" --augment-yaw {tc['augment_yaw']:g}" if tc.get("augment_yaw") else ""),
-                trained_on=f"the 2-core CPU machine (torch {torch.__version__}), {tc.get('threads') or 'default'} "
-                           f"thread(s), beside other jobs")
+                trained_on=f"the 2-core CPU machine (torch {torch.__version__}), beside other jobs")
 pt.with_suffix(".json").write_text(json.dumps(card, indent=1) + "\n")
 print(pt.with_suffix(".json"))

@@ -234,6 +234,33 @@ SHIPPED_TASKS = sorted(p.stem.split("-", 1)[1] for p in
                        (Path(__file__).parents[1] / "assets" / "checkpoints").glob("a3d-*.json"))
 
 
+def test_the_card_counts_each_steps_threads_into_core_hours(trained, tmp_path):
+    """Every step records its seconds and torch threads; the checkpoint card sums seconds x threads,
+    so a run resumed with another --threads is costed right."""
+    import shutil
+
+    hist = read_checkpoint(trained / "last.pt")["history"]
+    rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist[stage]]
+    assert rows and all(r["threads"] == torch.get_num_threads() and r["seconds"] > 0 for r in rows)
+    run = tmp_path / "run"
+    run.mkdir()
+    ck = read_checkpoint(trained / "last.pt")
+    for r in ck["history"]["scoring"][:10]:  # as the part of a run that ran before a resume with --threads 4
+        r["threads"] = 4
+    save_checkpoint(run / "last.pt", ck)
+    shutil.copy(trained / "model.pt", run / "model.pt")
+    card_script = Path(__file__).parents[1] / "scripts" / "checkpoint_card.py"
+    done = subprocess.run([sys.executable, str(card_script), str(run / "model.pt"), str(run)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    card = json.loads((run / "model.json").read_text())
+    one = torch.get_num_threads()
+    assert card["steps_by_threads"] == ({"4": 10, str(one): len(rows) - 10} if one != 4 else {"4": len(rows)})
+    seconds = [r["seconds"] for r in ck["history"]["scoring"][:10]], [r["seconds"] for r in rows[10:]]
+    assert card["core_hours"] == pytest.approx((4 * sum(seconds[0]) + one * sum(seconds[1])) / 3600, abs=1e-4)
+    assert card["steps_without_timing"] == 0 and card["steps_run"] == {"scoring": 40, "proposal": 40, "affordance": 40}
+
+
 def test_screw_checkpoint_is_shipped():
     assert "screw" in SHIPPED_TASKS, SHIPPED_TASKS
 

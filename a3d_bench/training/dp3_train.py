@@ -12,6 +12,7 @@ OUT/curves.png the loss curves.
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -115,6 +116,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     bar = tqdm(total=cfg.steps, initial=step, desc=f"train dp3 {mcfg.task}", unit="step", disable=not progress)
     saved = 0
     while step < cfg.steps:
+        t_step = time.perf_counter()
         g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step)
         idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=g)
         model.train()
@@ -125,7 +127,8 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
         sched.step()
         ema.update_parameters(model)
         step += 1
-        history.append({"step": step, "loss": float(loss.detach()), "lr": sched.get_last_lr()[0]})
+        history.append({"step": step, "loss": float(loss.detach()), "lr": sched.get_last_lr()[0],
+                        "seconds": time.perf_counter() - t_step, "threads": torch.get_num_threads()})
         bar.update(1)
         bar.set_postfix(loss=f"{float(loss.detach()):.4f}")
         if step % cfg.checkpoint_every == 0 and step < cfg.steps:

@@ -157,7 +157,8 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             step += 1
             state["history"][stage].append({"step": step, "loss": float(loss.detach()), **metrics,
                                             "lr": opt.param_groups[0]["lr"],
-                                            "seconds": time.perf_counter() - t_step})  # training cost
+                                            "seconds": time.perf_counter() - t_step,  # training cost,
+                                            "threads": torch.get_num_threads()})  # per step: a resume may differ
             if step % cfg.val_every == 0 or step == total:
                 v = validate(model, stage, data, vrows, cfg, cfg.seed)
                 state["history"][stage][-1].update({f"val_{k}": x for k, x in v.items()})
