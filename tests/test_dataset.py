@@ -64,6 +64,11 @@ def test_round_trip_fields_context_and_rewards(reference):
     assert card.startswith("# a3d-screw-train 1.0.0")
     assert ("`a3d-bench generate --task screw --split train --samples 6 --sampler hybrid --random-weight 0.5 "
             "--seed 4 --version 1.0.0`") in card
+    from importlib.metadata import version
+
+    manifest = json.loads((reference / "manifest.json").read_text())  # the install that made it, to trace a rebuild
+    assert manifest["environment"]["sapien"] == version("sapien") and manifest["environment"]["numpy"] == version("numpy")
+    assert f"sapien {version('sapien')}" in card and "bit for bit" in card
     ds = InteractionDataset(reference, horizon=3)
     assert len(ds) == 6
     for i in range(len(ds)):

@@ -3,7 +3,8 @@
 data.h5: one dataset per schema field, first axis = sample, chunked (64 samples) and gzip
 compressed; attributes: schema_version, config (json), code_version, catalog_version, catalog_digest
 (the task's content in the catalog: Catalog.task_digest), task, split.
-manifest.json: counts, success ratio, sizes and the sha256 of data.h5.
+manifest.json: counts, success ratio, sizes, the sha256 of data.h5 and the installed packages that
+made it (`environment`).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from .. import BENCHMARK_VERSION, __version__, benchmark_of
 from ..digest import sha256_file
+from ..environment import package_versions
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
@@ -78,6 +80,9 @@ def _counts(f: h5py.File) -> dict:
 
 
 def write_manifest(d: Path) -> dict:
+    """manifest.json from data.h5, with the packages of the process that wrote it (`environment`:
+    outside data.h5 and its sha256, so that the same data made on another install keeps its hash,
+    and a rebuild that does not match can be traced to the packages that differ)."""
     path = d / "data.h5"
     with h5py.File(path, "r") as f:
         man = {"schema_version": str(f.attrs["schema_version"]), "code_version": str(f.attrs["code_version"]),
@@ -88,7 +93,7 @@ def write_manifest(d: Path) -> dict:
         if "catalog_digest" in f.attrs:  # datasets before catalog 1.1.0 name only the version
             man["catalog_digest"] = str(f.attrs["catalog_digest"])
     man.update(bytes=path.stat().st_size, bytes_per_sample=path.stat().st_size / max(1, man["samples"]),
-               sha256=sha256_file(path), file="data.h5")
+               sha256=sha256_file(path), file="data.h5", environment=package_versions())
     tmp = d / "manifest.json.tmp"
     tmp.write_text(json.dumps(man, indent=1, sort_keys=True))
     os.replace(tmp, d / "manifest.json")
@@ -134,6 +139,11 @@ def write_card(d: Path) -> None:
              f"sha256 {man['sha256']}", "",
              f"Format: docs/dataset.md. Reproduce (a3d-bench {man['code_version']}, any number of workers "
              f"gives the same sha256): `{reproduce_command(c, d.parent.name, d.name)}`."]
+    if "environment" in man:  # manifests before 0.3.0.dev0's last change do not record it
+        env = man["environment"]
+        lines += ["", "Made with " + ", ".join(f"{k} {v}" for k, v in env.items()) + ". A physics or numerics "
+                  "package of another version can change the data (and its sha256): install these to rebuild it "
+                  "bit for bit."]
     (d / "README.md").write_text("\n".join(lines) + "\n")
 
 
