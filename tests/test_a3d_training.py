@@ -194,8 +194,14 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     man = json.loads((other / "manifest.json").read_text())
     (other / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64}))
     fresh_out = tmp_path / "adapt-other"
-    with pytest.raises(CheckpointError, match="adapt with the dataset it was trained on"):
+    with pytest.raises(CheckpointError, match="not the file the checkpoint was trained on .*adapt with the original"):
         adapt(AdaptConfig(str(trained / "model.pt"), str(other), str(fresh_out), rounds=1, episodes=1), progress=False)
+    renamed = tmp_path / "other" / "a3d-screw-train" / "9.0.0"  # another version: named as such
+    shutil.copytree(other, renamed)
+    (renamed / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64, "config": {**man["config"],
+                                                                                            "version": "9.0.0"}}))
+    with pytest.raises(CheckpointError, match="trained on dataset a3d-screw-train 1.0.0, not on a3d-screw-train 9.0.0"):
+        adapt(AdaptConfig(str(trained / "model.pt"), str(renamed), str(fresh_out), rounds=1, episodes=1), progress=False)
     assert not fresh_out.exists() or not any(fresh_out.iterdir()), "a refused dataset leaves nothing in --out"
 
 

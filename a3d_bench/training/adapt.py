@@ -79,9 +79,16 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
                                   f"use another --out (only --rounds may change on resume)")
     mcfg = model.cfg
     ident = dataset_identity(cfg.dataset)  # checked before prepare writes its cache into out
-    if ident["sha256"] != ck["dataset"].get("sha256"):
-        raise CheckpointError(f"the checkpoint was trained on dataset {ck['dataset'].get('name')} "
-                              f"{ck['dataset'].get('version')}, not on {ident['name']} "
+    trained_on = ck["dataset"]
+    if ident["sha256"] != trained_on.get("sha256"):
+        if (ident["name"], ident["version"]) == (trained_on.get("name"), trained_on.get("version")):
+            raise CheckpointError(
+                f"{cfg.dataset} is {ident['name']} {ident['version']} but not the file the checkpoint was trained on "
+                f"(sha256 {ident['sha256'][:12]}..., the checkpoint's {str(trained_on.get('sha256'))[:12]}...): a "
+                f"rebuild with another code version or other packages makes other data (the manifests' code_version "
+                f"and environment say which); adapt with the original data.h5")
+        raise CheckpointError(f"the checkpoint was trained on dataset {trained_on.get('name')} "
+                              f"{trained_on.get('version')}, not on {ident['name']} "
                               f"{ident['version']}; adapt with the dataset it was trained on")
     offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
     fresh_dir.mkdir(parents=True, exist_ok=True)  # only once the inputs checked out: bad input leaves nothing
