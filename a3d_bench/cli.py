@@ -377,6 +377,8 @@ def adapt(
     offline_batch: int = typer.Option(32, help="offline rows per mixed batch"),
     lr: float = typer.Option(1e-4, help="fine-tuning learning rate"),
     seed: int = typer.Option(0, help="adaptation seed (episode seeds are disjoint from evaluation and data)"),
+    rebuilt_data: bool = typer.Option(False, "--rebuilt-data", help="accept a rebuild of the training data from "
+                                      "its card (same name, version, size, catalog; another sha256)"),
     quiet: bool = typer.Option(False, help="no progress bar"),
 ) -> None:
     """Online adaptation: collect attempts with the model on the training split, fine-tune on
@@ -388,7 +390,7 @@ def adapt(
 
     try:
         cfg = AdaptConfig(str(checkpoint), str(dataset), str(out), rounds, episodes, updates, fresh_batch,
-                          offline_batch, lr, seed=seed)
+                          offline_batch, lr, seed=seed, rebuilt_data=rebuilt_data)
         path = run_adapt(cfg, progress=not quiet)
     except (ConfigError, DatasetError, CheckpointError, CatalogError) as e:
         _fail(str(e))

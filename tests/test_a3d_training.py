@@ -194,7 +194,7 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     man = json.loads((other / "manifest.json").read_text())
     (other / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64}))
     fresh_out = tmp_path / "adapt-other"
-    with pytest.raises(CheckpointError, match="not the file the checkpoint was trained on .*adapt with the original"):
+    with pytest.raises(CheckpointError, match="not the file the checkpoint was trained on .*--rebuilt-data"):
         adapt(AdaptConfig(str(trained / "model.pt"), str(other), str(fresh_out), rounds=1, episodes=1), progress=False)
     renamed = tmp_path / "other" / "a3d-screw-train" / "9.0.0"  # another version: named as such
     shutil.copytree(other, renamed)
@@ -238,6 +238,25 @@ def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
 
 SHIPPED_TASKS = sorted(p.stem.split("-", 1)[1] for p in
                        (Path(__file__).parents[1] / "assets" / "checkpoints").glob("a3d-*.json"))
+
+
+def test_a_rebuilt_offline_dataset_is_accepted_only_when_asked_and_only_if_it_is_a_rebuild():
+    """Data files are not committed; a rebuild from the card may differ in a few episodes (another
+    sha256). `rebuilt_data` accepts it when everything but the hash matches, nothing else."""
+    from a3d_bench.training.adapt import check_offline_dataset
+
+    trained_on = {"name": "a3d-pull-train", "version": "3.1.0", "task": "pull", "split": "train", "samples": 10000,
+                  "catalog_digest": "b06331aa", "schema_version": "1.2", "sha256": "e6b5" + "0" * 60}
+    check_offline_dataset(dict(trained_on), trained_on, False, "D")  # the same file
+    rebuilt = {**trained_on, "sha256": "b308" + "0" * 60}
+    with pytest.raises(CheckpointError, match="pass --rebuilt-data"):
+        check_offline_dataset(rebuilt, trained_on, False, "D")
+    check_offline_dataset(rebuilt, trained_on, True, "D")
+    for key, value in (("samples", 3000), ("catalog_digest", "757000a4"), ("schema_version", "1.1")):
+        with pytest.raises(CheckpointError, match=f"differs from that data in {key}, so it is not a rebuild"):
+            check_offline_dataset({**rebuilt, key: value}, trained_on, True, "D")
+    with pytest.raises(CheckpointError, match="not on a3d-pull-train 3.2.0"):
+        check_offline_dataset({**rebuilt, "version": "3.2.0"}, trained_on, True, "D")
 
 
 def test_the_card_counts_each_steps_threads_into_core_hours(trained, tmp_path):

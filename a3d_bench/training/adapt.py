@@ -8,6 +8,12 @@ are kept as chunk files under OUT/fresh/, the model in OUT/last.pt after every r
 interrupted run resumes at the next round with the same fresh data. OUT/model.pt is the result;
 OUT/adapt.json the per-round success of the collected episodes and the losses. A checkpoint trained
 with yaw augmentation (`train --augment-yaw`) is fine-tuned with the same turns (training/augment.py).
+
+The offline dataset must be the file the checkpoint was trained on (its sha256). Data files are not
+committed, and a rebuild from the card on other code or packages can differ in a few episodes:
+`rebuilt_data=True` (`--rebuilt-data`) accepts a dataset of the same name, version, task, split,
+size, catalog and schema but another sha256; the adapted checkpoint records the one it replayed
+(`offline_dataset`) beside the one it was trained on (`dataset`).
 """
 from __future__ import annotations
 
@@ -43,6 +49,7 @@ class AdaptConfig:
     weight_decay: float = 1e-5
     split: str = "train"
     seed: int = 0
+    rebuilt_data: bool = False  # accept a rebuild of the training data with another sha256 (module docstring)
 
     def __post_init__(self):
         for k in ("rounds", "episodes", "updates", "fresh_batch", "offline_batch"):
@@ -53,6 +60,29 @@ class AdaptConfig:
 
     def episode_seed(self, round_index: int, i: int) -> int:
         return ADAPT_SEED_OFFSET + self.seed * 1_000_003 + round_index * 1_000 + i
+
+
+REBUILD_KEYS = ("name", "version", "task", "split", "samples", "catalog_digest", "schema_version")
+
+
+def check_offline_dataset(ident: dict, trained_on: dict, rebuilt_ok: bool, path: str) -> None:
+    """Refuse an offline dataset that is not the checkpoint's training data (module docstring)."""
+    if ident["sha256"] == trained_on.get("sha256"):
+        return
+    if (ident["name"], ident["version"]) != (trained_on.get("name"), trained_on.get("version")):
+        raise CheckpointError(f"the checkpoint was trained on dataset {trained_on.get('name')} "
+                              f"{trained_on.get('version')}, not on {ident['name']} "
+                              f"{ident['version']}; adapt with the dataset it was trained on")
+    differ = [k for k in REBUILD_KEYS if ident.get(k) != trained_on.get(k)]
+    if rebuilt_ok and not differ:
+        return
+    why = (f"it differs from that data in {', '.join(differ)}, so it is not a rebuild of it" if differ else
+           "if it is a rebuild from the card, pass --rebuilt-data to adapt with it (recorded in the result)")
+    raise CheckpointError(
+        f"{path} is {ident['name']} {ident['version']} but not the file the checkpoint was trained on "
+        f"(sha256 {ident['sha256'][:12]}..., the checkpoint's {str(trained_on.get('sha256'))[:12]}...): a "
+        f"rebuild with another code version or other packages makes other data (the manifests' code_version "
+        f"and environment say which); adapt with the original data.h5, or: {why}")
 
 
 def _fresh_columns(chunks: list[Path]) -> dict[str, np.ndarray]:
@@ -79,17 +109,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
                                   f"use another --out (only --rounds may change on resume)")
     mcfg = model.cfg
     ident = dataset_identity(cfg.dataset)  # checked before prepare writes its cache into out
-    trained_on = ck["dataset"]
-    if ident["sha256"] != trained_on.get("sha256"):
-        if (ident["name"], ident["version"]) == (trained_on.get("name"), trained_on.get("version")):
-            raise CheckpointError(
-                f"{cfg.dataset} is {ident['name']} {ident['version']} but not the file the checkpoint was trained on "
-                f"(sha256 {ident['sha256'][:12]}..., the checkpoint's {str(trained_on.get('sha256'))[:12]}...): a "
-                f"rebuild with another code version or other packages makes other data (the manifests' code_version "
-                f"and environment say which); adapt with the original data.h5")
-        raise CheckpointError(f"the checkpoint was trained on dataset {trained_on.get('name')} "
-                              f"{trained_on.get('version')}, not on {ident['name']} "
-                              f"{ident['version']}; adapt with the dataset it was trained on")
+    check_offline_dataset(ident, ck["dataset"], cfg.rebuilt_data, cfg.dataset)
     offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
     fresh_dir.mkdir(parents=True, exist_ok=True)  # only once the inputs checked out: bad input leaves nothing
     log = ck.get("adapt_log", [])
@@ -122,14 +142,14 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
             losses = _update(model, cfg, opts, offline, fresh_in, fresh_y, r, yaw)
             log.append({"round": r, "episodes": cfg.episodes, "success": succ / cfg.episodes,
                         "fresh_rows": int(len(fresh_y["reward"])), **losses})
-            _save(last, model, ck, cfg, log, opts)
+            _save(last, model, ck, cfg, log, opts, ident)
             bar.update(1)
             bar.set_postfix(success=f"{succ / cfg.episodes:.2f}")
     finally:
         bar.close()
         env.close()
     final = out / "model.pt"
-    _save(final, model, ck, cfg, log, None)
+    _save(final, model, ck, cfg, log, None, ident)
     (out / "adapt.json").write_text(json.dumps({"config": asdict(cfg), "rounds": log}, indent=1))
     return final
 
@@ -168,10 +188,10 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
     return losses
 
 
-def _save(path: Path, model, ck: dict, cfg: AdaptConfig, log: list, opts) -> None:
+def _save(path: Path, model, ck: dict, cfg: AdaptConfig, log: list, opts, offline: dict) -> None:
     payload = {k: v for k, v in ck.items() if k not in ("format", "format_version", "model", "optim", "sched",
                                                         "adapt_optim")}
-    payload.update(model=model.state_dict(), adapt_config=asdict(cfg), adapt_log=log,
+    payload.update(model=model.state_dict(), adapt_config=asdict(cfg), adapt_log=log, offline_dataset=offline,
                    adapt_optim={s: o.state_dict() for s, o in opts.items()} if opts else None)
     save_checkpoint(path, payload)
 
