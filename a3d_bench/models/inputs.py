@@ -45,8 +45,8 @@ def displacement_features(cfg: A3DConfig, m, motion) -> torch.Tensor:
     clipped to +-displacement_clip, so that a displacement at the threshold reads 1 whatever the units
     and the vector turns with the clouds (both world frame); `raw_m` -> m as stored."""
     if cfg.displacement == "raw_m":
-        return torch.as_tensor(np.asarray(m), dtype=torch.float32)
-    mo = torch.as_tensor(np.asarray(motion), dtype=torch.float32)
+        return torch.tensor(np.asarray(m), dtype=torch.float32)  # a copy: the input may be a read-only view
+    mo = torch.tensor(np.asarray(motion), dtype=torch.float32)
     scale = torch.tensor([cfg.translation_scale] * 3 + [np.radians(cfg.rotation_scale)] * 3, dtype=torch.float32)
     return (mo / scale).clamp(-cfg.displacement_clip, cfg.displacement_clip)
 
