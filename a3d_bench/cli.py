@@ -249,7 +249,8 @@ def benchmark(
                                          "(repeatable), e.g. a3d:checkpoint=runs/a3d/model.pt"),
     retry_not_run: bool = typer.Option(False, "--retry-not-run", help="try cells marked 'not run' again"),
     rerun_stale: bool = typer.Option(False, "--rerun-stale", help="replace the results of stale cells (made with "
-                                     "another checkpoint or config than would run now) by a fresh run"),
+                                     "another checkpoint or config than would run now) by a fresh run; the old "
+                                     "results move to OUT/.replaced/"),
     backend: str = typer.Option("local", "--backend", help="local (cells on --workers processes) | ray (each "
                                 "cell's episodes on --workers Ray actors; the extra a3d-bench[ray])"),
     address: Optional[str] = _address_opt(),

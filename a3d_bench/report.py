@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from .results import stored_files
+
 TASK_ORDER = ["screw", "push", "pull", "pickup"]
 METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle-blind", "oracle"]
 PAPER_ROWS = ["random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d"]  # the paper's Table 1
@@ -79,7 +81,7 @@ def load_summaries(root: Path, warnings: list[str] | None = None) -> pd.DataFram
     naming the file (appended to `warnings`)."""
     warnings = warnings if warnings is not None else []
     rows = []
-    for p in sorted(Path(root).rglob("summary.json")):
+    for p in stored_files(root, "summary.json"):
         try:
             row = json.loads(p.read_text())
             if not isinstance(row, dict) or any(k not in row for k in SUMMARY_KEYS):
@@ -234,7 +236,7 @@ def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | No
             vals = df.assign(v=df[key].astype(float) * scale.get(key, 1))
             frames[key] = vals.pivot_table(index="row", columns="column", values="v", aggfunc="last")
     not_run = {}
-    for p in sorted(Path(root).rglob("not_run.json")):
+    for p in stored_files(root, "not_run.json"):
         try:
             d = json.loads(p.read_text())
             not_run[(d["method"], column_of(d["split"], d["task"]))] = str(d.get("reason", ""))

@@ -69,12 +69,21 @@ def load(folder: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     return episodes, attempts, config
 
 
+def stored_files(root: str | Path, name: str) -> list[Path]:
+    """Every file called `name` below `root`, sorted, except those inside hidden folders (a name
+    starting with "."): `a3d-bench benchmark --rerun-stale` keeps the cells it replaces in
+    OUT/.replaced/, which no table or analysis should read as results."""
+    root = Path(root)
+    return [p for p in sorted(root.rglob(name))
+            if not any(part.startswith(".") for part in p.relative_to(root).parts[:-1])]
+
+
 def load_many(root: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every finished results folder below `root`, concatenated, with `run` (the folder relative to
     root), `method`, `task` and `split` columns."""
     root = Path(root)
     eps, ats = [], []
-    for cfg in sorted(root.rglob("config.json")):
+    for cfg in stored_files(root, "config.json"):
         d = cfg.parent
         try:
             e, a, config = load(d)

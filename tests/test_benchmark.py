@@ -98,6 +98,13 @@ def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(be
     stored = json.loads((out / "screw-train-random" / "config.json").read_text())
     assert stored["identity"]["method_config"]["max_tilt"] == 10.0
     assert run_benchmark(other, progress=False)["state"].tolist() == ["done"]
+    kept = list((out / ".replaced").glob("screw-train-random-*/summary.json"))
+    assert len(kept) == 1 and kept[0].read_text() == before, "the replaced cell is kept, not deleted"
+    from a3d_bench.report import load_summaries
+    from a3d_bench.results import load_many
+
+    assert len(load_summaries(out)) == 1, "the table reads the fresh cell only"
+    assert load_many(out)[0]["run"].unique().tolist() == ["screw-train-random"]
 
 
 def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatch):

@@ -6,7 +6,9 @@ Resumable at two levels: a cell with its summary.json is done and skipped; a cel
 halfway resumes from its stored episodes (the evaluation's own crash-safe store). A done cell made
 with another method config (a replaced checkpoint: its sha256 or training dataset), task config or
 benchmark version than the one that would run now is "stale": reported with what changed and left
-as it is, or replaced with `rerun_stale` (`--rerun-stale`). A cell whose
+as it is, or replaced with `rerun_stale` (`--rerun-stale`), which moves the stale results to
+OUT/.replaced/CELL-<UTC time>/ (never deleted; `report` and `results` skip hidden folders) and runs
+the cell again. A cell whose
 method cannot run here (the `llm` method without an endpoint, a learned method without a
 checkpoint for this benchmark version) is marked "not run" with the reason in
 OUT/CELL/not_run.json; nothing else is written for it and `report --paper` writes "not run".
@@ -244,7 +246,7 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
                   rerun_stale: bool = False) -> pd.DataFrame:
     """Run every cell not yet done; one row per cell (state done / stale / not run / failed, success,
     the reason). `retry_not_run` tries cells marked "not run" again (an endpoint or checkpoint since
-    provided); `rerun_stale` deletes each stale cell's results and runs it again."""
+    provided); `rerun_stale` moves each stale cell's results to OUT/.replaced/ and runs it again."""
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "benchmark.json", json.dumps(asdict(cfg), indent=1))
@@ -257,7 +259,7 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
             state = cell_state(cfg, c)
         stale = stale_reason(cfg, c, identities) if state == "done" else None
         if stale and rerun_stale:
-            shutil.rmtree(out / c.name)
+            set_aside(out, c.name)
             todo.append(c)
         elif stale:
             rows.append({**asdict(c), "state": "stale", "reason": stale, **_stored_success(out / c.name)})
@@ -274,6 +276,24 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
     df = pd.DataFrame(rows)
     df = df.iloc[sorted(range(len(df)), key=lambda i: order[Cell(df.method[i], df.task[i], df.split[i]).name])]
     return df.reset_index(drop=True)
+
+
+REPLACED_DIR = ".replaced"
+
+
+def set_aside(out: Path, name: str) -> Path:
+    """Move the results folder OUT/NAME to OUT/.replaced/NAME-<UTC time>/ (a fresh name each time),
+    so that a re-run replaces a stale cell without losing what it held, even if the re-run is
+    interrupted; the folder it moved to."""
+    stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime())
+    dest = out / REPLACED_DIR / f"{name}-{stamp}"
+    n = 1
+    while dest.exists():
+        n += 1
+        dest = out / REPLACED_DIR / f"{name}-{stamp}-{n}"
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(out / name), str(dest))
+    return dest
 
 
 def _stored_success(d: Path) -> dict:
