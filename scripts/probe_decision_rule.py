@@ -28,8 +28,6 @@ import torch
 from a3d_bench.eval.protocol import episode_seed, run_episode
 from a3d_bench.eval.runner import make_env
 from a3d_bench.methods.a3d import A3DSupport
-from a3d_bench.methods.base import Decision, protocol_action
-from a3d_bench.models.inputs import observation_inputs
 
 
 class RuleA3D(A3DSupport):
@@ -39,22 +37,9 @@ class RuleA3D(A3DSupport):
         super().__init__(**kw)
         self.rule, self.neighbours = rule, neighbours
 
-    def act(self, obs, context, env=None) -> Decision:
-        if self.model is None or self.task != obs.task:
-            self.bind(obs.task)
-        x = observation_inputs(obs, context, self.model.cfg)
-        out = self.model.decide(x, generator=self.generator)
-        cloud = x["points"][0, :, :3] + x["center"][0]
-        p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)
-        d = out["candidate_dir"][0].numpy().astype(np.float64)
-        scores = self.rescore(x, out)
-        scores[~torch.as_tensor(self._startable(obs, p, d))] = -torch.inf
-        best = int(scores.argmax())
-        return Decision(protocol_action(obs, p[best], d[best]))
-
     @torch.no_grad()
-    def rescore(self, x, out) -> torch.Tensor:
-        """(C,) the scores the rule ranks the candidates by."""
+    def candidate_scores(self, x, out) -> torch.Tensor:
+        """(C,) the scores the rule ranks the candidates by (A3DSupport.act's ranking hook)."""
         s = out["candidate_score"][0].clone()
         pts = out["top_points"]  # (1, K)
         k = pts.shape[1]

@@ -88,3 +88,30 @@ def test_a3d_start_check_picks_only_startable_supports():
     env.close()
     assert refused[True] == 0
     assert refused[False] >= 1, refused
+
+
+def test_a3d_ranks_its_candidates_by_the_candidate_scores_hook():
+    """A3DSupport.act chooses by `candidate_scores` (the hook the decision-rule probe overrides):
+    ranking by the negated critic picks the critic's worst candidate, not the shipped choice."""
+    from a3d_bench.methods.a3d import A3DSupport
+
+    class Worst(A3DSupport):
+        def candidate_scores(self, x, out):
+            self.seen = (x, out)
+            return -out["candidate_score"][0]
+
+    env = make_env("push", "train")
+    obs, _ = env.reset(seed=1000)
+    env.close()
+    best, worst = A3DSupport(start_check=False), Worst(start_check=False)
+    for m in (best, worst):
+        m.reset(1000)
+    a_best, a_worst = best.act(obs, []).action, worst.act(obs, []).action
+    x, out = worst.seen
+    cloud = (x["points"][0, :, :3] + x["center"][0]).numpy()
+    scores = out["candidate_score"][0].numpy()
+    lowest = cloud[out["candidate_idx"][0, int(scores.argmin())]]
+    highest = cloud[out["candidate_idx"][0, int(scores.argmax())]]
+    np.testing.assert_allclose(a_worst.point, lowest, atol=1e-6)
+    np.testing.assert_allclose(a_best.point, highest, atol=1e-6)
+    assert np.linalg.norm(a_best.point - a_worst.point) > 1e-3

@@ -84,13 +84,18 @@ class A3DSupport(SupportMethod):
         cloud = x["points"][0, :, :3] + x["center"][0]
         p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)  # (C, 3): every candidate
         d = out["candidate_dir"][0].numpy().astype(np.float64)
-        scores = out["candidate_score"][0].clone()
+        scores = self.candidate_scores(x, out)
         if self.start_check:
             scores[~torch.as_tensor(self._startable(obs, p, d))] = -torch.inf
         best = int(scores.argmax())  # unchecked: the model's own choice (decide's best)
         return Decision(protocol_action(obs, p[best], d[best]),
                         scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
                         candidates=cloud[out["top_points"][0]].numpy())
+
+    def candidate_scores(self, x: dict, out: dict) -> torch.Tensor:
+        """(C,) what the candidates are ranked by: the scoring module's value (a copy, so masking it
+        leaves `out` intact). A subclass may rank by another rule over the same candidates."""
+        return out["candidate_score"][0].clone()
 
     @staticmethod
     def _startable(obs, p: np.ndarray, d: np.ndarray) -> np.ndarray:
