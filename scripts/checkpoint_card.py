@@ -3,7 +3,10 @@ with which command, and what training cost. Usage:
 
     .venv/bin/python scripts/checkpoint_card.py assets/checkpoints/{a3d,dp3}-TASK.pt RUN_DIR
 
-RUN_DIR is the training run (its last.pt holds the history). The training cost is the sum of the
+RUN_DIR is the training run (its last.pt holds the history), or the `a3d-bench adapt` run of an
+adapted checkpoint: its card then keeps the training record of the card beside the checkpoint it
+adapted (read before this one is written, so the two may be the same file) and adds
+`online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command). The training cost is the sum of the
 steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
 for steps without a record the card says how many are missing) and, in core-hours, each step's
 seconds times the torch threads it ran with (recorded per step, so a run resumed with another
@@ -20,15 +23,18 @@ import torch
 
 pt, run = Path(sys.argv[1]), Path(sys.argv[2])
 ck = torch.load(pt, weights_only=True)
-last = torch.load(run / "last.pt", weights_only=True)
+adapted = "adapt_config" in ck
+if adapted:  # RUN_DIR is the `a3d-bench adapt` run; the training run's record is the card of the model it adapted
+    base_card = json.loads(Path(ck["adapt_config"]["checkpoint"]).with_suffix(".json").read_text())
+last = None if adapted else torch.load(run / "last.pt", weights_only=True)
 method = "dp3" if pt.name.startswith("dp3-") else "a3d"
 tc = ck["train_config"]
-hist = last["history"]
+hist = None if adapted else last["history"]
+dataset = f"datasets/{ck['dataset']['name']}/{ck['dataset']['version']}"
 card = {"file": pt.name, "method": method, "task": ck["model_config"]["task"],
         "sha256": hashlib.sha256(pt.read_bytes()).hexdigest(), "bytes": pt.stat().st_size,
         "model_config": ck["model_config"], "train_config": {k: v for k, v in tc.items() if k not in ("dataset", "out")},
-        "dataset": ck["dataset"]}
-dataset = f"datasets/{ck['dataset']['name']}/{ck['dataset']['version']}"
+        "dataset": {**ck["dataset"], "path": dataset}}  # the committed card's folder, not where the run read it
 
 
 def cost(rows: list[dict]) -> dict:
@@ -53,6 +59,26 @@ if method == "dp3":
                 command=f"a3d-bench train --method dp3 --dataset {dataset} --out RUN --steps {tc['steps']} "
                         f"--seed {tc['seed']} --threads {tc.get('threads') or 0}",
                 trained_on=f"the 2-core CPU machine (torch {torch.__version__})")
+elif adapted:
+    acfg, alog = ck["adapt_config"], ck["adapt_log"]
+    timed = [r for r in alog if "seconds" in r]
+    keep = ("benchmark_version", "validation", "steps_run", "training_seconds_measured", "steps_without_timing",
+            "seconds_per_step_median", "steps_by_threads", "core_hours", "command", "trained_on")
+    card.update({k: base_card[k] for k in keep if k in base_card})
+    off = ck["offline_dataset"]
+    card["online_adaptation"] = {
+        "adapted_from": {"file": base_card["file"], "sha256": base_card["sha256"]},
+        "config": {k: v for k, v in acfg.items() if k not in ("checkpoint", "dataset", "out")},
+        "offline_dataset": {**off, "path": f"datasets/{off['name']}/{off['version']}"},
+        "rounds_run": len(alog), "episodes": sum(r["episodes"] for r in alog), "fresh_rows": alog[-1]["fresh_rows"],
+        "success_of_collected_episodes": round(sum(r["success"] * r["episodes"] for r in alog) /
+                                               sum(r["episodes"] for r in alog), 4),
+        "seconds_measured": round(sum(r["seconds"] for r in timed), 1), "rounds_without_timing": len(alog) - len(timed),
+        "core_hours": round(sum(r["seconds"] * r["threads"] for r in timed) / 3600, 4),
+        "command": f"a3d-bench adapt -c {base_card['file']} -d {dataset} -o RUN --rounds {len(alog)} "
+                   f"--episodes {acfg['episodes']} --updates {acfg['updates']} --fresh-batch {acfg['fresh_batch']} "
+                   f"--offline-batch {acfg['offline_batch']} --lr {acfg['lr']:g} --seed {acfg['seed']}"
+                   + (" --rebuilt-data" if acfg.get("rebuilt_data") else "")}
 else:
     steps = ",".join(str(s) for s in tc["steps"])
     rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist.get(stage, [])]

@@ -177,6 +177,7 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     adapt(cfg, progress=False)
     log = json.loads((out / "adapt.json").read_text())["rounds"]
     assert len(log) == 1 and log[0]["fresh_rows"] >= 1 and "scoring_loss" in log[0]
+    assert log[0]["seconds"] > 0 and log[0]["threads"] >= 1
     after = torch.load(out / "model.pt", weights_only=True)["model"]
     assert any(not torch.equal(before[k], after[k]) for k in before), "fine-tuning must change the weights"
     first_round = (out / "fresh" / "round-0000.h5").stat().st_mtime_ns
@@ -187,6 +188,19 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     assert len(list((out / "fresh").glob("round-*.h5"))) == 2
     with pytest.raises(CheckpointError, match="updates"):
         adapt(AdaptConfig(**{**cfg.__dict__, "updates": 5}), progress=False)
+    # the adapted checkpoint's card: the training record of the adapted model's card + the online phase
+    card_script = Path(__file__).parents[1] / "scripts" / "checkpoint_card.py"
+    for pt, run in ((trained / "model.pt", trained), (out / "model.pt", out)):
+        done = subprocess.run([sys.executable, str(card_script), str(pt), str(run)], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr[-2000:]
+    base, card = (json.loads(p.read_text()) for p in (trained / "model.json", out / "model.json"))
+    assert card["core_hours"] == base["core_hours"] and card["steps_run"] == base["steps_run"]
+    online = card["online_adaptation"]
+    assert online["adapted_from"] == {"file": "model.pt", "sha256": base["sha256"]} != card["sha256"]
+    assert online["rounds_run"] == 2 and online["episodes"] == 2 and online["fresh_rows"] == rounds[-1]["fresh_rows"]
+    assert online["core_hours"] > 0 and online["rounds_without_timing"] == 0
+    assert "--rounds 2 --episodes 1" in online["command"], online["command"]
+    assert card["dataset"]["path"] == f"datasets/{card['dataset']['name']}/{card['dataset']['version']}"
     import shutil
 
     other = tmp_path / "other" / "a3d-screw-train" / "1.0.0"  # another dataset (its manifest names another file)

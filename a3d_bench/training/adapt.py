@@ -6,7 +6,8 @@ turns every attempt into a dataset row (the same `attempt_row` as `generate`), a
 collected online (all rounds so far) + `offline_batch` rows of the offline dataset. Fresh rows
 are kept as chunk files under OUT/fresh/, the model in OUT/last.pt after every round, so an
 interrupted run resumes at the next round with the same fresh data. OUT/model.pt is the result;
-OUT/adapt.json the per-round success of the collected episodes and the losses. A checkpoint trained
+OUT/adapt.json the per-round success of the collected episodes, the losses and the round's
+seconds (collection and updates) with the torch threads it ran with. A checkpoint trained
 with yaw augmentation (`train --augment-yaw`) is fine-tuned with the same turns (training/augment.py).
 
 The offline dataset must be the file the checkpoint was trained on (its sha256). Data files are not
@@ -18,6 +19,7 @@ size, catalog and schema but another sha256; the adapted checkpoint records the 
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -129,6 +131,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     try:
         for r in range(start, cfg.rounds):
             model.eval()
+            t0 = time.perf_counter()
             rows, succ = [], 0
             for i in range(cfg.episodes):
                 seed = cfg.episode_seed(r, i)
@@ -141,7 +144,8 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
             fresh_in, fresh_y = inputs_from_columns(col, lambda idx: col["points"][idx], mcfg)
             losses = _update(model, cfg, opts, offline, fresh_in, fresh_y, r, yaw)
             log.append({"round": r, "episodes": cfg.episodes, "success": succ / cfg.episodes,
-                        "fresh_rows": int(len(fresh_y["reward"])), **losses})
+                        "fresh_rows": int(len(fresh_y["reward"])), **losses,
+                        "seconds": round(time.perf_counter() - t0, 2), "threads": torch.get_num_threads()})
             _save(last, model, ck, cfg, log, opts, ident)
             bar.update(1)
             bar.set_postfix(success=f"{succ / cfg.episodes:.2f}")
