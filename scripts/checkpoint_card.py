@@ -69,7 +69,9 @@ elif adapted:
     card["online_adaptation"] = {
         "adapted_from": {"file": base_card["file"], "sha256": base_card["sha256"]},
         "config": {k: v for k, v in acfg.items() if k not in ("checkpoint", "dataset", "out")},
-        "offline_dataset": {**off, "path": f"datasets/{off['name']}/{off['version']}"},
+        # the file it replayed: with --rebuilt-data a rebuild from this card, another sha256
+        "offline_dataset": {**{k: v for k, v in off.items() if k != "path"},
+                            "card": f"datasets/{off['name']}/{off['version']}"},
         "rounds_run": len(alog), "episodes": sum(r["episodes"] for r in alog), "fresh_rows": alog[-1]["fresh_rows"],
         "success_of_collected_episodes": round(sum(r["success"] * r["episodes"] for r in alog) /
                                                sum(r["episodes"] for r in alog), 4),
