@@ -6,8 +6,8 @@ with which command, and what training cost. Usage:
 RUN_DIR is the training run (its last.pt holds the history), or the `a3d-bench adapt` run of an
 adapted checkpoint: its card then keeps the training record of the card beside the checkpoint it
 adapted (read before this one is written, so the two may be the same file) and adds
-`online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command). The training cost is the sum of the
-steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
+`online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command).
+The training cost is the sum of the steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
 for steps without a record the card says how many are missing) and, in core-hours, each step's
 seconds times the torch threads it ran with (recorded per step, so a run resumed with another
 --threads counts right; older records fall back to the run's --threads).
