@@ -26,10 +26,9 @@ ck = torch.load(pt, weights_only=True)
 adapted = "adapt_config" in ck
 if adapted:  # RUN_DIR is the `a3d-bench adapt` run; the training run's record is the card of the model it adapted
     base_card = json.loads(Path(ck["adapt_config"]["checkpoint"]).with_suffix(".json").read_text())
-last = None if adapted else torch.load(run / "last.pt", weights_only=True)
 method = "dp3" if pt.name.startswith("dp3-") else "a3d"
 tc = ck["train_config"]
-hist = None if adapted else last["history"]
+hist = None if adapted else torch.load(run / "last.pt", weights_only=True)["history"]
 dataset = f"datasets/{ck['dataset']['name']}/{ck['dataset']['version']}"
 card = {"file": pt.name, "method": method, "task": ck["model_config"]["task"],
         "sha256": hashlib.sha256(pt.read_bytes()).hexdigest(), "bytes": pt.stat().st_size,

@@ -40,7 +40,7 @@ class RuleA3D(A3DSupport):
     @torch.no_grad()
     def candidate_scores(self, x, out) -> torch.Tensor:
         """(C,) the scores the rule ranks the candidates by (A3DSupport.act's ranking hook)."""
-        s = out["candidate_score"][0].clone()
+        s = super().candidate_scores(x, out)  # the critic's value: the shipped rule
         pts = out["top_points"]  # (1, K)
         k = pts.shape[1]
         m = s.numel() // k
