@@ -6,7 +6,8 @@ with which command, and what training cost. Usage:
 RUN_DIR is the training run (its last.pt holds the history), or the `a3d-bench adapt` run of an
 adapted checkpoint: its card then keeps the training record of the card beside the checkpoint it
 adapted (read before this one is written, so the two may be the same file) and adds
-`online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command).
+`online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command);
+an adapted checkpoint adapted again also keeps its card's online phases as `earlier_online_adaptations`.
 The training cost is the sum of the steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
 for steps without a record the card says how many are missing) and, in core-hours, each step's
 seconds times the torch threads it ran with (recorded per step, so a run resumed with another
@@ -80,6 +81,9 @@ elif adapted:
                    f"--episodes {acfg['episodes']} --updates {acfg['updates']} --fresh-batch {acfg['fresh_batch']} "
                    f"--offline-batch {acfg['offline_batch']} --lr {acfg['lr']:g} --seed {acfg['seed']}"
                    + (" --rebuilt-data" if acfg.get("rebuilt_data") else "")}
+    earlier = [*base_card.get("earlier_online_adaptations", []), *filter(None, [base_card.get("online_adaptation")])]
+    if earlier:  # the model it adapted was itself adapted: its online phases, oldest first
+        card["earlier_online_adaptations"] = earlier
 else:
     steps = ",".join(str(s) for s in tc["steps"])
     rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist.get(stage, [])]

@@ -201,6 +201,20 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     assert online["core_hours"] > 0 and online["rounds_without_timing"] == 0
     assert "--rounds 2 --episodes 1" in online["command"], online["command"]
     assert card["dataset"]["path"] == f"datasets/{card['dataset']['name']}/{card['dataset']['version']}"
+    # adapting the adapted model again is a new run of its own rounds, not a resume of the old one's
+    again = tmp_path / "adapt-again"
+    adapt(AdaptConfig(**{**cfg.__dict__, "checkpoint": str(out / "model.pt"), "out": str(again)}), progress=False)
+    assert len(json.loads((again / "adapt.json").read_text())["rounds"]) == 1
+    assert (again / "fresh" / "round-0000.h5").exists()
+    earlier = torch.load(again / "model.pt", weights_only=True)["earlier_adaptations"]
+    assert [len(e["adapt_log"]) for e in earlier] == [2]
+    done = subprocess.run([sys.executable, str(card_script), str(again / "model.pt"), str(again)], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    card2 = json.loads((again / "model.json").read_text())
+    assert card2["online_adaptation"]["rounds_run"] == 1
+    assert [e["rounds_run"] for e in card2["earlier_online_adaptations"]] == [2]
+    assert card2["online_adaptation"]["adapted_from"]["sha256"] == card["sha256"]
     import shutil
 
     other = tmp_path / "other" / "a3d-screw-train" / "1.0.0"  # another dataset (its manifest names another file)

@@ -9,6 +9,8 @@ interrupted run resumes at the next round with the same fresh data. OUT/model.pt
 OUT/adapt.json the per-round success of the collected episodes, the losses and the round's
 seconds (collection and updates) with the torch threads it ran with. A checkpoint trained
 with yaw augmentation (`train --augment-yaw`) is fine-tuned with the same turns (training/augment.py).
+An adapted checkpoint can be adapted again: a new run from round 0, the earlier runs' records kept
+in the checkpoint's `earlier_adaptations`.
 
 The offline dataset must be the file the checkpoint was trained on (its sha256). Data files are not
 committed, and a rebuild from the card on other code or packages can differ in a few episodes:
@@ -87,6 +89,17 @@ def check_offline_dataset(ident: dict, trained_on: dict, rebuilt_ok: bool, path:
         f"and environment say which); adapt with the original data.h5, or: {why}")
 
 
+ADAPT_KEYS = ("adapt_config", "adapt_log", "offline_dataset")
+
+
+def earlier_adaptation_moved(ck: dict) -> dict:
+    """An adapted checkpoint as the start of a new adaptation run: its run's config, log and replayed
+    dataset move to `earlier_adaptations` (oldest first), so the new run starts at round 0 (read as
+    a resume, the old log made a run of no more rounds than the old one do nothing)."""
+    earlier = [*ck.get("earlier_adaptations", []), {k: ck.get(k) for k in ADAPT_KEYS}]
+    return {**{k: v for k, v in ck.items() if k not in (*ADAPT_KEYS, "adapt_optim")}, "earlier_adaptations": earlier}
+
+
 def _fresh_columns(chunks: list[Path]) -> dict[str, np.ndarray]:
     cols = [read_chunk(p) for p in chunks]
     return {k: np.concatenate([c[k] for c in cols]) for k in (*COLUMNS, "points")}
@@ -100,9 +113,11 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     out = Path(cfg.out)
     fresh_dir = out / "fresh"
     last = out / "last.pt"
-    src = last if last.exists() else Path(cfg.checkpoint)
-    model, ck = load_model(src)
-    if last.exists():
+    resuming = last.exists()
+    model, ck = load_model(last if resuming else Path(cfg.checkpoint))
+    if not resuming and "adapt_config" in ck:
+        ck = earlier_adaptation_moved(ck)  # adapting an adapted model: a new run with its own rounds
+    if resuming:
         old = {k: v for k, v in (ck.get("adapt_config") or {}).items() if k != "rounds"}
         new = {k: v for k, v in asdict(cfg).items() if k != "rounds"}
         diff = sorted(k for k in new if old.get(k) != new[k])
@@ -114,7 +129,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     check_offline_dataset(ident, ck["dataset"], cfg.rebuilt_data, cfg.dataset)
     offline = prepare(cfg.dataset, mcfg, cache_dir=out, progress=progress)
     fresh_dir.mkdir(parents=True, exist_ok=True)  # only once the inputs checked out: bad input leaves nothing
-    log = ck.get("adapt_log", [])
+    log = list(ck.get("adapt_log", []))
     start = len(log)
     opts = {s: torch.optim.Adam(network_of(model, s).parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
             for s in STAGES}
