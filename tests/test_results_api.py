@@ -2,6 +2,11 @@
 back the same, many folders at once, and clear errors for folders without finished results."""
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -105,3 +110,21 @@ def test_success_per_hidden_parameter_bins_every_episode(two_runs):
     res = CliRunner().invoke(app, ["report", "--runs", str(two_runs), "--by-hidden"])
     assert res.exit_code == 0, res.output
     assert "## push" in res.output and "mass_scale" in res.output
+
+
+def test_paired_support_probe_pairs_the_committed_cells_by_seed():
+    """scripts/probe_paired_supports.py pairs two stored cells' first attempts by episode seed: all 300
+    of the table's push episodes pair up, every pair lands in one distance bin, and the success it
+    reports per method is that cell's stored first-attempt success."""
+    root = Path(__file__).parents[1]
+    done = subprocess.run([sys.executable, "scripts/probe_paired_supports.py", "--task", "push", "--split", "train",
+                           "--a", "a3d", "--b", "heuristic"], cwd=root, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = json.loads(done.stdout)
+
+    def first(method):
+        path = root / "leaderboard" / "v0.3" / "cells" / f"push-train-{method}" / "summary.json"
+        return round(json.loads(path.read_text())["first_attempt_success"], 3)
+
+    assert out["paired_episodes"] == 300 and sum(b["episodes"] for b in out["bins"]) == 300
+    assert (out["a3d_success"], out["heuristic_success"]) == (first("a3d"), first("heuristic"))
