@@ -5,7 +5,8 @@ with which command, and what training cost. Usage:
 
 RUN_DIR is the training run (its last.pt holds the history), or the `a3d-bench adapt` run of an
 adapted checkpoint: its card then keeps the training record of the card beside the checkpoint it
-adapted (read before this one is written, so the two may be the same file) and adds
+adapted (read before this one is written, so the two may be the same file; re-run on a card it
+wrote, it keeps that card's record of where the model came from) and adds
 `online_adaptation` (config, episodes, fresh rows, measured seconds and core-hours, the command);
 an adapted checkpoint adapted again also keeps its card's online phases as `earlier_online_adaptations`.
 The training cost is the sum of the steps' measured seconds (A3D records them per step since a3d-bench 0.3.0.dev0, DP3 since 0.3.0;
@@ -66,8 +67,15 @@ elif adapted:
             "seconds_per_step_median", "steps_by_threads", "core_hours", "command", "trained_on")
     card.update({k: base_card[k] for k in keep if k in base_card})
     off = ck["offline_dataset"]
+    own = base_card["sha256"] == card["sha256"]  # the script re-run after it wrote this card: keep what it said
+    origin = ck.get("adapted_from") or (base_card["online_adaptation"]["adapted_from"] if own else
+                                        {"file": base_card["file"], "sha256": base_card["sha256"]})
+    if not own and origin["sha256"] != base_card["sha256"]:
+        raise SystemExit(f"{pt} was adapted from sha256 {origin['sha256'][:12]}..., but the card beside "
+                         f"{ck['adapt_config']['checkpoint']} is of {base_card['sha256'][:12]}...: restore that card "
+                         f"(git) before writing this one")
     card["online_adaptation"] = {
-        "adapted_from": {"file": base_card["file"], "sha256": base_card["sha256"]},
+        "adapted_from": origin,
         "config": {k: v for k, v in acfg.items() if k not in ("checkpoint", "dataset", "out")},
         # the file it replayed: with --rebuilt-data a rebuild from this card, another sha256
         "offline_dataset": {**{k: v for k, v in off.items() if k != "path"},
@@ -81,7 +89,8 @@ elif adapted:
                    f"--episodes {acfg['episodes']} --updates {acfg['updates']} --fresh-batch {acfg['fresh_batch']} "
                    f"--offline-batch {acfg['offline_batch']} --lr {acfg['lr']:g} --seed {acfg['seed']}"
                    + (" --rebuilt-data" if acfg.get("rebuilt_data") else "")}
-    earlier = [*base_card.get("earlier_online_adaptations", []), *filter(None, [base_card.get("online_adaptation")])]
+    earlier = (base_card.get("earlier_online_adaptations", []) if own else
+               [*base_card.get("earlier_online_adaptations", []), *filter(None, [base_card.get("online_adaptation")])])
     if earlier:  # the model it adapted was itself adapted: its online phases, oldest first
         card["earlier_online_adaptations"] = earlier
 else:

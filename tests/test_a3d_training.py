@@ -215,7 +215,17 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
     assert card2["online_adaptation"]["rounds_run"] == 1
     assert [e["rounds_run"] for e in card2["earlier_online_adaptations"]] == [2]
     assert card2["online_adaptation"]["adapted_from"]["sha256"] == card["sha256"]
+    # shipping: the result copied over the model it adapted, its card written twice, names the model it came from
     import shutil
+
+    shutil.copy(again / "model.pt", out / "model.pt")
+    for _ in range(2):
+        done = subprocess.run([sys.executable, str(card_script), str(out / "model.pt"), str(again)], capture_output=True,
+                              text=True)
+        assert done.returncode == 0, done.stderr[-2000:]
+        shipped = json.loads((out / "model.json").read_text())
+        assert shipped["online_adaptation"]["adapted_from"]["sha256"] == card["sha256"] != shipped["sha256"]
+        assert [e["rounds_run"] for e in shipped["earlier_online_adaptations"]] == [2]
 
     other = tmp_path / "other" / "a3d-screw-train" / "1.0.0"  # another dataset (its manifest names another file)
     shutil.copytree(tiny_dataset, other)

@@ -30,6 +30,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..data.samples import attempt_row, read_chunk, write_chunk
+from ..digest import sha256_file
 from ..models.config import ConfigError
 from .augment import augment_batch
 from .checkpoint import CheckpointError, load_model, save_checkpoint
@@ -89,7 +90,7 @@ def check_offline_dataset(ident: dict, trained_on: dict, rebuilt_ok: bool, path:
         f"and environment say which); adapt with the original data.h5, or: {why}")
 
 
-ADAPT_KEYS = ("adapt_config", "adapt_log", "offline_dataset")
+ADAPT_KEYS = ("adapt_config", "adapt_log", "offline_dataset", "adapted_from")
 
 
 def earlier_adaptation_moved(ck: dict) -> dict:
@@ -117,6 +118,8 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     model, ck = load_model(last if resuming else Path(cfg.checkpoint))
     if not resuming and "adapt_config" in ck:
         ck = earlier_adaptation_moved(ck)  # adapting an adapted model: a new run with its own rounds
+    if not resuming:  # the model this run starts from, by content (its file may be overwritten by the result)
+        ck = {**ck, "adapted_from": {"file": Path(cfg.checkpoint).name, "sha256": sha256_file(cfg.checkpoint)}}
     if resuming:
         old = {k: v for k, v in (ck.get("adapt_config") or {}).items() if k != "rounds"}
         new = {k: v for k, v in asdict(cfg).items() if k != "rounds"}
