@@ -300,6 +300,8 @@ def train(
     lr: Optional[float] = typer.Option(None, help="learning rate (default a3d: Adam 1e-3; dp3: AdamW 1e-4)"),
     seed: int = typer.Option(0, help="batch sampling and validation split seed"),
     threads: int = typer.Option(0, help="torch CPU threads (0 = torch's default)"),
+    device: str = typer.Option("auto", help="where the networks train: auto (a GPU if torch sees one, else "
+                               "the CPU) | cpu | cuda | cuda:N"),
     augment_yaw: float = typer.Option(0.0, help="a3d: turn each training row about gravity by up to this many "
                                       "deg (0 = off; 180 = any yaw; docs/design.md 'Yaw augmentation')"),
     set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
@@ -311,12 +313,15 @@ def train(
     from .models.config import A3DConfig, ConfigError, parse_overrides
     from .training.checkpoint import CheckpointError
     from .training.prepared import dataset_identity
+    from .torch_device import check_device_name
     from .training.train import TrainConfig, train as run_train
 
+    if check_device_name(device):
+        _fail(check_device_name(device))
     if method == "dp3":
         if augment_yaw:
             _fail(f"--augment-yaw {augment_yaw} is an A3D training option; DP3 trains without it (pass 0 or leave it out)")
-        return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config, quiet)
+        return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_, config, quiet)
     if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
         _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint), dp3")
     steps = steps or "1500,1500,1500"
@@ -329,7 +334,7 @@ def train(
         keys.update(parse_overrides(set_))
         mcfg = A3DConfig.from_dict(keys)
         tcfg = TrainConfig(str(dataset), str(out), tuple(int(s) for s in steps.split(",")), batch_size, lr,
-                           seed=seed, threads=threads, augment_yaw=augment_yaw)
+                           seed=seed, threads=threads, augment_yaw=augment_yaw, device=device)
         path = run_train(mcfg, tcfg, progress=not quiet)
     except (ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))
@@ -339,7 +344,7 @@ def train(
     typer.echo(f"model: {path}\ncurves: {out / 'curves.png'}  (and {out / 'training.rrd'})")
 
 
-def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config, quiet) -> None:
+def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_, config, quiet) -> None:
     from .data.schema import DatasetError
     from .models.config import parse_overrides
     from .models.dp3 import DP3Config, DP3ConfigError
@@ -356,7 +361,7 @@ def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, set_, config,
         if steps is not None and not steps.strip().isdigit():
             raise ValueError(f"--steps for dp3 is one number of updates, got {steps!r}")
         tcfg = DP3TrainConfig(str(dataset), str(out), int(steps) if steps else 3000, batch_size,
-                              1e-4 if lr is None else lr, seed=seed, threads=threads)
+                              1e-4 if lr is None else lr, seed=seed, threads=threads, device=device)
         path = train_dp3(mcfg, tcfg, progress=not quiet)
     except (DP3ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))

@@ -39,9 +39,13 @@ card = {"file": pt.name, "method": method, "task": ck["model_config"]["task"],
 
 
 def cost(rows: list[dict]) -> dict:
-    """What the steps of `rows` took: measured seconds, core-hours and the thread counts they ran with."""
+    """What the steps of `rows` took: measured seconds, core-hours of the CPU steps and the thread
+    counts they ran with, GPU minutes of the steps on a GPU (rows record their device since 2026-12-17;
+    older rows ran on the CPU)."""
     timed = [r for r in rows if "seconds" in r]
-    threads = [r.get("threads", tc.get("threads") or None) for r in timed]
+    on_cpu = [r for r in timed if r.get("device", "cpu") == "cpu"]
+    on_gpu = [r for r in timed if r.get("device", "cpu") != "cpu"]
+    threads = [r.get("threads", tc.get("threads") or None) for r in on_cpu]
     counts: dict[str, int] = {}
     for t in threads:
         counts[str(t or "default")] = counts.get(str(t or "default"), 0) + 1
@@ -50,7 +54,8 @@ def cost(rows: list[dict]) -> dict:
             "steps_without_timing": len(rows) - len(timed),
             "seconds_per_step_median": sorted(r["seconds"] for r in timed)[len(timed) // 2] if timed else None,
             "steps_by_threads": counts,
-            "core_hours": round(sum(r["seconds"] * t for r, t in zip(timed, threads)) / 3600, 4) if known else None}
+            "core_hours": round(sum(r["seconds"] * t for r, t in zip(on_cpu, threads)) / 3600, 4) if known else None,
+            **({"gpu_minutes": round(sum(r["seconds"] for r in on_gpu) / 60, 2)} if on_gpu else {})}
 
 
 if method == "dp3":

@@ -16,6 +16,7 @@ from a3d_bench.data.generate import GenerateConfig, generate
 from a3d_bench.data.schema import DatasetError
 from a3d_bench.models.config import A3DConfig
 from a3d_bench.models.inputs import index_inputs
+from a3d_bench.torch_device import resolve_device
 from a3d_bench.training.checkpoint import CheckpointError, load_model, read_checkpoint, save_checkpoint
 from a3d_bench.training.prepared import context_arrays, prepare
 from a3d_bench.training.train import TrainConfig, train
@@ -160,6 +161,7 @@ def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
     hist = read_checkpoint(run / "last.pt")["history"]
     for stage, n in zip(("scoring", "proposal", "affordance"), steps):
         assert [r["step"] for r in hist[stage]] == list(range(1, n + 1)), stage
+    assert {r["device"] for rows in hist.values() for r in rows} == {resolve_device("auto").type}
     a = torch.load(ref / "model.pt", weights_only=True)["model"]
     b = torch.load(run / "model.pt", weights_only=True)["model"]
     assert a.keys() == b.keys()

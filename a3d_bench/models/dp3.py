@@ -24,6 +24,8 @@ from dataclasses import asdict, dataclass, fields
 import torch
 from torch import nn
 
+from .. import torch_device as draws
+
 ACTION_DIM = 6
 
 
@@ -88,7 +90,7 @@ class PointNetEncoderXYZ(nn.Module):
 def step_embedding(t: torch.Tensor, dim: int) -> torch.Tensor:
     """Sinusoidal embedding of diffusion steps (B,) -> (B, dim)."""
     half = dim // 2
-    freqs = torch.exp(-math.log(10000.0) * torch.arange(half, dtype=torch.float32) / max(half - 1, 1))
+    freqs = torch.exp(-math.log(10000.0) * torch.arange(half, dtype=torch.float32, device=t.device) / max(half - 1, 1))
     a = t.float()[:, None] * freqs[None]
     return torch.cat([a.sin(), a.cos()], dim=-1)
 
@@ -154,8 +156,8 @@ class DP3Policy(nn.Module):
     def loss(self, xyz, p_op, action, noise_sched, generator: torch.Generator | None = None) -> torch.Tensor:
         """Denoising loss (prediction type `sample`: the network predicts the clean normalised action)."""
         x0 = self.normalise(action)
-        noise = torch.randn(x0.shape, generator=generator)
-        t = torch.randint(0, self.cfg.train_timesteps, (len(x0),), generator=generator)
+        noise = draws.randn(x0.shape, generator, x0.device)
+        t = draws.randint(self.cfg.train_timesteps, (len(x0),), generator, x0.device)
         xt = noise_sched.add_noise(x0, noise, t)
         return nn.functional.mse_loss(self.denoise(xt, t, self.condition(xyz, p_op)), x0)
 

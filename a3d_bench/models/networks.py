@@ -21,6 +21,7 @@ import torch
 import torch.nn.functional as Fn
 from torch import nn
 
+from .. import torch_device as draws
 from .config import DISPLACEMENTS, A3DConfig
 from .inputs import IN_FEATURES
 from .pointnet2 import PointNet2Seg, gather
@@ -218,14 +219,14 @@ class ProposalNet(A3DNetwork):
         cond = self.point_condition(s, idx)
         mu, logvar = self.encoder(torch.cat([cond, self.enc_dir(dirs)], -1)).chunk(2, -1)
         logvar = logvar.clamp(-10, 10)
-        eps = torch.randn(mu.shape, generator=generator, device=mu.device)
+        eps = draws.randn(mu.shape, generator, mu.device)
         return self.decode(cond, mu + eps * (0.5 * logvar).exp()), mu, logvar
 
     def sample(self, s: Scene, idx: torch.Tensor, m: int, generator=None) -> torch.Tensor:
         """idx (B, Q) -> m directions per point from the prior: (B, Q, m, 3)."""
         cond = self.point_condition(s, idx)
         b, q, _ = cond.shape
-        z = torch.randn(b, q, m, self.cfg.latent_dim, generator=generator, device=cond.device)
+        z = draws.randn((b, q, m, self.cfg.latent_dim), generator, cond.device)
         return Fn.normalize(_split_first_layer(self.decoder, cond, z), dim=-1, eps=1e-6)
 
 

@@ -119,7 +119,7 @@ def compute_geometry(xyz: torch.Tensor, sa: tuple[SALevel, ...],
         else:
             new = split_sizes(s, tuple(sizes))
             starts = [sum(sizes[:i]) for i in range(len(sizes))]
-            fps = torch.cat([st + torch.arange(k) for st, k in zip(starts, new)]).expand(xyz.shape[0], -1)
+            fps = torch.cat([st + torch.arange(k, device=xyz.device) for st, k in zip(starts, new)]).expand(xyz.shape[0], -1)
             sizes = new
         centers = gather(cur, fps)
         geo[f"fps{l}"] = fps.int()

@@ -6,7 +6,8 @@ Optimiser and schedule as the DP3 authors': AdamW lr 1e-4, betas (0.95, 0.999), 
 1e-6, cosine schedule with 500 warm-up steps (diffusers' `get_scheduler`), an EMA of the weights
 (the EMA is what is saved and evaluated). Resumable: OUT/last.pt every `checkpoint_every` steps
 holds the weights, EMA, optimiser, schedule and history; batches are drawn from a generator seeded
-by (seed, step), so a resumed run equals an uninterrupted one. OUT/model.pt is the result,
+by (seed, step), so a resumed run equals an uninterrupted one. It runs on the CPU or a GPU (`device`,
+a3d_bench/torch_device.py: the same random draws on either). OUT/model.pt is the result,
 OUT/curves.png the loss curves.
 """
 from __future__ import annotations
@@ -25,6 +26,7 @@ from .. import BENCHMARK_VERSION
 from ..data.schema import DatasetError
 from ..faults import unit_written
 from ..models.dp3 import DP3Config, DP3Policy
+from ..torch_device import check_device_name, cpu_state, resolve_device
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
 from .prepared import dataset_identity, verify_dataset
@@ -45,6 +47,7 @@ class DP3TrainConfig:
     seed: int = 0
     checkpoint_every: int = 200
     threads: int = 0
+    device: str = "auto"  # auto (a GPU if torch sees one), cpu, cuda, cuda:N
 
     def __post_init__(self):
         for k in ("steps", "batch_size", "checkpoint_every"):
@@ -53,6 +56,8 @@ class DP3TrainConfig:
                 raise ValueError(f"DP3TrainConfig.{k} must be a whole number >= 1, got {v!r}")
         if not (self.lr > 0 and 0 <= self.ema_decay < 1 and self.warmup >= 0):
             raise ValueError("lr must be > 0, ema_decay in [0, 1) and warmup >= 0")
+        if check_device_name(self.device):
+            raise ValueError(f"DP3TrainConfig: {check_device_name(self.device)}")
 
 
 def load_examples(path, n_points: int) -> tuple[dict, dict]:
@@ -85,6 +90,7 @@ def _ema(model: DP3Policy, decay: float):
 def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Path:
     from diffusers.optimization import get_scheduler
 
+    device = resolve_device(cfg.device)
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
     data, ident = load_examples(cfg.dataset, mcfg.n_points)
@@ -95,6 +101,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     torch.manual_seed(cfg.seed)
     model = DP3Policy(mcfg)
     model.fit_normaliser(data["action"])
+    model.to(device)
     ema = _ema(model, cfg.ema_decay)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, betas=(0.95, 0.999), weight_decay=cfg.weight_decay)
     sched = get_scheduler("cosine", optimizer=opt, num_warmup_steps=cfg.warmup, num_training_steps=cfg.steps)
@@ -120,7 +127,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
         g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step)
         idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=g)
         model.train()
-        loss = model.loss(data["xyz"][idx], data["p_op"][idx], data["action"][idx], noise, g)
+        loss = model.loss(*(data[k][idx].to(device) for k in ("xyz", "p_op", "action")), noise, g)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -128,7 +135,8 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
         ema.update_parameters(model)
         step += 1
         history.append({"step": step, "loss": float(loss.detach()), "lr": sched.get_last_lr()[0],
-                        "seconds": time.perf_counter() - t_step, "threads": torch.get_num_threads()})
+                        "seconds": time.perf_counter() - t_step, "threads": torch.get_num_threads(),
+                        "device": device.type})
         bar.update(1)
         bar.set_postfix(loss=f"{float(loss.detach()):.4f}")
         if step % cfg.checkpoint_every == 0 and step < cfg.steps:
@@ -140,7 +148,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     write_curves(out, {"dp3": history})
     final = out / "model.pt"
     head = _record(mcfg, cfg, ident, n)
-    save_checkpoint(final, {**head, "model": ema.module.state_dict()})
+    save_checkpoint(final, {**head, "model": cpu_state(ema.module)})
     (out / "metrics.json").write_text(json.dumps({"dataset": head["dataset"], "examples": n,
                                                   "final_loss_mean_last_100": float(np.mean(
                                                       [h["loss"] for h in history[-100:]]))}, indent=1))
@@ -160,7 +168,7 @@ def _record(mcfg, cfg, ident, n) -> dict:
 
 def _save(path, model, ema, mcfg, cfg, ident, step, history, opt, sched, n) -> None:
     save_checkpoint(path, {**_record(mcfg, cfg, ident, n), "step": step, "history": history,
-                           "model": model.state_dict(), "ema": ema.state_dict(), "optim": opt.state_dict(),
+                           "model": cpu_state(model), "ema": cpu_state(ema), "optim": opt.state_dict(),
                            "sched": sched.state_dict()})
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import torch
 import torch.nn.functional as Fn
 
+from .. import torch_device as draws
 from ..models.networks import A3DModel, kl_per_dim, reflect_up
 
 STAGES = ("scoring", "proposal", "affordance")
@@ -54,8 +55,7 @@ def affordance_target(model: A3DModel, x: dict, idx: torch.Tensor, generator=Non
 
 def sample_base_points(is_base: torch.Tensor, q: int, generator=None) -> torch.Tensor:
     """(B, N) mask -> (B, q) random base-point indices (with replacement)."""
-    w = is_base.float()
-    return torch.multinomial(w, q, replacement=True, generator=generator)
+    return draws.multinomial(is_base.float(), q, generator)
 
 
 def affordance_loss(model: A3DModel, x: dict, y: dict, generator=None):

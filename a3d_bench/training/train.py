@@ -1,7 +1,8 @@
 """`a3d-bench train --method a3d`: the three stages in the paper's order, resumable.
 
 Each stage trains its own network (the others frozen, in eval mode) with Adam, weight decay and a
-StepLR schedule, for `steps` updates or until the learning rate falls below `min_lr`. Batches are
+StepLR schedule, for `steps` updates or until the learning rate falls below `min_lr`, on the CPU or a
+GPU (`device`, a3d_bench/torch_device.py: the same random draws on either). Batches are
 drawn with a generator seeded from (seed, stage, step), so a resumed run draws the same batches
 as an uninterrupted one. `OUT/last.pt` is rewritten every `checkpoint_every` steps and at each
 stage end; `OUT/model.pt` (weights and metadata only, no optimiser) when all stages are done;
@@ -20,6 +21,7 @@ from tqdm.auto import tqdm
 from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
+from ..torch_device import check_device_name, cpu_state, resolve_device, to_device
 from .augment import augment_batch
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
@@ -45,6 +47,7 @@ class TrainConfig:
     seed: int = 0
     threads: int = 0  # 0 = torch's default
     augment_yaw: float = 0.0  # deg: each training row turned about z by U(-a, a) (training/augment.py); 0 = off
+    device: str = "auto"  # auto (a GPU if torch sees one), cpu, cuda, cuda:N
     extra: dict = field(default_factory=dict)  # free-form notes stored with the checkpoint
 
     def __post_init__(self):
@@ -61,6 +64,8 @@ class TrainConfig:
             errs.append(f"val_fraction must be in [0, 1), got {self.val_fraction}")
         if not 0 <= self.augment_yaw <= 180:
             errs.append(f"augment_yaw must be in [0, 180] deg, got {self.augment_yaw}")
+        if check_device_name(self.device):
+            errs.append(check_device_name(self.device))
         if self.lr <= 0 or not 0 < self.lr_gamma <= 1:
             errs.append(f"need lr > 0 and 0 < lr_gamma <= 1, got {self.lr}, {self.lr_gamma}")
         if errs:
@@ -68,13 +73,17 @@ class TrainConfig:
 
     def resume_identity(self) -> dict:
         d = asdict(self)
-        for k in ("dataset", "out", "threads", "val_every", "checkpoint_every", "extra", "steps"):
+        for k in ("dataset", "out", "threads", "device", "val_every", "checkpoint_every", "extra", "steps"):
             d.pop(k)
         return d
 
 
 def _batch(data: PreparedData, rows: torch.Tensor, size: int, g: torch.Generator):
     return data.rows(rows[torch.randint(len(rows), (size,), generator=g)])
+
+
+def _on(device: torch.device, x: dict, y: dict) -> tuple[dict, dict]:
+    return to_device(x, device), to_device(y, device)
 
 
 @torch.no_grad()
@@ -91,7 +100,7 @@ def validate(model: A3DModel, stage: str, data: PreparedData, rows: torch.Tensor
             break
         r = rows[lo: lo + cfg.batch_size]
         g = torch.Generator().manual_seed(seed + i)
-        loss, metrics = LOSSES[stage](model, *data.rows(r), g)
+        loss, metrics = LOSSES[stage](model, *_on(next(model.parameters()).device, *data.rows(r)), g)
         for k, v in {"loss": float(loss), **metrics}.items():
             out[k] = out.get(k, 0.0) + v * len(r)
         n += len(r)
@@ -100,6 +109,7 @@ def validate(model: A3DModel, stage: str, data: PreparedData, rows: torch.Tensor
 
 def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path:
     """Train (or resume, or recognise as finished) and return the path of model.pt."""
+    device = resolve_device(cfg.device)  # before anything is written: a missing GPU leaves no run folder
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
     out = Path(cfg.out)
@@ -109,7 +119,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
         raise ConfigError(f"dataset {cfg.dataset} has no rows with a support action to train on")
     with torch.random.fork_rng():  # seeded initial weights, without touching the caller's RNG
         torch.manual_seed(cfg.seed)
-        model = A3DModel(model_cfg)
+        model = A3DModel(model_cfg).to(device)  # initialised on the CPU: the same weights on any device
     state = {"stage": 0, "step": 0, "history": {s: [] for s in STAGES}, "val": {}}
     last = out / "last.pt"
     if last.exists():
@@ -146,7 +156,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             t_step = time.perf_counter()
             g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + si * 100_003 + step)
             x, y = _batch(data, rows, cfg.batch_size, g)
-            x = augment_batch(x, cfg.augment_yaw, g, model_cfg)
+            x, y = _on(device, augment_batch(x, cfg.augment_yaw, g, model_cfg), y)
             model.eval()
             net.train()
             loss, metrics = LOSSES[stage](model, x, y, g)
@@ -158,7 +168,8 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
             state["history"][stage].append({"step": step, "loss": float(loss.detach()), **metrics,
                                             "lr": opt.param_groups[0]["lr"],
                                             "seconds": time.perf_counter() - t_step,  # training cost,
-                                            "threads": torch.get_num_threads()})  # per step: a resume may differ
+                                            "threads": torch.get_num_threads(),  # per step: a resume may differ
+                                            "device": device.type})
             if step % cfg.val_every == 0 or step == total:
                 v = validate(model, stage, data, vrows, cfg, cfg.seed)
                 state["history"][stage][-1].update({f"val_{k}": x for k, x in v.items()})
@@ -189,7 +200,7 @@ def _save(path, model, model_cfg, cfg, data, stage, step, state, opt, sched, his
     save_checkpoint(path, {
         "model_config": model_cfg.to_dict(), "train_config": {**asdict(cfg), "steps": list(cfg.steps)},
         "dataset": data.dataset, "stage": stage, "step": step, "val": state["val"],
-        "history": state["history"] if history else {}, "model": model.state_dict(),
+        "history": state["history"] if history else {}, "model": cpu_state(model),
         "optim": opt.state_dict() if opt is not None else None,
         "sched": sched.state_dict() if sched is not None else None})
 
