@@ -316,8 +316,8 @@ def train(
     from .torch_device import check_device_name
     from .training.train import TrainConfig, train as run_train
 
-    if check_device_name(device):
-        _fail(check_device_name(device))
+    if bad_device := check_device_name(device):
+        _fail(bad_device)
     if method == "dp3":
         if augment_yaw:
             _fail(f"--augment-yaw {augment_yaw} is an A3D training option; DP3 trains without it (pass 0 or leave it out)")

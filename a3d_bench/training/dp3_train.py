@@ -56,8 +56,8 @@ class DP3TrainConfig:
                 raise ValueError(f"DP3TrainConfig.{k} must be a whole number >= 1, got {v!r}")
         if not (self.lr > 0 and 0 <= self.ema_decay < 1 and self.warmup >= 0):
             raise ValueError("lr must be > 0, ema_decay in [0, 1) and warmup >= 0")
-        if check_device_name(self.device):
-            raise ValueError(f"DP3TrainConfig: {check_device_name(self.device)}")
+        if bad_device := check_device_name(self.device):
+            raise ValueError(f"DP3TrainConfig: {bad_device}")
 
 
 def load_examples(path, n_points: int) -> tuple[dict, dict]:

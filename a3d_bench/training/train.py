@@ -64,8 +64,8 @@ class TrainConfig:
             errs.append(f"val_fraction must be in [0, 1), got {self.val_fraction}")
         if not 0 <= self.augment_yaw <= 180:
             errs.append(f"augment_yaw must be in [0, 180] deg, got {self.augment_yaw}")
-        if check_device_name(self.device):
-            errs.append(check_device_name(self.device))
+        if bad_device := check_device_name(self.device):
+            errs.append(bad_device)
         if self.lr <= 0 or not 0 < self.lr_gamma <= 1:
             errs.append(f"need lr > 0 and 0 < lr_gamma <= 1, got {self.lr}, {self.lr_gamma}")
         if errs:
