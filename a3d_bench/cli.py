@@ -504,6 +504,8 @@ def generate(
     random_max_tilt: Optional[float] = typer.Option(None, help="hybrid: the random source's largest angle (deg) "
                                                     "between a support's direction and the surface normal "
                                                     "(default: the random baseline's max_tilt)"),
+    face_weight: float = typer.Option(0.0, help="hybrid: probability of the face sampler (anywhere on the face the "
+                                                "operation loads) per attempt; the heuristic gets the rest"),
     workers: int = typer.Option(1, help="worker processes, each with its own env"),
     seed: int = typer.Option(0, help="dataset seed (episode i uses env seed 1e9+seed*1000003+i, disjoint from evaluation seeds)"),
     out: Path = typer.Option(Path("datasets"), help="datasets root: OUT/NAME/VERSION/"),
@@ -525,7 +527,8 @@ def generate(
     try:
         cfg = GenerateConfig(task, split, samples, sampler, random_weight, workers, seed, name, version, str(out),
                              _parse_pairs(set_, "--set"), side_weight,
-                             **({} if random_max_tilt is None else {"random_max_tilt": random_max_tilt}))
+                             **({} if random_max_tilt is None else {"random_max_tilt": random_max_tilt}),
+                             face_weight=face_weight)
         d = run_generate(cfg, progress=not quiet, backend=backend, ray_options=opts)
         man = json.loads((d / "manifest.json").read_text())
     except (DatasetError, BackendError) as e:

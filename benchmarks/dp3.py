@@ -34,11 +34,11 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     model = DP3Policy(DP3Config()).eval()
-    xyz, p_op = torch.randn(1, model.cfg.n_points, 3) * 0.2, torch.randn(1, 3) * 0.1
+    xyz, state = torch.randn(1, model.cfg.n_points, 3) * 0.2, torch.randn(1, model.cfg.state_inputs) * 0.1
     g = torch.Generator().manual_seed(0)
-    t10 = timed(lambda: model.sample(xyz, p_op, g, 10), args.repeats)
-    t100 = timed(lambda: model.sample(xyz, p_op, g, 100), max(3, args.repeats // 5))
-    enc = timed(lambda: model.condition(xyz, p_op), args.repeats)
+    t10 = timed(lambda: model.sample(xyz, state, g, 10), args.repeats)
+    t100 = timed(lambda: model.sample(xyz, state, g, 100), max(3, args.repeats // 5))
+    enc = timed(lambda: model.condition(xyz, state), args.repeats)
     params = sum(p.numel() for p in model.parameters())
     print(f"DP3 ({params / 1e6:.2f} M parameters, {model.cfg.n_points} points, torch {torch.__version__}, "
           f"{args.threads} threads)")

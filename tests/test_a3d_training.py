@@ -89,7 +89,7 @@ def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
 
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
-    from a3d_bench.models.inputs import observation_inputs
+    from a3d_bench.models.inputs import observation_inputs, to_world_points
 
     env = make_env("screw", "train", {"max_attempts": 1})
     try:
@@ -111,7 +111,7 @@ def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
         assert base[out["top_points"][0]].all()
         assert set(out["top_points"][0].tolist()) == set(torch.argsort(aff, descending=True)[:k].tolist())
         assert aff[out["top_points"][0]].min() >= aff[base].sort(descending=True).values[k - 1]
-        cloud = x["points"][0, :, :3] + x["center"][0]
+        cloud = to_world_points(x, x["points"][0, :, :3])
         assert np.allclose(np.sort(d.candidates, axis=0), np.sort(cloud[out["top_points"][0]].numpy(), axis=0))
     finally:
         env.close()

@@ -10,7 +10,8 @@ import torch
 
 from a3d_bench.methods.base import ContextEntry
 from a3d_bench.models.config import A3DConfig
-from a3d_bench.models.inputs import build_inputs, displacement_features, observation_inputs
+from a3d_bench.models.inputs import build_inputs, displacement_features, observation_inputs, to_world_points
+from a3d_bench.operation_frame import to_frame
 from a3d_bench.models.networks import A3DModel
 from a3d_bench.tasks.observation import Observation
 from a3d_bench.tasks.support import make_action
@@ -70,9 +71,12 @@ def test_training_and_inference_build_the_same_context(horizon, n_attempts, no_s
         for slot, a in enumerate(earlier):
             if a not in no_support:
                 m, motion = ms[a]
-                assert torch.allclose(infer["ctx_m"][0, slot], displacement_features(cfg, m.reshape(12), motion))
-                base = infer["points"][0, infer["is_base"][0], :3] + infer["center"][0]
-                picked = infer["points"][0, infer["ctx_idx"][0, slot], :3] + infer["center"][0]
+                # the motion as the model sees it: turned into the operation frame, then normalised
+                turned = to_frame(np.asarray(motion).reshape(1, 2, 3), infer["frame_yaw"].double().numpy()).reshape(6)
+                assert torch.allclose(infer["ctx_m"][0, slot], displacement_features(cfg, m.reshape(12), turned),
+                                      atol=1e-6)
+                base = to_world_points(infer, infer["points"][0, infer["is_base"][0], :3])
+                picked = to_world_points(infer, infer["points"][0, infer["ctx_idx"][0, slot], :3])
                 # the context support is the base point nearest to the real one
                 d = torch.linalg.norm(base - torch.as_tensor(actions[a].point, dtype=torch.float32), dim=1)
                 assert torch.linalg.norm(picked - base[d.argmin()]) < 1e-6

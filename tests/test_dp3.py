@@ -57,7 +57,7 @@ def test_encoder_and_scheduler_follow_the_dp3_authors():
 def test_examples_are_the_successful_supported_attempts(tiny_dataset):
     import h5py
 
-    data, ident = load_examples(tiny_dataset, 256)
+    data, ident = load_examples(tiny_dataset, DP3Config(task="push", n_points=256))
     with h5py.File(tiny_dataset / "data.h5", "r") as f:
         n = int((f["success"][...] & f["has_support"][...]).sum())
     assert len(data["action"]) == n > 0
@@ -69,7 +69,7 @@ def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
     ck = torch.load(trained / "last.pt", weights_only=True)
     assert len(ck["history"]) == 120
     model, meta = load_dp3(trained / "model.pt", "push")
-    data, _ = load_examples(tiny_dataset, 256)
+    data, _ = load_examples(tiny_dataset, DP3Config(task="push", n_points=256))
     torch.manual_seed(0)  # the trainer's initialisation (seed 0)
     init = DP3Policy(DP3Config("push", **SMALL))
     init.fit_normaliser(data["action"])
@@ -78,7 +78,7 @@ def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
         g = torch.Generator().manual_seed(7)
         sched = m.scheduler()
         with torch.no_grad():
-            return float(np.mean([m.loss(data["xyz"], data["p_op"], data["action"], sched, g) for _ in range(32)]))
+            return float(np.mean([m.loss(data["xyz"], data["state"], data["action"], sched, g) for _ in range(32)]))
     assert denoising_loss(model) < 0.6 * denoising_loss(init), (denoising_loss(model), denoising_loss(init))
     raw = ck["model"]
     # model.pt holds the EMA (differs from the raw weights) and the fitted normaliser
@@ -88,8 +88,8 @@ def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
     with pytest.raises(CheckpointError, match="not 'screw'"):
         load_dp3(trained / "model.pt", "screw")
     # the sampler: 10 DDIM steps, actions inside the normaliser's limits, seeded
-    a = model.sample(data["xyz"][:3], data["p_op"][:3], torch.Generator().manual_seed(1))
-    b = model.sample(data["xyz"][:3], data["p_op"][:3], torch.Generator().manual_seed(1))
+    a = model.sample(data["xyz"][:3], data["state"][:3], torch.Generator().manual_seed(1))
+    b = model.sample(data["xyz"][:3], data["state"][:3], torch.Generator().manual_seed(1))
     assert a.shape == (3, 6) and torch.equal(a, b)
     assert (a >= model.act_lo - 1e-6).all() and (a <= model.act_hi + 1e-6).all()
 

@@ -94,6 +94,7 @@ def test_a3d_ranks_its_candidates_by_the_candidate_scores_hook():
     """A3DSupport.act chooses by `candidate_scores` (the hook the decision-rule probe overrides):
     ranking by the negated critic picks the critic's worst candidate, not the shipped choice."""
     from a3d_bench.methods.a3d import A3DSupport
+    from a3d_bench.models.inputs import to_world_points
 
     class Worst(A3DSupport):
         def candidate_scores(self, x, out):
@@ -108,7 +109,7 @@ def test_a3d_ranks_its_candidates_by_the_candidate_scores_hook():
         m.reset(1000)
     a_best, a_worst = best.act(obs, []).action, worst.act(obs, []).action
     x, out = worst.seen
-    cloud = (x["points"][0, :, :3] + x["center"][0]).numpy()
+    cloud = to_world_points(x, x["points"][0, :, :3]).numpy()
     scores = out["candidate_score"][0].numpy()
     lowest = cloud[out["candidate_idx"][0, int(scores.argmin())]]
     highest = cloud[out["candidate_idx"][0, int(scores.argmax())]]

@@ -50,6 +50,7 @@ class GenerateConfig:
     task_overrides: dict = field(default_factory=dict)
     side_weight: float = 0.0  # hybrid: probability of the side sampler per attempt (last: positional callers)
     random_max_tilt: float = DEFAULT_MAX_TILT  # hybrid: the random source's largest tilt from the normal (deg)
+    face_weight: float = 0.0  # hybrid: probability of the face sampler (methods/face.py) per attempt
 
     def __post_init__(self):
         if self.task not in TASKS:
@@ -64,11 +65,13 @@ class GenerateConfig:
         if not re.fullmatch(r"\d+\.\d+\.\d+", self.version):
             raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
         try:
-            check_weights(self.random_weight, self.side_weight)
+            check_weights(self.random_weight, self.side_weight, self.face_weight)
         except ValueError as e:
             raise DatasetError(str(e)) from None
         if self.side_weight and self.method_name != "hybrid":
             raise DatasetError(f"side_weight {self.side_weight} applies to the hybrid sampler only, not {self.sampler!r}")
+        if self.face_weight and self.method_name != "hybrid":
+            raise DatasetError(f"face_weight {self.face_weight} applies to the hybrid sampler only, not {self.sampler!r}")
         if not 0.0 <= self.random_max_tilt <= 90.0:
             raise DatasetError(f"random_max_tilt must be in [0, 90] deg, got {self.random_max_tilt}")
         if self.random_max_tilt != DEFAULT_MAX_TILT and self.method_name != "hybrid":
@@ -99,7 +102,7 @@ class GenerateConfig:
         kwargs = {"seed": self.seed}
         if self.method_name == "hybrid":
             kwargs.update(random_weight=self.random_weight, side_weight=self.side_weight,
-                          random_max_tilt=self.random_max_tilt)
+                          random_max_tilt=self.random_max_tilt, face_weight=self.face_weight)
         return kwargs
 
     def episode_seed(self, i: int) -> int:
@@ -118,6 +121,8 @@ class GenerateConfig:
             d.pop("side_weight")
         if d["random_max_tilt"] == DEFAULT_MAX_TILT:  # datasets <= 3.1.0 predate it: the same
             d.pop("random_max_tilt")
+        if not d["face_weight"]:  # datasets <= 3.2.0 predate it: the same
+            d.pop("face_weight")
         d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d

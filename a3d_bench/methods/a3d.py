@@ -5,6 +5,8 @@
                  interaction context conditions all three networks at every new attempt.
     a3d-no-topk  the affordance argmax point only, with 100 cVAE proposals there (the paper's w/o Top-K).
     a3d-no-adapt the same checkpoint with the interaction context removed (always empty).
+    a3d-world-frame the checkpoints trained before the operation frame (assets/checkpoints/world-frame/):
+                 what the frame is worth.
 
 The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt);
 pass `--method-arg checkpoint=PATH` for your own. The orientation is completed from the chosen
@@ -21,17 +23,20 @@ import numpy as np
 import torch
 
 from ..digest import sha256_file
-from ..models.inputs import observation_inputs
+from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
 from .base import Decision, SupportMethod, protocol_action, protocol_rotations
 from .registry import register_method
 from .start_pose import start_pose_clear
 
 CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+# the v0.3 checkpoints trained before the operation frame (world-frame inputs), kept measurable as
+# the `a3d-world-frame` row: what the frame is worth
+WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
 
 
-def default_checkpoint(task: str) -> Path:
-    return CHECKPOINT_DIR / f"a3d-{task}.pt"
+def default_checkpoint(task: str, folder: Path = CHECKPOINT_DIR) -> Path:
+    return folder / f"a3d-{task}.pt"
 
 
 @register_method("a3d")
@@ -40,6 +45,7 @@ class A3DSupport(SupportMethod):
     arg_ranges = {"top_k": (1, None), "proposals": (1, None)}
     use_topk = True
     use_context = True
+    checkpoint_dir = CHECKPOINT_DIR  # where the shipped checkpoint of each task lies
     # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1])
     revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
 
@@ -59,9 +65,9 @@ class A3DSupport(SupportMethod):
     def bind(self, task: str) -> None:
         from ..training.checkpoint import CheckpointError, load_model
 
-        path = Path(self.checkpoint) if self.checkpoint else default_checkpoint(task)
+        path = Path(self.checkpoint) if self.checkpoint else default_checkpoint(task, self.checkpoint_dir)
         if not path.is_file():
-            shipped = sorted(p.name for p in CHECKPOINT_DIR.glob("a3d-*.pt"))
+            shipped = sorted(p.name for p in self.checkpoint_dir.glob("a3d-*.pt"))
             raise CheckpointError(f"no A3D checkpoint for task {task!r} at {path}; shipped: "
                                     f"{', '.join(shipped) or 'none'}; train one with `a3d-bench train` and pass "
                                     f"--method-arg checkpoint=PATH")
@@ -81,9 +87,9 @@ class A3DSupport(SupportMethod):
         x = observation_inputs(obs, context, cfg)
         out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
                                 use_context=self.use_context, generator=self.generator)
-        cloud = x["points"][0, :, :3] + x["center"][0]
+        cloud = to_world_points(x, x["points"][0, :, :3])  # the model works in its input frame
         p = cloud[out["candidate_idx"][0]].numpy().astype(np.float64)  # (C, 3): every candidate
-        d = out["candidate_dir"][0].numpy().astype(np.float64)
+        d = to_world_directions(x, out["candidate_dir"][0]).numpy().astype(np.float64)
         scores = self.candidate_scores(x, out)
         if self.start_check:
             scores[~torch.as_tensor(self._startable(obs, p, d))] = -torch.inf
@@ -112,7 +118,7 @@ class A3DSupport(SupportMethod):
     def _scores_on_cloud(obs, x, aff: torch.Tensor) -> np.ndarray:
         """The affordance of the model's base points carried to every observed base point (nearest)."""
         base = x["is_base"][0]
-        src = x["points"][0, base, :3] + x["center"][0]
+        src = to_world_points(x, x["points"][0, base, :3])
         dst = torch.as_tensor(obs.base_points[:, :3], dtype=torch.float32)
         nn_idx = torch.cdist(dst, src).argmin(-1)
         return aff[base][nn_idx].clamp(0, 1).numpy()
@@ -144,3 +150,11 @@ class A3DNoTopK(A3DSupport):
 class A3DNoAdapt(A3DSupport):
     name = "a3d-no-adapt"
     use_context = False
+
+
+@register_method("a3d-world-frame")
+class A3DWorldFrame(A3DSupport):
+    """A3D as shipped before the operation frame (inputs in the world's axes, no E_rel): the ablation
+    row that says what the frame is worth. Its checkpoints lie in assets/checkpoints/world-frame/."""
+    name = "a3d-world-frame"
+    checkpoint_dir = WORLD_FRAME_DIR

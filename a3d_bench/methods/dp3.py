@@ -1,7 +1,8 @@
 """`dp3`: 3D Diffusion Policy (the paper's DP3 baseline) as a support method, from a checkpoint.
 
-The base part's cloud (its first `n_points` in farthest-point order, centred) and p_op condition a
-DDIM sampler (10 steps) over the action [support point, direction] (models/dp3.py); the sampled
+The base part's cloud (its first `n_points` in farthest-point order, centred), p_op and the tool's
+grasp pose, in the operation frame that A3D uses too, condition a DDIM sampler (10 steps) over the
+action [support point, direction] (models/dp3.py); the action is mapped back to the world, the sampled
 point is mapped to the nearest point of the base's observed cloud and the direction renormalised
 (reflected upward if it points below the horizon, as the other methods' directions). No
 interaction context: every attempt samples afresh (with its own noise). Trained by imitation on the
@@ -16,6 +17,7 @@ import numpy as np
 import torch
 
 from ..digest import sha256_file
+from ..models.dp3 import action_to_world, policy_inputs
 from .a3d import CHECKPOINT_DIR
 from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
@@ -52,16 +54,13 @@ class DP3Support(SupportMethod):
     def act(self, obs, context, env=None) -> Decision:
         if self.model is None or self.task != obs.task:
             self.bind(obs.task)
-        n = self.model.cfg.n_points
-        base = obs.base_points[:n, :3].astype(np.float32)
-        centre = base.mean(axis=0)
-        xyz = torch.as_tensor(base - centre)[None]
-        p_op = torch.as_tensor((np.asarray(obs.p_op) - centre).astype(np.float32))[None]
-        a = self.model.sample(xyz, p_op, self.generator, self.steps)[0].numpy().astype(np.float64)
-        point = a[:3] + centre
+        cfg = self.model.cfg
+        base = obs.base_points[None, :cfg.n_points, :3].astype(np.float32)
+        xyz, state, frame = policy_inputs(cfg, base, np.asarray(obs.p_op)[None], np.asarray(obs.tool_grasp)[None])
+        a = self.model.sample(xyz, state, self.generator, self.steps).numpy().astype(np.float64)
+        point, d = (v[0] for v in action_to_world(cfg, a, frame))
         cloud = obs.base_points[:, :3]
         i = int(np.argmin(np.linalg.norm(cloud - point, axis=1)))
-        d = a[3:]
         if not np.all(np.isfinite(d)) or np.linalg.norm(d) < 1e-6:
             d = obs.base_points[i, 3:6].astype(np.float64)
         d = d / np.linalg.norm(d)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry import quat_to_mat
+from ..operation_frame import tool_motion_axes
 from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 
@@ -34,15 +34,10 @@ def tilt_up(n: np.ndarray, elevation_deg: float) -> np.ndarray:
 
 
 def tool_motion_axis(obs) -> np.ndarray:
-    """The operation's axis as the tool knows it: screw: the leg axis (sign unknown: the thread's
-    hand is hidden); push / pull: the direction the tool moves the part (pull: out of the base, the
-    way the hand faces from; push: in); pick-up: up."""
-    if obs.task == "pickup":
-        return UP.copy()
-    approach = quat_to_mat(np.asarray(obs.tool_grasp[3:], dtype=np.float64))[:, 2]  # the TCP's z
-    if obs.task == "push":
-        return approach
-    return -approach  # pull: back along the approach; screw: the axis the hand came down along
+    """The operation's axis as the tool knows it (operation_frame.tool_motion_axes): screw: the leg
+    axis (sign unknown: the thread's hand is hidden); push / pull: the direction the tool moves the
+    part (pull: out of the base, the way the hand faces from; push: in); pick-up: up."""
+    return tool_motion_axes(obs.task, np.asarray(obs.tool_grasp)[None])[0]
 
 
 def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:

@@ -1,8 +1,10 @@
 """`hybrid`: the paper's data-collection sampler: each attempt's support comes from the random
 sampler with probability `random_weight`, from the side sampler (methods/side.py: blocks from the
-side, the paper's "designated regions" beyond the heuristic's) with probability `side_weight`, else
-from the heuristic. `last_source` says which. With `side_weight` 0 (the default) the draws are those of
-the two-source sampler of datasets <= 3.0.0, bit for bit.
+side, the paper's "designated regions" beyond the heuristic's) with probability `side_weight`, from
+the face sampler (methods/face.py: anywhere on the face the operation loads) with probability
+`face_weight`, else from the heuristic. `last_source` says which. With `side_weight` 0 (the default)
+the draws are those of the two-source sampler of datasets <= 3.0.0, bit for bit; with `face_weight` 0
+(the default) those of datasets <= 3.2.0.
 
 `random_max_tilt` is the random source's largest angle between a support's direction and the
 surface normal at its point (the random baseline's 30 deg by default). A wider one decorrelates the
@@ -14,33 +16,40 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Decision, SupportMethod
+from .face import FaceSampler
 from .heuristic import HeuristicSupport
 from .random import DEFAULT_MAX_TILT, RandomSupport
 from .registry import register_method
 from .side import SideSampler
 
 
-def check_weights(random_weight: float, side_weight: float) -> None:
-    """The mixture's weights: random in [0, 1], side in [0, 1 - random] (the heuristic takes the rest)."""
+def check_weights(random_weight: float, side_weight: float, face_weight: float = 0.0) -> None:
+    """The mixture's weights: random in [0, 1], side in [0, 1 - random], face in [0, 1 - random -
+    side] (the heuristic takes the rest)."""
     if not 0.0 <= random_weight <= 1.0:
         raise ValueError(f"random_weight must be in [0, 1], got {random_weight}")
     if not 0.0 <= side_weight <= 1.0 - random_weight + 1e-12:
         raise ValueError(f"side_weight must be in [0, 1 - random_weight] = [0, {1.0 - random_weight:g}], "
                          f"got {side_weight}")
+    if not 0.0 <= face_weight <= 1.0 - random_weight - side_weight + 1e-12:
+        raise ValueError(f"face_weight must be in [0, 1 - random_weight - side_weight] = "
+                         f"[0, {1.0 - random_weight - side_weight:g}], got {face_weight}")
 
 
 @register_method("hybrid")
 class HybridSampler(SupportMethod):
     name = "hybrid"
-    arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0), "random_max_tilt": (0.0, 90.0)}
+    arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0), "face_weight": (0.0, 1.0),
+                  "random_max_tilt": (0.0, 90.0)}
 
     def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0,
-                 random_max_tilt: float = DEFAULT_MAX_TILT):
-        check_weights(random_weight, side_weight)
+                 random_max_tilt: float = DEFAULT_MAX_TILT, face_weight: float = 0.0):
+        check_weights(random_weight, side_weight, face_weight)
         self.seed, self.random_weight, self.side_weight = seed, random_weight, side_weight
+        self.face_weight = float(face_weight)
         self.random_max_tilt = float(random_max_tilt)
         self.random = RandomSupport(seed, max_tilt=self.random_max_tilt)
-        self.heuristic, self.side = HeuristicSupport(seed), SideSampler(seed)
+        self.heuristic, self.side, self.face = HeuristicSupport(seed), SideSampler(seed), FaceSampler(seed)
         self.rng = np.random.default_rng(seed)
         self.last_source = ""
 
@@ -49,6 +58,7 @@ class HybridSampler(SupportMethod):
         self.random.reset(episode_seed)
         self.heuristic.reset(episode_seed)
         self.side.reset(episode_seed)
+        self.face.reset(episode_seed)
 
     def act(self, obs, context, env=None) -> Decision:
         u = self.rng.random()
@@ -56,6 +66,8 @@ class HybridSampler(SupportMethod):
             self.last_source, source = "random", self.random
         elif u < self.random_weight + self.side_weight:
             self.last_source, source = "side", self.side
+        elif u < self.random_weight + self.side_weight + self.face_weight:
+            self.last_source, source = "face", self.face
         else:
             self.last_source, source = "heuristic", self.heuristic
         return source.act(obs, context)
@@ -64,6 +76,8 @@ class HybridSampler(SupportMethod):
         out = {"seed": self.seed, "random_weight": self.random_weight}
         if self.side_weight:
             out["side_weight"] = self.side_weight
+        if self.face_weight:
+            out["face_weight"] = self.face_weight
         if self.random_max_tilt != DEFAULT_MAX_TILT:
             out["random_max_tilt"] = self.random_max_tilt
         return out

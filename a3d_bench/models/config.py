@@ -18,6 +18,12 @@ DISPLACEMENTS = {
     "motion": 6,   # world-frame motion (the clouds' frame): translation / translation_scale, rotvec / rotation_scale
     "raw_m": 12,   # the raw 3x4 start-frame m; how checkpoints before schema 1.2 were trained (near-inert input)
 }
+# where the model's inputs live (operation_frame.py; docs/design.md "The operation frame")
+FRAMES = {
+    "operation": "z up, x the tool's horizontal motion axis (push, pull) or the base centroid -> p_op direction "
+                 "(screw, pick-up), origin the base centroid",
+    "world": "the world's axes, origin the base centroid (checkpoints before the operation frame)",
+}
 
 
 class ConfigError(ValueError):
@@ -46,6 +52,10 @@ class A3DConfig:
     # per query point, what each earlier attempt's motion did there (networks.MotionField); 0 = off,
     # the paper's context (f_I only); needs displacement="motion"
     motion_field_dim: int = 32
+    frame: str = "operation"        # FRAMES
+    # the heads also see each query point relative to p_op (E_rel(p - p_op), in the frame), so that
+    # "the far side of the tool's grasp" is a function of the point itself (docs/design.md)
+    op_relative: bool = True
     kl_weight: float = 1.0          # proposal loss = (1 - cos) + kl_weight * KL (paper 1:1)
     kl_free_bits: float = 0.05      # nats per latent dim below which KL is not penalised (0 = plain KL)
     aff_points: int = 32            # affordance targets per sample per step
@@ -80,6 +90,10 @@ class A3DConfig:
             errs.append(f"kl_free_bits must be >= 0, got {self.kl_free_bits}")
         if self.displacement not in DISPLACEMENTS:
             errs.append(f"displacement {self.displacement!r} not one of {', '.join(DISPLACEMENTS)}")
+        if self.frame not in FRAMES:
+            errs.append(f"frame {self.frame!r} not one of {', '.join(FRAMES)}")
+        if not isinstance(self.op_relative, bool):
+            errs.append(f"op_relative must be true or false, got {self.op_relative!r}")
         if self.motion_field_dim < 0:
             errs.append(f"motion_field_dim must be >= 0 (0 = off), got {self.motion_field_dim}")
         elif self.motion_field_dim and self.displacement != "motion":

@@ -4,8 +4,12 @@ Architecture facts from the DP3 authors' code (YanjieZe/3D-Diffusion-Policy), re
 - encoder (their `PointNetEncoderXYZ`): per point Linear 3->64->128->256, each with LayerNorm and
   ReLU, max-pool over the points, Linear 256->64 + LayerNorm; here on the base part's cloud (xyz,
   centred on its centroid, `n_points` of its farthest-point prefix);
-- the "state": p_op relative to the centroid through an MLP (64, 64) (one model per task, so the
-  task needs no input);
+- the "state" (their `agent_pos`, the robot's own state): p_op and the tool's grasp pose (position
+  and the 6-D rotation of its first two axes) through an MLP (64, 64) (one model per task, so the
+  task needs no input); `grasp_state=False` is p_op alone, as checkpoints before the operation frame;
+- the inputs and the action live in the operation frame (operation_frame.py, the one A3D uses:
+  z up, x the tool's motion axis or the centroid -> p_op direction, origin the base's centroid);
+  `frame="world"` keeps the world's axes (checkpoints before it);
 - the denoiser: their conditional 1-D UNet does not take a horizon of 1 (a stride-2 down/up pair
   turns length 1 into 2), and a support action is one step, so a FiLM-conditioned residual MLP
   denoises the 6-D action instead (each block: Linear, Mish, then scale and shift from the
@@ -13,8 +17,8 @@ Architecture facts from the DP3 authors' code (YanjieZe/3D-Diffusion-Policy), re
 - diffusers' DDIMScheduler: 100 training / 10 inference steps, `squaredcos_cap_v2`, clip_sample,
   prediction type `sample`; a limits normaliser maps actions to [-1, 1] (fitted on the training
   set, stored in the checkpoint; points are already metric and centred).
-The action is [support point relative to the centroid (3), approach direction (3)]; the method
-maps the point onto the base cloud and renormalises the direction.
+The action is [support point relative to the centroid (3), approach direction (3)] in that frame;
+the method maps it back to the world, the point onto the base cloud, and renormalises the direction.
 """
 from __future__ import annotations
 
@@ -24,9 +28,13 @@ from dataclasses import asdict, dataclass, fields
 import torch
 from torch import nn
 
+import numpy as np
+
 from .. import torch_device as draws
+from ..operation_frame import from_frame, grasp_in_frame, operation_yaw, to_frame
 
 ACTION_DIM = 6
+FRAMES = ("operation", "world")
 
 
 class DP3ConfigError(ValueError):
@@ -44,12 +52,18 @@ class DP3Config:
     n_blocks: int = 3
     train_timesteps: int = 100
     inference_steps: int = 10
+    frame: str = "operation"   # FRAMES: where the cloud, the state and the action live
+    grasp_state: bool = True   # the state holds the tool's grasp pose beside p_op
 
     def __post_init__(self):
         from ..tasks import TASKS
 
         if self.task not in TASKS:
             raise DP3ConfigError(f"DP3Config.task must be one of {', '.join(TASKS)}, got {self.task!r}")
+        if self.frame not in FRAMES:
+            raise DP3ConfigError(f"DP3Config.frame must be one of {', '.join(FRAMES)}, got {self.frame!r}")
+        if not isinstance(self.grasp_state, bool):
+            raise DP3ConfigError(f"DP3Config.grasp_state must be true or false, got {self.grasp_state!r}")
         for f in fields(self):
             v = getattr(self, f.name)
             if f.type == "int" and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
@@ -68,6 +82,55 @@ class DP3Config:
         if unknown:
             raise DP3ConfigError(f"unknown DP3Config key(s) {unknown}; valid: {sorted(names)}")
         return cls(**d)
+
+    @property
+    def state_inputs(self) -> int:
+        return 3 + (9 if self.grasp_state else 0)
+
+
+# the DP3 checkpoints trained before the operation frame: world axes, p_op as the whole state
+PRE_OPERATION_FRAME = {"frame": "world", "grasp_state": False}
+
+
+def policy_inputs(cfg: DP3Config, base_xyz: np.ndarray, p_op: np.ndarray, tool_grasp: np.ndarray | None):
+    """The policy's inputs for a batch: base_xyz (B, n, 3) world, p_op (B, 3), tool_grasp (B, 7) ->
+    (xyz (B, n, 3), state (B, state_inputs)) float32 tensors in the model's frame, and the frame
+    (centre (B, 3), yaw (B,)) that `action_to_frame` / `action_to_world` use. In the world frame the
+    arithmetic keeps the inputs' dtypes (float32 clouds), as the checkpoints before the frame ran."""
+    centre = base_xyz.mean(axis=1)
+    xyz, op = base_xyz - centre[:, None], p_op - centre
+    yaw = np.zeros(len(centre))
+    if cfg.frame != "world":
+        if tool_grasp is None:
+            raise ValueError("DP3 in the operation frame needs the tool grasp pose (tool_grasp)")
+        yaw = operation_yaw(cfg.task, p_op, tool_grasp, centre)
+        xyz, op = to_frame(xyz, yaw), to_frame(op, yaw)
+    state = [op]
+    if cfg.grasp_state:
+        if tool_grasp is None:
+            raise ValueError("DP3 with grasp_state needs the tool grasp pose (tool_grasp)")
+        state.append(grasp_in_frame(tool_grasp, centre, yaw))
+    state = state[0] if len(state) == 1 else np.concatenate(state, axis=1)
+    as_t = lambda a: torch.as_tensor(np.asarray(a, dtype=np.float32))  # noqa: E731
+    return as_t(xyz), as_t(state), (centre, yaw)
+
+
+def action_to_frame(cfg: DP3Config, point: np.ndarray, direction: np.ndarray, frame) -> np.ndarray:
+    """World support points / directions (B, 3) -> the (B, 6) action in the model's frame."""
+    centre, yaw = frame
+    p, d = point - centre, direction
+    if cfg.frame != "world":
+        p, d = to_frame(p, yaw), to_frame(d, yaw)
+    return np.concatenate([p, d], axis=1)
+
+
+def action_to_world(cfg: DP3Config, action: np.ndarray, frame) -> tuple[np.ndarray, np.ndarray]:
+    """(B, 6) actions in the model's frame (float64) -> world (points (B, 3), directions (B, 3))."""
+    centre, yaw = frame
+    p, d = action[:, :3], action[:, 3:]
+    if cfg.frame != "world":
+        p, d = from_frame(p, yaw), from_frame(d, yaw)
+    return p + centre, d
 
 
 def _ln_mlp(dims: list[int]) -> nn.Sequential:
@@ -112,7 +175,7 @@ class DP3Policy(nn.Module):
         super().__init__()
         self.cfg = cfg
         self.encoder = PointNetEncoderXYZ(cfg.encoder_dim)
-        self.state = nn.Sequential(nn.Linear(3, cfg.state_dim), nn.ReLU(), nn.Linear(cfg.state_dim, cfg.state_dim))
+        self.state = nn.Sequential(nn.Linear(cfg.state_inputs, cfg.state_dim), nn.ReLU(), nn.Linear(cfg.state_dim, cfg.state_dim))
         e = cfg.step_embed_dim
         self.step_mlp = nn.Sequential(nn.Linear(e, 4 * e), nn.Mish(), nn.Linear(4 * e, e))
         cond = cfg.encoder_dim + cfg.state_dim + e
@@ -136,9 +199,9 @@ class DP3Policy(nn.Module):
         return self.act_lo + (x.clamp(-1, 1) + 1) / 2 * (self.act_hi - self.act_lo)
 
     # ---- network
-    def condition(self, xyz: torch.Tensor, p_op: torch.Tensor) -> torch.Tensor:
+    def condition(self, xyz: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
         """Point and state features (B, encoder_dim + state_dim): computed once per decision."""
-        return torch.cat([self.encoder(xyz), self.state(p_op)], dim=-1)
+        return torch.cat([self.encoder(xyz), self.state(state)], dim=-1)
 
     def denoise(self, x: torch.Tensor, t: torch.Tensor, obs_cond: torch.Tensor) -> torch.Tensor:
         cond = torch.cat([obs_cond, self.step_mlp(step_embedding(t, self.cfg.step_embed_dim))], dim=-1)
@@ -153,20 +216,20 @@ class DP3Policy(nn.Module):
         return DDIMScheduler(num_train_timesteps=self.cfg.train_timesteps, beta_schedule="squaredcos_cap_v2",
                              clip_sample=True, prediction_type="sample", set_alpha_to_one=True, steps_offset=0)
 
-    def loss(self, xyz, p_op, action, noise_sched, generator: torch.Generator | None = None) -> torch.Tensor:
+    def loss(self, xyz, state, action, noise_sched, generator: torch.Generator | None = None) -> torch.Tensor:
         """Denoising loss (prediction type `sample`: the network predicts the clean normalised action)."""
         x0 = self.normalise(action)
         noise = draws.randn(x0.shape, generator, x0.device)
         t = draws.randint(self.cfg.train_timesteps, (len(x0),), generator, x0.device)
         xt = noise_sched.add_noise(x0, noise, t)
-        return nn.functional.mse_loss(self.denoise(xt, t, self.condition(xyz, p_op)), x0)
+        return nn.functional.mse_loss(self.denoise(xt, t, self.condition(xyz, state)), x0)
 
     @torch.no_grad()
-    def sample(self, xyz, p_op, generator: torch.Generator | None = None, steps: int | None = None) -> torch.Tensor:
+    def sample(self, xyz, state, generator: torch.Generator | None = None, steps: int | None = None) -> torch.Tensor:
         """(B, 6) actions in metric units: DDIM from noise in `steps` (default inference_steps)."""
         sched = self.scheduler()
         sched.set_timesteps(steps or self.cfg.inference_steps)
-        cond = self.condition(xyz, p_op)
+        cond = self.condition(xyz, state)
         x = torch.randn((len(xyz), ACTION_DIM), generator=generator)
         for t in sched.timesteps:
             pred = self.denoise(x, t.expand(len(x)), cond)

@@ -6,11 +6,16 @@ the backbone's centroids are nested prefixes too: no farthest-point loop runs at
 `fps_ordered=False` for clouds in any other order (batched FPS then).
 
 A model input holds the sub-sampled cloud of the base (first `n_base` points) and the operated
-part, centred on the base's centroid, with channels [x, y, z, nx, ny, nz, is_base]; the
+part, centred on the base's centroid, with channels [x, y, z, nx, ny, nz, is_base]; p_op; the
 indices of the points nearest to p_op, p_sp and each context support; the support direction;
 the context (support index, direction, displacement features) with its mask; and the backbone geometry
 (pointnet2.compute_geometry). Everything here depends on geometry only, so a dataset is
 converted once (`prepare_rows`) and training steps only index into tensors.
+
+With `cfg.frame == "operation"` every vector is expressed in the operation frame
+(operation_frame.py: z up, x the tool's motion axis or the centroid -> p_op direction): the frame is a
+turn about z through the centroid, so the nearest-point indices and the backbone geometry are those
+of the world-frame cloud; `frame_yaw` (B,) maps outputs back (`to_world_points`, `to_world_directions`).
 """
 from __future__ import annotations
 
@@ -18,6 +23,7 @@ import numpy as np
 import torch
 
 from .config import DISPLACEMENTS, A3DConfig
+from ..operation_frame import HORIZONTAL_MOTION_TASKS, operation_yaw, yaw_rotations
 from ..point_sampling import farthest_point_sample
 from .pointnet2 import compute_geometry, gather
 
@@ -63,10 +69,12 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
                  support_point: np.ndarray | None = None, support_direction: np.ndarray | None = None,
                  ctx_point: np.ndarray | None = None, ctx_direction: np.ndarray | None = None,
                  ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None,
-                 ctx_motion: np.ndarray | None = None, fps_ordered: bool = True) -> dict[str, torch.Tensor]:
+                 ctx_motion: np.ndarray | None = None, fps_ordered: bool = True,
+                 tool_grasp: np.ndarray | None = None) -> dict[str, torch.Tensor]:
     """Batched conversion. points (B, 2, M, 6) [part 0 base, part 1 operated or zeros], n_parts (B,),
     p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, m (B, H, 12), mask (B, H),
-    motion (B, H, 6) (needed when cfg.displacement is "motion")."""
+    motion (B, H, 6) (needed when cfg.displacement is "motion"); tool_grasp (B, 7) (needed for the
+    operation frame of push and pull, whose x axis is the tool's motion axis). All world frame."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
     b = pts.shape[0]
     n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
@@ -86,13 +94,24 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     # centre on the base centroid: a translation of the whole scene changes nothing
     center = (cloud[..., :3] * is_base.unsqueeze(-1)).sum(1) / is_base.sum(1, keepdim=True)
     cloud[..., :3] -= center.unsqueeze(1)
-    out = {"points": cloud, "center": center, "is_base": is_base}
-    p_op_c = torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1)
+    yaw = frame_yaw(cfg, p_op, tool_grasp, center.numpy())
+    rot = yaw_rotations(yaw)  # (B, 3, 3) frame -> world; every world vector v enters as rot^T v
+    frame = torch.as_tensor(rot, dtype=torch.float32)
+
+    def in_frame(v) -> torch.Tensor:
+        v = torch.as_tensor(np.asarray(v), dtype=torch.float32)
+        return torch.einsum("bji,bnj->bni", frame, v.reshape(b, -1, 3)).reshape(v.shape) if cfg.frame != "world" else v
+
+    cloud[..., :3], cloud[..., 3:6] = in_frame(cloud[..., :3]), in_frame(cloud[..., 3:6])
+    out = {"points": cloud, "center": center, "is_base": is_base, "frame_yaw": torch.as_tensor(yaw, dtype=torch.float32)}
+    p_op_c = in_frame(torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1))
+    out["p_op"] = p_op_c[:, 0]
     out["op_idx"] = _nearest(cloud[..., :3], p_op_c)[:, 0]
     if support_point is not None:
-        sp = torch.as_tensor(np.asarray(support_point), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1)
+        sp = in_frame(torch.as_tensor(np.asarray(support_point), dtype=torch.float32).reshape(b, 1, 3)
+                      - center.unsqueeze(1))
         out["sp_idx"] = _nearest(cloud[..., :3], sp, is_base)[:, 0]
-        out["direction"] = torch.as_tensor(np.asarray(support_direction), dtype=torch.float32).reshape(b, 3)
+        out["direction"] = in_frame(np.asarray(support_direction, dtype=np.float32).reshape(b, 3))
     h = cfg.horizon - 1
     if ctx_point is None or h == 0:
         out["ctx_idx"] = torch.zeros(b, h, dtype=torch.long)
@@ -100,14 +119,17 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         out["ctx_m"] = torch.zeros(b, h, DISPLACEMENTS[cfg.displacement])
         out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
     else:
-        cp = torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3) - center.unsqueeze(1)
+        cp = in_frame(torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3) - center.unsqueeze(1))
         out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
-        out["ctx_direction"] = torch.as_tensor(np.asarray(ctx_direction), dtype=torch.float32).reshape(b, h, 3)
+        out["ctx_direction"] = in_frame(np.asarray(ctx_direction, dtype=np.float32).reshape(b, h, 3))
         if cfg.displacement == "motion" and ctx_motion is None:
             raise ValueError("the model's context input is the world-frame motion (displacement='motion') but no "
                              "ctx_motion was given")
-        out["ctx_m"] = displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12),
-                                             None if ctx_motion is None else np.asarray(ctx_motion).reshape(b, h, 6))
+        motion = None
+        if ctx_motion is not None:  # translation and rotation vector: both turn as vectors
+            motion = np.asarray(ctx_motion, dtype=np.float32).reshape(b, h, 2, 3)
+            motion = in_frame(motion).reshape(b, h, 6).numpy()
+        out["ctx_m"] = displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12), motion)
         out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
     xyz = cloud[..., :3].contiguous()
     if bool(two.all()) or bool((~two).all()):
@@ -122,6 +144,30 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
                 full[mask] = g[k]
             out[k] = full
     return out
+
+
+def frame_yaw(cfg: A3DConfig, p_op, tool_grasp, center: np.ndarray) -> np.ndarray:
+    """(B,) the yaw of the model's input frame: operation_frame.operation_yaw, or 0 (world axes)."""
+    b = len(center)
+    if cfg.frame == "world":
+        return np.zeros(b)
+    if tool_grasp is None:
+        if cfg.task in HORIZONTAL_MOTION_TASKS:
+            raise ValueError(f"the {cfg.task} model's inputs are in the operation frame, whose x axis is the tool's "
+                             f"motion axis: pass tool_grasp (the observation's / dataset's tool grasp pose)")
+        tool_grasp = np.tile([0.0, 0, 0, 1, 0, 0, 0], (b, 1))  # unused: the frame follows p_op on this task
+    return operation_yaw(cfg.task, np.asarray(p_op, dtype=np.float64).reshape(b, 3), tool_grasp, center)
+
+
+def to_world_points(x: dict[str, torch.Tensor], pts: torch.Tensor, row: int = 0) -> torch.Tensor:
+    """Points (..., 3) of row `row` of a model input, in its frame -> world coordinates."""
+    return to_world_directions(x, pts, row) + x["center"][row]
+
+
+def to_world_directions(x: dict[str, torch.Tensor], d: torch.Tensor, row: int = 0) -> torch.Tensor:
+    """Directions (..., 3) of row `row` of a model input, in its frame -> world."""
+    rot = torch.as_tensor(yaw_rotations(x["frame_yaw"][row: row + 1].double().numpy())[0], dtype=d.dtype)
+    return d @ rot.T
 
 
 def index_inputs(inputs: dict[str, torch.Tensor], idx) -> dict[str, torch.Tensor]:
@@ -150,4 +196,5 @@ def observation_inputs(obs, context, cfg: A3DConfig) -> dict[str, torch.Tensor]:
             cmo[0, j] = 0.0 if c.motion is None else np.asarray(c.motion, dtype=np.float32).reshape(6)
             mask[0, j] = True
     return build_inputs(pts, np.array([len(obs.points)]), np.asarray(obs.p_op)[None], cfg,
-                        ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask, ctx_motion=cmo)
+                        ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask, ctx_motion=cmo,
+                        tool_grasp=np.asarray(obs.tool_grasp)[None])

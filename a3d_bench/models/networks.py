@@ -109,6 +109,7 @@ class Scene:
     f_I: torch.Tensor    # (B, context_dim)
     attention: torch.Tensor  # (B, H) context weights (0 for masked entries)
     ctx_m: torch.Tensor | None = None  # (B, H, 6) context motion features (for the motion field)
+    p_op: torch.Tensor | None = None   # (B, 3) p_op in the input frame (for E_rel)
 
 
 class A3DNetwork(nn.Module):
@@ -123,6 +124,8 @@ class A3DNetwork(nn.Module):
         self.enc_disp = mlp([DISPLACEMENTS[cfg.displacement], cfg.displacement_dim, cfg.displacement_dim], out_act=True)
         self.context = ContextExtractor(cfg)
         self.field = MotionField(cfg) if cfg.motion_field_dim else None
+        # where the point is relative to the tool's grasp, in the operation frame (docs/design.md)
+        self.enc_rel = mlp([3, cfg.point_dim, cfg.point_dim], out_act=True) if cfg.op_relative else None
 
     def scene(self, x: dict[str, torch.Tensor], use_context: bool = True) -> Scene:
         F = self.backbone(x["points"], x)
@@ -135,10 +138,10 @@ class A3DNetwork(nn.Module):
         entry = torch.cat([gather(F, ci), self.enc_point(gather(cloud6, ci)), self.enc_dir(x["ctx_direction"]),
                            self.enc_disp(x["ctx_m"])], -1)
         f_I, w = self.context(entry, mask)
-        return Scene(F, cloud6, f_op, e_op, f_I, w, x["ctx_m"])
+        return Scene(F, cloud6, f_op, e_op, f_I, w, x["ctx_m"], x.get("p_op"))
 
     def point_condition(self, s: Scene, idx: torch.Tensor) -> torch.Tensor:
-        """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I (, field(p))] (B, Q, D)."""
+        """idx (B, Q) point indices -> [f_op, f_p, e_op, e_p, f_I (, E_rel(p - p_op)) (, field(p))] (B, Q, D)."""
         return self.condition_and_motion(s, idx)[0]
 
     def condition_and_motion(self, s: Scene, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
@@ -147,6 +150,8 @@ class A3DNetwork(nn.Module):
         rep = lambda t: t.unsqueeze(1).expand(-1, q, -1)  # noqa: E731
         p6 = gather(s.cloud6, idx)
         parts = [rep(s.f_op), gather(s.F, idx), rep(s.e_op), self.enc_point(p6), rep(s.f_I)]
+        if self.enc_rel is not None:
+            parts.append(self.enc_rel(p6[..., :3] - s.p_op.unsqueeze(1)))
         v = None
         if self.field is not None:
             f, v = self.field(p6, s.ctx_m, s.attention)
@@ -155,7 +160,7 @@ class A3DNetwork(nn.Module):
 
     def condition_dim(self) -> int:
         c = self.cfg
-        return 2 * c.feature_dim + 2 * c.point_dim + c.context_dim + c.motion_field_dim
+        return 2 * c.feature_dim + (3 if c.op_relative else 2) * c.point_dim + c.context_dim + c.motion_field_dim
 
 
 class ScoringNet(A3DNetwork):

@@ -52,7 +52,7 @@ def turn_inputs(x: dict[str, torch.Tensor], angles: torch.Tensor, cfg: A3DConfig
     pts[..., :3] = _turn(pts[..., :3], r)
     pts[..., 3:6] = _turn(pts[..., 3:6], r)
     out["points"] = pts
-    for k in ("direction", "ctx_direction"):
+    for k in ("direction", "ctx_direction", "p_op"):
         if k in x:
             out[k] = _turn(x[k], r)
     if cfg.displacement == "motion" and x["ctx_m"].shape[-1] == 6:

@@ -57,12 +57,13 @@ def read_checkpoint(path: Path) -> dict:
 # model-config keys added after checkpoints were shipped, with the value that reproduces how those were built
 PRE_SCHEMA_1_2 = {"displacement": "raw_m", "kl_free_bits": 0.0}
 PRE_MOTION_FIELD = {"motion_field_dim": 0}
+PRE_OPERATION_FRAME = {"frame": "world", "op_relative": False}  # the v0.3 checkpoints before issue 37
 
 
 def upgraded_model_config(d: dict) -> dict:
     """A stored model config with the keys it predates set to what its network was trained with."""
     d = {**PRE_SCHEMA_1_2, **d} if "displacement" not in d else dict(d)
-    return {**PRE_MOTION_FIELD, **d}
+    return {**PRE_MOTION_FIELD, **PRE_OPERATION_FRAME, **d}
 
 
 def checkpoint_benchmark(ck: dict) -> str | None:

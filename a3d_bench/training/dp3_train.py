@@ -25,7 +25,8 @@ from tqdm.auto import tqdm
 from .. import BENCHMARK_VERSION
 from ..data.schema import DatasetError
 from ..faults import unit_written
-from ..models.dp3 import DP3Config, DP3Policy
+from ..models.dp3 import PRE_OPERATION_FRAME, DP3Config, DP3Policy, action_to_frame, policy_inputs
+from ..operation_frame import HORIZONTAL_MOTION_TASKS
 from ..torch_device import check_device_name, cpu_state, resolve_device
 from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
@@ -60,11 +61,13 @@ class DP3TrainConfig:
             raise ValueError(f"DP3TrainConfig: {bad_device}")
 
 
-def load_examples(path, n_points: int) -> tuple[dict, dict]:
+def load_examples(path, mcfg: DP3Config) -> tuple[dict, dict]:
     """Tensors of the successful attempts with a support: xyz (R, n_points, 3) centred base cloud,
-    p_op (R, 3) and action (R, 6) [support point, direction] in that centred frame."""
+    state (R, state_inputs) and action (R, 6) [support point, direction], all in the model's frame
+    (models/dp3.policy_inputs)."""
     ident = dataset_identity(path)
     verify_dataset(ident)
+    n_points = mcfg.n_points
     with h5py.File(Path(ident["path"]) / "data.h5", "r") as f:
         keep = np.nonzero(f["success"][...] & f["has_support"][...])[0]
         if len(keep) == 0:
@@ -72,12 +75,17 @@ def load_examples(path, n_points: int) -> tuple[dict, dict]:
                                f"to imitate")
         if n_points > f["points"].shape[2]:
             raise DatasetError(f"n_points {n_points} exceeds the dataset's {f['points'].shape[2]} points per part")
+        needs_grasp = mcfg.grasp_state or (mcfg.frame != "world" and mcfg.task in HORIZONTAL_MOTION_TASKS)
+        if needs_grasp and "tool_grasp" not in f:
+            raise DatasetError(f"dataset {ident['name']} {ident['version']} (schema {f.attrs['schema_version']}) has no "
+                               f"tool_grasp column (schema 1.1), which this DP3 config's inputs need: regenerate it, or "
+                               f"train with --set frame=world --set grasp_state=false")
         base = f["points"][keep, 0, :n_points, :3]  # a farthest-point prefix is the FPS subsample
         p_op, sp, sd = f["p_op"][keep], f["support_point"][keep], f["support_direction"][keep]
-    centre = base.mean(axis=1, keepdims=True)
-    data = {"xyz": torch.as_tensor(base - centre, dtype=torch.float32),
-            "p_op": torch.as_tensor(p_op - centre[:, 0], dtype=torch.float32),
-            "action": torch.as_tensor(np.concatenate([sp - centre[:, 0], sd], axis=1), dtype=torch.float32)}
+        grasp = f["tool_grasp"][keep] if "tool_grasp" in f else None
+    xyz, state, frame = policy_inputs(mcfg, base, p_op, grasp)
+    data = {"xyz": xyz, "state": state,
+            "action": torch.as_tensor(action_to_frame(mcfg, sp, sd, frame), dtype=torch.float32)}
     return data, ident
 
 
@@ -93,7 +101,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     device = resolve_device(cfg.device)
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
-    data, ident = load_examples(cfg.dataset, mcfg.n_points)
+    data, ident = load_examples(cfg.dataset, mcfg)
     if ident["task"] != mcfg.task:
         raise DatasetError(f"dataset {ident['name']} is for task {ident['task']!r}, the model for {mcfg.task!r}")
     out = Path(cfg.out)
@@ -127,7 +135,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
         g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step)
         idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=g)
         model.train()
-        loss = model.loss(*(data[k][idx].to(device) for k in ("xyz", "p_op", "action")), noise, g)
+        loss = model.loss(*(data[k][idx].to(device) for k in ("xyz", "state", "action")), noise, g)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -176,7 +184,7 @@ def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
     ck = read_checkpoint(path)
     if ck.get("kind") != KIND:
         raise CheckpointError(f"{path} is not a DP3 checkpoint (kind {ck.get('kind', 'a3d')!r})")
-    mcfg = DP3Config.from_dict(ck["model_config"])
+    mcfg = DP3Config.from_dict({**PRE_OPERATION_FRAME, **ck["model_config"]})
     if task is not None and mcfg.task != task:
         raise CheckpointError(f"{path} was trained for task {mcfg.task!r}, not {task!r}")
     model = DP3Policy(mcfg)

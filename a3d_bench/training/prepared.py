@@ -26,7 +26,7 @@ from ..models.config import A3DConfig
 from ..parts.catalog import Catalog
 from ..models.inputs import build_inputs, index_inputs
 
-PREP_VERSION = 2  # 2: the context's displacement features (inputs.displacement_features)
+PREP_VERSION = 3  # 2: the context's displacement features (inputs.displacement_features); 3: the frame, p_op
 TARGETS = ("reward", "success", "valid", "episode_id", "attempt")
 
 
@@ -92,7 +92,7 @@ def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.nda
     return cp, cd, cm, mask, cmo
 
 
-COLUMNS = ("n_parts", "p_op", "has_support", "support_point", "support_direction", "m", "motion", *TARGETS)
+COLUMNS = ("n_parts", "p_op", "tool_grasp", "has_support", "support_point", "support_direction", "m", "motion", *TARGETS)
 
 
 def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, chunk: int = 64,
@@ -106,8 +106,9 @@ def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, c
     parts: list[dict] = []
     for lo in tqdm(range(0, len(keep), chunk), desc="prepare inputs", unit="batch", disable=not progress):
         r = keep[lo: lo + chunk]
+        grasp = col["tool_grasp"][r] if "tool_grasp" in col else None  # schema < 1.1 has none: world frame only
         parts.append(build_inputs(points_of(r), col["n_parts"][r], col["p_op"][r], cfg, col["support_point"][r],
-                                  col["support_direction"][r], cp[r], cd[r], cm[r], mask[r], cmo[r]))
+                                  col["support_direction"][r], cp[r], cd[r], cm[r], mask[r], cmo[r], tool_grasp=grasp))
     inputs = {k: torch.cat([p[k] for p in parts]) for k in parts[0]} if parts else {}
     targets = {k: torch.as_tensor(col[k][keep]) for k in TARGETS}
     targets["reward"] = targets["reward"].float()
@@ -115,8 +116,8 @@ def inputs_from_columns(col: dict[str, np.ndarray], points_of, cfg: A3DConfig, c
 
 
 def _cache_key(ident: dict, cfg: A3DConfig) -> str:
-    keys = {k: cfg.to_dict()[k] for k in ("n_points", "base_fraction", "sa", "horizon", "displacement",
-                                          "translation_scale", "rotation_scale", "displacement_clip")}
+    keys = {k: cfg.to_dict()[k] for k in ("task", "n_points", "base_fraction", "sa", "horizon", "displacement",
+                                          "translation_scale", "rotation_scale", "displacement_clip", "frame")}
     blob = json.dumps({"v": PREP_VERSION, "sha": ident["sha256"], "cfg": keys}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 

@@ -109,6 +109,11 @@ def validate(model: A3DModel, stage: str, data: PreparedData, rows: torch.Tensor
 
 def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path:
     """Train (or resume, or recognise as finished) and return the path of model.pt."""
+    if cfg.augment_yaw and model_cfg.frame == "operation":
+        raise ConfigError(f"augment_yaw {cfg.augment_yaw:g} turns the scene about gravity, but the model's inputs are "
+                          f"in the operation frame, which already turns with the scene (its x axis is the tool's): "
+                          f"a turn would only move the scene against the tool's axis. Leave --augment-yaw out, or "
+                          f"train in the world frame with --set frame=world")
     device = resolve_device(cfg.device)  # before anything is written: a missing GPU leaves no run folder
     if cfg.threads:
         torch.set_num_threads(cfg.threads)

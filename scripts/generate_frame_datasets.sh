@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The training datasets of the operation-frame issue (#37): 10,000 samples per task, hybrid sampler
+# with the face sampler (docs/design.md "The face sampler"), seed 0, version 4.0.0:
+#   random 0.4, side 0.2, face 0.2, heuristic 0.2 (the rest); push and pull keep the random
+#   source's 75 deg tilt of their 3.1.0 data, screw its 30 deg.
+# pickup is generated after the hidden-load issue (#38) changes that task.
+# Rerunning resumes each dataset where it stopped (the chunks already written are kept) and ends
+# with the same sha256 whatever was interrupted.
+# Usage: bash scripts/generate_frame_datasets.sh [WORKERS] [TASK ...]
+#        (data under runs/regen/, log runs/logs/generate-frame.log)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+WORKERS=${1:-2}
+shift || true
+TASKS=${*:-push pull screw}
+mkdir -p runs/logs
+for task in $TASKS; do
+  case "$task" in
+    push|pull) tilt=(--random-max-tilt 75.0) ;;
+    screw) tilt=() ;;
+    *) echo "no frame-issue recipe for task $task (valid: push pull screw)" >&2; exit 2 ;;
+  esac
+  echo "== $(date -u +%FT%TZ) $task 4.0.0" >> runs/logs/generate-frame.log
+  .venv/bin/a3d-bench generate --task "$task" --split train --samples 10000 --sampler hybrid \
+    --random-weight 0.4 --side-weight 0.2 --face-weight 0.2 "${tilt[@]}" --seed 0 --version 4.0.0 \
+    --workers "$WORKERS" --out runs/regen --quiet >> runs/logs/generate-frame.log 2>&1
+done
+echo "== $(date -u +%FT%TZ) done" >> runs/logs/generate-frame.log
