@@ -436,11 +436,14 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                       "and eight columns always, cells without results written 'not run'"),
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
-                                                  "mean_attempts.md (e.g. leaderboard/v0.3)"),
+                                                  "mean_attempts.md, significance.md (e.g. leaderboard/v0.3)"),
            by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
                                           "first-attempt success per bin of each hidden parameter, per method "
                                           "and split, for every task in the results"),
            bins: int = typer.Option(3, help="--by-hidden: equal-width bins per range parameter"),
+           significance: bool = typer.Option(False, "--significance", help="instead of the table: every cell's "
+                                             "95 % Wilson interval and A3D against the heuristic and DP3 per "
+                                             "column, paired by episode seed (exact McNemar)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
     from .report import TASK_ORDER, ReportError, paper_values, results_table, to_markdown
@@ -463,6 +466,21 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
             typer.echo(f"wrote {out}")
         return
     warnings: list[str] = []
+    if significance:
+        from .report_formats import significance_markdown
+
+        values = paper_values(runs, warnings)
+        if values.success.isna().all().all():
+            _fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+        md = significance_markdown(values)
+        for w in warnings:
+            typer.secho(f"warning: {w}", fg="yellow", err=True)
+        typer.echo(md)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(md)
+            typer.echo(f"wrote {out}")
+        return
     from .eval.benchmark import stale_folders
 
     stale = stale_folders(runs)  # cells made with another revision / config than would run now

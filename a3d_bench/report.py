@@ -212,6 +212,7 @@ class PaperValues:
     rounds: pd.DataFrame
     not_run: dict                  # (row, column) -> the reason a cell was not run (its not_run.json)
     stale: dict = field(default_factory=dict)  # (row, column) -> why the stored cell is stale
+    folders: dict = field(default_factory=dict)  # (row, column) -> the results folder the cell is read from
 
     def paper_rows(self) -> list[str]:
         return [r for r in self.success.index if r.split(" @")[0] in PAPER_ROWS]
@@ -223,11 +224,12 @@ def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | No
     warnings = warnings if warnings is not None else []
     df = load_summaries(root, warnings)
     frames = {}
-    stale_cells = {}
+    stale_cells, folders = {}, {}
     if not df.empty:
         _label_rows(df, warnings, stale)
         df["column"] = [column_of(sp, t) for sp, t in zip(df["split"], df["task"])]
         stale_cells = {(r, c): why for r, c, why in zip(df["row"], df["column"], df["stale"]) if why}
+        folders = {(r, c): f for r, c, f in zip(df["row"], df["column"], df["folder"])}  # the last, as the pivots
         for key in ("success_mean", "success_std", "first_attempt_success", "mean_attempts"):
             if key not in df.columns:
                 df[key] = float("nan")
@@ -252,7 +254,53 @@ def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | No
         return f.reindex(index=rows, columns=COLUMNS).astype(float)
 
     return PaperValues(shaped("success_mean"), shaped("success_std"), shaped("first_attempt_success"),
-                       shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run, stale_cells)
+                       shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run, stale_cells, folders)
+
+
+def comparisons(values: PaperValues, method: str = "a3d", rivals: tuple[str, ...] = ("heuristic", "dp3"),
+                warnings: list[str] | None = None) -> pd.DataFrame:
+    """Per column with results for `method` and a rival: the two success rates over the episodes
+    both ran, each one's 95 % Wilson interval, the discordant pairs and the exact McNemar p-value
+    (significance.py), paired by episode seed. One row per (column, rival); a pair whose episode
+    tables cannot be read or share no seed is left out with a warning."""
+    from .significance import PairingError, episodes_of, paired_comparison, wilson_interval
+
+    warnings = warnings if warnings is not None else []
+    rows = []
+    for col in COLUMNS:
+        for rival in rivals:
+            if (method, col) not in values.folders or (rival, col) not in values.folders:
+                continue
+            a, b = values.folders[(method, col)], values.folders[(rival, col)]
+            try:
+                c = paired_comparison(episodes_of(a), episodes_of(b))
+            except (OSError, ValueError, KeyError) as e:  # PairingError is a ValueError
+                kind = "no shared seed" if isinstance(e, PairingError) else "unreadable episodes"
+                warnings.append(f"{method} vs {rival} on {col}: not compared ({kind}: {e})")
+                continue
+            lo_a, hi_a = wilson_interval(round(c.a_success * c.pairs), c.pairs)
+            lo_b, hi_b = wilson_interval(round(c.b_success * c.pairs), c.pairs)
+            rows.append({"column": col, "method": method, "rival": rival, "pairs": c.pairs,
+                         "method_success": 100 * c.a_success, "method_ci": (100 * lo_a, 100 * hi_a),
+                         "rival_success": 100 * c.b_success, "rival_ci": (100 * lo_b, 100 * hi_b),
+                         "difference": 100 * c.difference, "method_only": c.a_only, "rival_only": c.b_only,
+                         "p_value": c.p_value, "significant": c.significant})
+    return pd.DataFrame(rows)
+
+
+def cell_intervals(values: PaperValues) -> pd.DataFrame:
+    """(lo, hi) % of every stored cell's success: the 95 % Wilson interval over its pooled episodes."""
+    from .significance import episodes_of, wilson_interval
+
+    out = pd.DataFrame(index=values.success.index, columns=COLUMNS, dtype=object)
+    for (row, col), folder in values.folders.items():
+        try:
+            e = episodes_of(folder)
+        except (OSError, ValueError, KeyError):
+            continue  # a summary without its episode table: no interval
+        lo, hi = wilson_interval(int(e["success"].sum()), len(e))
+        out.loc[row, col] = (100 * lo, 100 * hi)
+    return out
 
 
 def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:

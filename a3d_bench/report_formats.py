@@ -12,7 +12,9 @@ import pandas as pd
 
 from .report import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
 
-TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md")
+TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md",
+               "significance.md")
+NOT_SIGNIFICANT = " ⁿˢ"  # a rival's cell whose difference from A3D's is not significant at 5 % (paired)
 
 
 def _best(values: PaperValues, frame: pd.DataFrame, higher: bool = True) -> dict[str, set[str]]:
@@ -92,7 +94,15 @@ def _episodes_note(values: PaperValues) -> str:
 def success_markdown(values: PaperValues) -> str:
     legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); * = test split (furniture "
               f"types unseen in training); bold = best of the paper's methods per column.")
-    return _md(_cells(values, values.success, values.success_std, "**{}**"), values, legend)
+    cells = _cells(values, values.success, values.success_std, "**{}**")
+    ns = _not_significant(values) & set(cells.stack().index)
+    for r, c in ns:
+        if cells.loc[r, c] != NOT_RUN:
+            cells.loc[r, c] += NOT_SIGNIFICANT
+    if ns:
+        legend += (f"{NOT_SIGNIFICANT} = the heuristic's or DP3's cell does not differ from A3D's significantly at 5 % "
+                   f"(paired by episode seed, exact McNemar; significance.md).")
+    return _md(cells, values, legend)
 
 
 def first_attempt_markdown(values: PaperValues) -> str:
@@ -173,13 +183,52 @@ def success_figure(values: PaperValues, path: Path) -> Path:
     return path
 
 
+def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
+    """(rival row, column) pairs whose paired difference from A3D is not significant at 5 %."""
+    from .report import comparisons
+
+    comp = comparisons(values)
+    return set() if comp.empty else {(r, c) for r, c, sig in zip(comp["rival"], comp["column"], comp["significant"])
+                                     if not sig}
+
+
+def significance_markdown(values: PaperValues) -> str:
+    """Every cell's 95 % Wilson interval, then A3D against the heuristic and DP3 per column, paired
+    by episode seed (exact McNemar)."""
+    from .report import cell_intervals, comparisons
+    from .significance import ALPHA
+
+    iv = cell_intervals(values)
+    lines = ["# How sure the table is", "",
+             "Success % with its 95 % Wilson interval over the cell's pooled episodes (all rounds):", "",
+             "| method | " + " | ".join(COLUMNS) + " |", "|---|" + "---:|" * len(COLUMNS)]
+    for r in iv.index:
+        if iv.loc[r].isna().all():
+            continue
+        cells = []
+        for c in COLUMNS:
+            v = iv.loc[r, c]
+            cells.append("" if not isinstance(v, tuple) else f"{values.success.loc[r, c]:.1f} [{v[0]:.1f}, {v[1]:.1f}]")
+        lines.append(f"| {r} | " + " | ".join(cells) + " |")
+    comp = comparisons(values)
+    lines += ["", f"A3D against each rival, paired by episode seed: the discordant episodes (solved by one of the "
+                  f"two only) and the exact McNemar p-value; significant at {ALPHA:g} marked yes.", "",
+              "| column | rival | pairs | a3d % | rival % | difference | a3d only | rival only | p | significant |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for _, x in comp.iterrows():
+        lines.append(f"| {x['column']} | {x['rival']} | {x['pairs']} | {x['method_success']:.1f} | "
+                     f"{x['rival_success']:.1f} | {x['difference']:+.1f} | {x['method_only']} | {x['rival_only']} | "
+                     f"{x['p_value']:.3g} | {'yes' if x['significant'] else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
 def publish(values: PaperValues, out_dir: Path) -> list[Path]:
     """Write TABLE_FILES into out_dir; returns their paths."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     texts = {"table1.md": success_markdown(values), "table1.csv": success_csv(values),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
-             "mean_attempts.md": mean_attempts_markdown(values)}
+             "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values)}
     paths = []
     for name, text in texts.items():
         (out_dir / name).write_text(text)

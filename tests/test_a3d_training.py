@@ -361,7 +361,7 @@ def test_a_task_without_a_shipped_checkpoint_is_named(tmp_path, monkeypatch):
     import a3d_bench.methods.a3d as a3d
     from a3d_bench.methods import make_method
 
-    monkeypatch.setattr(a3d, "CHECKPOINT_DIR", tmp_path)
+    monkeypatch.setattr(a3d.A3DSupport, "checkpoint_dir", tmp_path)
     with pytest.raises(CheckpointError, match="no A3D checkpoint for task 'push'"):
         make_method("a3d").bind("push")
 

@@ -91,7 +91,11 @@ def test_training_with_yaw_augmentation_records_it(push_data, tmp_path):
         TrainConfig(str(push_data), str(tmp_path), steps=(1, 1, 1), augment_yaw=200)
     cfg = TrainConfig(str(push_data), str(tmp_path), steps=(6, 6, 6), batch_size=8, val_fraction=0.0,
                       val_every=3, checkpoint_every=3, augment_yaw=180.0)
-    train(A3DConfig.from_dict({**SMALL, "task": "push"}), cfg, progress=False)
+    # in the operation frame a turn about gravity would only move the scene against the tool's axis
+    with pytest.raises(ConfigError, match="already turns with the scene"):
+        train(A3DConfig.from_dict({**SMALL, "task": "push"}), cfg, progress=False)
+    assert not (tmp_path / "last.pt").exists()  # refused before anything is written
+    train(A3DConfig.from_dict({**SMALL, "task": "push", "frame": "world"}), cfg, progress=False)
     ck = read_checkpoint(tmp_path / "model.pt")
     assert ck["train_config"]["augment_yaw"] == 180.0
 

@@ -14,7 +14,7 @@ import pytest
 import torch
 
 from a3d_bench.data.generate import GenerateConfig, generate
-from a3d_bench.models.dp3 import DP3Config, DP3ConfigError, DP3Policy, PointNetEncoderXYZ
+from a3d_bench.models.dp3 import PRE_OPERATION_FRAME, DP3Config, DP3ConfigError, DP3Policy, PointNetEncoderXYZ
 from a3d_bench.training.checkpoint import CheckpointError
 from a3d_bench.training.dp3_train import DP3TrainConfig, load_dp3, load_examples, train_dp3
 
@@ -153,4 +153,6 @@ def test_shipped_dp3_checkpoints_match_their_cards():
         assert card["sha256"] == hashlib.sha256(pt.read_bytes()).hexdigest() and pt.stat().st_size < 20e6
         model, ck = load_dp3(pt, card["task"])
         assert ck["dataset"]["sha256"] == card["dataset"]["sha256"] and ck["benchmark_version"] == "0.3"
-        assert model.cfg.to_dict() == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
+        assert ck["model_config"] == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
+        # a card from before the operation frame names no frame: the checkpoint loads in the world's axes
+        assert model.cfg == DP3Config.from_dict({**PRE_OPERATION_FRAME, **card["model_config"]})

@@ -53,7 +53,7 @@ def test_observation_carries_no_hidden_state(task):
         env = make_env(task, "train", {"hidden": hidden})
         try:
             o, info = env.reset(seed=2)
-            obs[hidden] = (o, info["hidden"])
+            obs[hidden] = (o, env.unwrapped.privileged()["hidden"])
         finally:
             env.close()
     (a, ha), (b, hb) = obs["all"], obs["none"]
@@ -62,6 +62,41 @@ def test_observation_carries_no_hidden_state(task):
     for k in a:
         assert np.array_equal(a[k], b[k]), k
     assert not hasattr(a, "op_direction")
+
+
+def _values(x) -> list:
+    """Every leaf value of a nested dict / list / array, flattened to floats where numeric."""
+    if isinstance(x, dict):
+        return [v for k in x for v in _values(x[k])]
+    if isinstance(x, (list, tuple)):
+        return [v for e in x for v in _values(e)]
+    if isinstance(x, np.ndarray):
+        return [float(v) for v in x.ravel()] if x.dtype.kind in "fiub" else [x]
+    if isinstance(x, (bool, int, float, np.floating, np.integer)):
+        return [float(x)]
+    return [x]
+
+
+@pytest.mark.parametrize("task", ["screw", "push", "pull", "pickup"])
+def test_info_carries_no_privileged_state(task):
+    """Neither reset's nor step's `info` holds the hidden draw or the operation's direction (an agent
+    reading `info` could cheat); env.privileged() still has them for the oracle and the labels."""
+    env = make_env(task, "train", {"max_attempts": 2})
+    try:
+        u = env.unwrapped
+        _, info_reset = env.reset(seed=3)
+        priv = u.privileged()
+        _, _, _, _, info_step = env.step(None)
+        secret = [v for v in _values(priv["hidden"]) + _values(priv["op_direction"])
+                  if isinstance(v, float) and v not in (0.0, 1.0, -1.0)]  # the draw's non-trivial numbers
+        assert secret, priv
+        for info in (info_reset, info_step):
+            assert not {"hidden", "op_direction"} & set(info), sorted(info)
+            leaked = [v for v in _values({k: v for k, v in info.items() if k != "result"}) if v in secret]
+            assert not leaked, (task, leaked)
+        assert set(priv) == {"hidden", "op_direction"} and priv["hidden"]
+    finally:
+        env.close()
 
 
 def test_thread_hand_turns_an_unsupported_base_the_other_way():

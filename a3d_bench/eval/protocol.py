@@ -69,8 +69,9 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
     u = env.unwrapped
     obs, info = env.reset(seed=seed)
     method.reset(seed)
-    rec = EpisodeRecord(seed, info["assembly"], info["furniture_type"], hidden=dict(info.get("hidden", {})))
-    op_direction = info.get("op_direction")
+    privileged = u.privileged()  # labels only: never in what the method sees (nor in `info`)
+    rec = EpisodeRecord(seed, info["assembly"], info["furniture_type"], hidden=dict(privileged["hidden"]))
+    op_direction = privileged["op_direction"]
     context: list[ContextEntry] = []
     for k in range(u.cfg.max_attempts):
         t0 = time.perf_counter()
@@ -86,7 +87,7 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
         res = info["result"]
         source = getattr(method, "last_source", "") or method.name
         rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt, source, op_direction))
-        op_direction = info.get("op_direction")
+        op_direction = u.privileged()["op_direction"]
         if res.success or done:
             break
         action = decision.action if isinstance(decision.action, SupportAction) else None

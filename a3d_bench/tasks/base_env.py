@@ -362,9 +362,11 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         return obs, result.reward, self.episode_done, False, info
 
     def _info(self, result: AttemptResult | None = None) -> dict:
+        # never the hidden state nor the operation's direction: an agent or wrapper reading `info`
+        # could cheat with them; labels and the oracle read env.privileged() (docs/protocol.md)
         return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
                 "attempt": self.attempt_index, "seed": self._a3d_seed, "result": result,
-                "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted, **self.privileged(),
+                "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted,
                 "tool_ik_failures": self.tool_arm.ik_failures if self.tool_arm is not None else 0}
 
     def run_attempt(self, action) -> AttemptResult:
