@@ -227,6 +227,39 @@ def _check_contents(f: h5py.File, man: dict) -> list[str]:
             problems.append("reward outside [0, 1]")
         if int(f["success"][...].sum()) != man["successes"]:
             problems.append("success count differs from the manifest")
+        problems += _check_labels(f, (man.get("config") or {}).get("task_config"))
+    return problems
+
+
+# float32 storage rounds a motion at a threshold either way: a label contradicts its row only beyond this
+LABEL_SLACK = 1e-5
+
+
+def _check_labels(f: h5py.File, task_config: dict | None) -> list[str]:
+    """Each row's success label and reward against what the row records, with the dataset's own task
+    config (tasks/attempt.py score_attempt): a success must be valid, within both motion thresholds
+    and complete; a valid, complete, still attempt must be one; the reward must follow g_d and g_c."""
+    if not task_config:
+        return []  # a dataset from before the resolved task config was recorded: nothing to check against
+    t, r = float(task_config["max_translation"]), float(task_config["max_rotation"])
+    need = 1.0 - float(task_config["goal_tolerance"])
+    valid, success = f["valid"][...], f["success"][...]
+    mt, mr, gc = (f[k][...].astype(np.float64) for k in ("max_translation", "max_rotation", "goal_completion"))
+    outside = (mt > t * (1 + LABEL_SLACK)) | (mr > r * (1 + LABEL_SLACK)) | (gc < need - LABEL_SLACK)
+    inside = (mt < t * (1 - LABEL_SLACK)) & (mr < r * (1 - LABEL_SLACK)) & (gc > need + LABEL_SLACK)
+    problems = []
+    wrong = np.flatnonzero((success & (~valid | outside)) | (~success & valid & inside))
+    if len(wrong):
+        problems.append(f"success labels contradict their rows at samples {wrong[:5].tolist()} ({len(wrong)} in all; "
+                        f"thresholds {t} m / {r} deg, goal >= {need:g} from the dataset's task config)")
+    g_d = np.maximum(mt / t, mr / r)
+    want = np.clip(1.0 - (float(task_config["reward_alpha"]) * g_d + float(task_config["reward_beta"]) * (1.0 - gc)),
+                   0.0, 1.0)
+    want[~valid] = 0.0
+    off = np.flatnonzero(np.abs(f["reward"][...].astype(np.float64) - want) > 1e-4)
+    if len(off):
+        problems.append(f"rewards differ from r = clip(1 - (alpha g_d + beta g_c), 0, 1) of their rows at samples "
+                        f"{off[:5].tolist()} ({len(off)} in all)")
     return problems
 
 

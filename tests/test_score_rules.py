@@ -1,0 +1,66 @@
+"""The score rule's numbers and boundaries, per task (tasks/attempt.py score_attempt, docs/protocol.md
+"An episode"): pure, no simulator. Each test says which rule it pins; each fails on the mutation
+named in it (a changed threshold of any task, `<=` -> `<`, `>=` -> `>`)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from a3d_bench.tasks import ENV_CLASSES
+from a3d_bench.tasks.attempt import AttemptResult, score_attempt
+
+STILL = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # the base's pose, unchanged over the attempt
+# docs/protocol.md: past 2 cm or 5 deg (pick-up: 3 cm or 8 deg) the base is displaced; >= 95 % of the
+# operation is success
+DOCUMENTED = {"screw": (0.02, 5.0), "push": (0.02, 5.0), "pull": (0.02, 5.0), "pickup": (0.03, 8.0)}
+GOAL_TOLERANCE = 0.05
+
+
+def _score(task: str, progress: float, max_t: float, max_r: float) -> AttemptResult:
+    cfg = ENV_CLASSES[task].default_config
+    return score_attempt(AttemptResult(True, "ok", max_translation=max_t, max_rotation=max_r), STILL, STILL,
+                         progress, cfg)
+
+
+@pytest.mark.parametrize("task", sorted(DOCUMENTED))
+def test_every_tasks_thresholds_are_the_documented_ones(task):
+    """Rule: each task's motion thresholds and goal tolerance are docs/protocol.md's (mutation: any
+    task's max_translation / max_rotation / goal_tolerance changed)."""
+    cfg = ENV_CLASSES[task].default_config
+    assert (cfg.max_translation, cfg.max_rotation) == DOCUMENTED[task]
+    assert cfg.goal_tolerance == GOAL_TOLERANCE
+
+
+@pytest.mark.parametrize("task", sorted(DOCUMENTED))
+def test_just_inside_each_threshold_succeeds_and_just_past_fails(task):
+    """Rule: a motion at the threshold is still within it, any motion past it is not, for every
+    task (mutations: a threshold changed; `<=` -> `<` in the motion test)."""
+    t, r = DOCUMENTED[task]
+    eps = 1e-9
+    assert _score(task, 1.0, t, 0.0).success            # exactly at the translation limit: within
+    assert _score(task, 1.0, 0.0, r).success            # exactly at the rotation limit: within
+    assert _score(task, 1.0, t - eps, r - eps).success  # just inside both
+    past_t, past_r = _score(task, 1.0, t + eps, 0.0), _score(task, 1.0, 0.0, r + eps)
+    assert not past_t.success and not past_r.success
+    assert past_t.reason == past_r.reason == "goal_missed"  # valid, reached, but moved too much
+    # the reward's motion term is 1 at the threshold (g_d = motion / threshold)
+    cfg = ENV_CLASSES[task].default_config
+    assert _score(task, 1.0, t, 0.0).reward == pytest.approx(max(0.0, 1 - cfg.reward_alpha))
+
+
+@pytest.mark.parametrize("task", sorted(DOCUMENTED))
+def test_goal_completion_at_its_tolerance_succeeds(task):
+    """Rule: completing exactly 1 - tolerance of the operation is success, anything less is not
+    (mutation: `>=` -> `>` in the goal test, or another tolerance)."""
+    at = 1.0 - GOAL_TOLERANCE
+    assert _score(task, at, 0.0, 0.0).success
+    short = _score(task, at - 1e-9, 0.0, 0.0)
+    assert not short.success and short.reason == "goal_missed"
+    assert _score(task, 1.7, 0.0, 0.0).goal_completion == 1.0  # progress past the goal counts as the goal
+
+
+def test_an_invalid_attempt_is_never_a_success_even_within_everything():
+    """Rule: success needs a valid attempt (mutation: `res.valid and` dropped)."""
+    cfg = ENV_CLASSES["push"].default_config
+    res = score_attempt(AttemptResult(False, "collision"), STILL, STILL, 1.0, cfg)
+    assert not res.success and res.reward == 0.0 and res.reason == "collision"
