@@ -408,12 +408,41 @@ def adapt(
 
 
 @app.command()
+def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your evaluation result folders"),
+            against: Path = typer.Option(Path("leaderboard/v0.3/cells"), "--against",
+                                         help="the published cells to compare with"),
+            methods: Optional[str] = typer.Option(None, help="published methods to compare with, comma list "
+                                                  "(default: every published method of the same task and split)"),
+            out: Optional[Path] = typer.Option(None, help="also write the comparison as Markdown here"),
+            ) -> None:
+    """Your cells beside the published ones of the same task and split, each difference paired by
+    episode seed (exact McNemar); refuses cells run under another protocol, naming the fields."""
+    from .compare import CompareError, compare as run_compare, to_markdown as compare_markdown
+    from .significance import PairingError
+
+    try:
+        table = run_compare(runs, against, tuple(m.strip() for m in methods.split(",")) if methods else None)
+    except (CompareError, PairingError) as e:
+        _fail(str(e))
+    md = compare_markdown(table)
+    typer.echo(md)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(md + "\n")
+        typer.echo(f"wrote {out}")
+
+
+@app.command()
 def methods() -> None:
-    """List the registered support methods."""
+    """List the registered support methods (and those installed packages offer as entry points)."""
     from .methods import list_methods
+    from .methods.registry import ENTRY_POINT_GROUP, entry_point_methods
 
     for m in list_methods():
         typer.echo(m)
+    for m in entry_point_methods():
+        if m not in list_methods():
+            typer.echo(f"{m}  (entry point, group {ENTRY_POINT_GROUP})")
 
 
 @app.command()

@@ -128,3 +128,43 @@ def test_a3ds_context_reaches_the_model_through_the_method():
         np.testing.assert_array_equal(b_none.direction, b_ctx.direction)
     finally:
         env.close()
+
+
+def test_only_methods_registered_privileged_reach_the_hidden_state():
+    """Rule: the simulator's hidden state reaches a method only if the registry says it is privileged,
+    whatever the method's own attributes (mutation: the protocol handing `env` to every `needs_env`
+    method, as before)."""
+    from a3d_bench.eval.runner import make_env
+    from a3d_bench.eval.protocol import run_episode
+    from a3d_bench.methods import Decision, SupportMethod, registry
+    from a3d_bench.methods.env_access import BlindEnv, PrivilegedAccess, env_for
+
+    seen = {}
+
+    class Peeker(SupportMethod):
+        needs_env = True  # claims the env, as an oracle does
+
+        def act(self, obs, context, env=None):
+            seen[self.method_name] = env.privileged()["hidden"]
+            return Decision(None)
+
+    names = ("test-peeker", "test-peeker-privileged")
+    registry.register_method(names[0])(type("BlindPeeker", (Peeker,), {}))
+    registry.register_method(names[1], privileged=True)(type("PrivilegedPeeker", (Peeker,), {}))
+    env = make_env("screw", "train", {"max_attempts": 1})
+    try:
+        blind = run_episode(env, registry.make_method(names[0]), 3)
+        assert blind.attempts[0].result.reason == "method_error" and names[0] not in seen
+        assert isinstance(env_for(registry.make_method(names[0]), env.unwrapped), BlindEnv)
+        with pytest.raises(PrivilegedAccess, match="not registered as privileged"):
+            env_for(registry.make_method(names[0]), env.unwrapped).snapshot()
+        run_episode(env, registry.make_method(names[1]), 3)
+        assert seen[names[1]] == env.unwrapped.privileged()["hidden"]
+        # the shipped registrations: only the oracles are privileged; the heuristic gets nothing
+        assert {n for n in registry.list_methods() if registry.is_privileged(n)} - set(names) == {"oracle", "oracle-blind"}
+        assert env_for(registry.make_method("heuristic"), env.unwrapped) is None
+    finally:
+        env.close()
+        for n in names:
+            registry._METHODS.pop(n, None)
+            registry._PRIVILEGED.discard(n)

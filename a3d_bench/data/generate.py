@@ -25,6 +25,7 @@ from tqdm.auto import tqdm
 
 from ..methods import list_methods, make_method
 from ..methods.hybrid import check_weights
+from ..methods.registry import UnknownMethod, resolve
 from ..methods.random import DEFAULT_MAX_TILT
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
@@ -59,9 +60,11 @@ class GenerateConfig:
             raise DatasetError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
         if self.samples < 1 or self.workers < 1:
             raise DatasetError(f"samples and workers must be >= 1, got {self.samples} and {self.workers}")
-        if self.method_name not in list_methods():
+        try:
+            resolve(self.method_name)
+        except UnknownMethod as e:
             raise DatasetError(f"unknown sampler {self.sampler!r}; valid: {', '.join(SAMPLERS)} or method:NAME "
-                               f"with NAME one of {', '.join(list_methods())}")
+                               f"with NAME one of {', '.join(list_methods())} or an import path ({e})") from None
         if not re.fullmatch(r"\d+\.\d+\.\d+", self.version):
             raise DatasetError(f"version must look like X.Y.Z, got {self.version!r}")
         try:

@@ -31,6 +31,7 @@ from tqdm.auto import tqdm
 
 from .. import BENCHMARK_VERSION
 from ..methods import list_methods
+from ..methods.registry import method_revision
 from ..methods.base import stored_revision
 from ..parts.catalog import SPLIT_NAMES
 from ..report import PAPER_ROWS, TASK_ORDER, flatten
@@ -74,12 +75,20 @@ class BenchmarkConfig:
         for name in ("methods", "tasks", "splits"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
         errs = []
+        from ..methods.registry import UnknownMethod, resolve
+
+        for m in self.methods:  # registered, entry points and module:Class paths (imported here)
+            try:
+                resolve(m)
+            except UnknownMethod as e:
+                errs.append(str(e))
         known = list_methods()
-        for kind, values, valid in (("method", self.methods, known), ("task", self.tasks, TASK_ORDER),
-                                    ("split", self.splits, SPLIT_NAMES)):
+        for kind, values, valid in (("task", self.tasks, TASK_ORDER), ("split", self.splits, SPLIT_NAMES)):
             bad = [v for v in values if v not in valid]
             if bad or not values:
                 errs.append(f"unknown {kind}(s) {bad or 'none given'}; valid: {', '.join(valid)}")
+        if not self.methods:
+            errs.append(f"unknown method(s) none given; valid: {', '.join(known)}")
         bad = sorted(set(self.method_kwargs) - set(self.methods))
         if bad:
             errs.append(f"method arguments for methods not in the run: {bad}")
@@ -185,8 +194,8 @@ def stale_folders(root: Path) -> dict[str, str]:
             kwargs = dict(ev.get("method_kwargs") or {})
         except (OSError, ValueError, KeyError, TypeError):
             continue
-        if cell.name != config.parent.name or ev["method"] not in list_methods():
-            continue
+        if cell.name != config.parent.name or method_revision(ev["method"], cell.task) is None:
+            continue  # not a benchmark cell, or a method this install cannot load: not judged
         try:
             cfg = BenchmarkConfig(str(root), (cell.method,), (cell.task,), (cell.split,),
                                   method_kwargs={cell.method: kwargs} if kwargs else {})

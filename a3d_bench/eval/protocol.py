@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..methods.base import ContextEntry, Decision, SupportMethod
+from ..methods.env_access import env_for
 from ..tasks.support import InvalidAction, SupportAction
 
 
@@ -73,10 +74,11 @@ def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
     rec = EpisodeRecord(seed, info["assembly"], info["furniture_type"], hidden=dict(privileged["hidden"]))
     op_direction = privileged["op_direction"]
     context: list[ContextEntry] = []
+    handed = env_for(method, u)  # the env only for methods registered privileged (methods/env_access.py)
     for k in range(u.cfg.max_attempts):
         t0 = time.perf_counter()
         try:
-            decision = method.act(obs, list(context), env=u if method.needs_env else None)
+            decision = method.act(obs, list(context), env=handed)
             if not isinstance(decision, Decision):
                 decision = Decision(InvalidAction("type", f"method returned {type(decision).__name__}, "
                                                           "not a Decision"))

@@ -25,7 +25,7 @@ from ..environment import package_versions
 from ..faults import unit_written
 from ..results import write_tables
 from ..methods import list_methods, make_method
-from ..methods.registry import check_method_args
+from ..methods.registry import UnknownMethod, check_method_args, method_source, resolve
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from ..tasks.config import ConfigError
@@ -73,8 +73,10 @@ class EvalConfig:
     def __post_init__(self):
         if self.task not in TASKS:
             raise ConfigError(f"unknown task {self.task!r}; valid: {', '.join(TASKS)}")
-        if self.method not in list_methods():
-            raise ConfigError(f"unknown method {self.method!r}; valid: {', '.join(list_methods())}")
+        try:
+            resolve(self.method)  # a registered name, an entry point or module:Class (imported here)
+        except UnknownMethod as e:
+            raise ConfigError(str(e)) from None
         if self.split not in SPLIT_NAMES:
             raise ConfigError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
         check_method_args(self.method, self.method_kwargs)
@@ -166,6 +168,9 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                     "catalog_version": u.catalog.catalog_version,
                     "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
                     "benchmark_version": BENCHMARK_VERSION}
+        source = method_source(cfg.method)
+        if source:  # a method from outside the package: its import path, distribution and version
+            identity["method_source"] = source
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
         store = None
         if out is not None:

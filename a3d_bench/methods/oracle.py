@@ -16,7 +16,7 @@ from .random import perturb_direction
 from .registry import register_method
 
 
-@register_method("oracle")
+@register_method("oracle", privileged=True)
 class OracleSupport(SupportMethod):
     name = "oracle"
     arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None)}

@@ -13,7 +13,7 @@ from .oracle import OracleSupport
 from .registry import register_method
 
 
-@register_method("oracle-blind")
+@register_method("oracle-blind", privileged=True)
 class BlindOracleSupport(OracleSupport):
     name = "oracle-blind"
     arg_ranges = {**OracleSupport.arg_ranges, "n_draws": (1, None)}

@@ -1,21 +1,43 @@
-"""The method registry: names -> factories (as ManiSkill's register_env, LeRobot's policy factory)."""
+"""The method registry: names -> factories (as ManiSkill's register_env, LeRobot's policy factory).
+
+A name is a registered method (`@register_method("name")`), or a method from outside the package:
+an import path `package.module:Class` or the name of an entry point in the `a3d_bench.methods`
+group of an installed distribution (docs/your-method.md). Either is imported on first use and
+registered under the name it was asked by, in every process that asks (evaluation and benchmark
+workers, data generation, Ray actors), so a method living in its user's own repository reaches
+every executor the same way; `method_source(name)` says where it came from (import path, the
+distribution and its version) for the results.
+"""
 from __future__ import annotations
 
+import importlib
 import inspect
 import math
 import numbers
+import re
 import types
 import typing
+from importlib import metadata
 from typing import Any, Callable
 
 from .base import FIRST_REVISION, SupportMethod
 
 _METHODS: dict[str, Callable[..., SupportMethod]] = {}
+_PRIVILEGED: set[str] = set()  # methods registered as privileged: only they are handed the simulator itself
+
+
+ENTRY_POINT_GROUP = "a3d_bench.methods"
+IMPORT_PATH = re.compile(r"[A-Za-z_][\w]*(\.[A-Za-z_][\w]*)*:[A-Za-z_][\w]*")
+_SOURCES: dict[str, dict] = {}  # external method name -> where it was imported from
 
 
 class UnknownMethod(KeyError):
     def __str__(self):
         return self.args[0]
+
+
+class MethodImportError(UnknownMethod):
+    """A method from outside the package that could not be loaded (import failed, not a method class)."""
 
 
 class MethodArgumentError(ValueError):
@@ -47,9 +69,7 @@ def check_method_args(name: str, kwargs: dict) -> None:
     signature, and the class's `arg_ranges` = {argument: (low, high)}, inclusive, None = open):
     unknown names, wrong types and values out of range are errors naming the argument, the value
     and what is accepted, before anything runs."""
-    if name not in _METHODS:
-        raise UnknownMethod(f"unknown method {name!r}; valid: {', '.join(list_methods())}")
-    factory = _METHODS[name]
+    factory = resolve(name)
     target = factory.__init__ if inspect.isclass(factory) else factory
     params = {k: p for k, p in inspect.signature(target).parameters.items()
               if k != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
@@ -67,29 +87,121 @@ def check_method_args(name: str, kwargs: dict) -> None:
             raise MethodArgumentError(f"method {name!r} argument {k!r} must be in {bounds}, got {v!r}")
 
 
-def register_method(name: str):
+def register_method(name: str, privileged: bool = False):
+    """Register a method under `name`. `privileged=True` (the oracles, a reference, never a
+    benchmark entry) hands it the simulator with its hidden state; any other method that declares
+    `needs_env` gets a view that refuses the privileged API (methods/env_access.py)."""
     def wrap(factory):
         if name in _METHODS:
             raise ValueError(f"method {name!r} registered twice")
         _METHODS[name] = factory
+        if privileged:
+            _PRIVILEGED.add(name)
         factory.method_name = name
         return factory
 
     return wrap
 
 
+def is_privileged(name: str) -> bool:
+    """Whether `name` was registered as privileged (a class attribute cannot claim it)."""
+    return name in _PRIVILEGED
+
+
 def list_methods() -> list[str]:
+    """The registered names (built-in, and any external method loaded so far in this process)."""
     return sorted(_METHODS)
+
+
+def entry_point_methods() -> list[str]:
+    """Names that installed distributions offer in the `a3d_bench.methods` entry-point group."""
+    return sorted({ep.name for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)})
+
+
+def resolve(name: str) -> Callable[..., SupportMethod]:
+    """The factory of method `name`: registered, an entry point, or `module:Class`; raises
+    UnknownMethod (listing the valid names) or MethodImportError (naming what failed)."""
+    if name in _METHODS:
+        return _METHODS[name]
+    if ":" in name:
+        factory, source = _import_path(name)
+    else:
+        eps = [ep for ep in metadata.entry_points(group=ENTRY_POINT_GROUP) if ep.name == name]
+        if not eps:
+            extra = entry_point_methods()
+            raise UnknownMethod(f"unknown method {name!r}; valid: {', '.join(list_methods() + extra)}, or a method "
+                                f"from your own package as module:Class (docs/your-method.md)")
+        ep = eps[0]
+        try:
+            factory = ep.load()
+        except Exception as e:  # noqa: BLE001 - whatever the user's import raises, name it
+            raise MethodImportError(f"method {name!r}: entry point {ep.value!r} of group {ENTRY_POINT_GROUP!r} failed to "
+                                    f"load: {type(e).__name__}: {e}") from None
+        source = {"entry_point": name, "import_path": ep.value, **_distribution_of(ep.value.split(":")[0])}
+    if not (inspect.isclass(factory) and issubclass(factory, SupportMethod)):
+        raise MethodImportError(f"method {name!r}: {factory!r} is not a method class (a subclass of "
+                                f"a3d_bench.methods.SupportMethod with an act(obs, context, env=None) -> Decision)")
+    _METHODS[name] = factory  # never privileged: that is a registration inside the package
+    if "method_name" not in vars(factory):  # a class registered by its own module keeps that name
+        factory.method_name = name
+    _SOURCES[name] = source
+    return factory
+
+
+def _import_path(name: str) -> tuple[Callable[..., SupportMethod], dict]:
+    if not IMPORT_PATH.fullmatch(name):
+        raise UnknownMethod(f"method {name!r} is neither a registered name nor an import path package.module:Class; "
+                            f"valid names: {', '.join(list_methods())}")
+    module_name, attr = name.split(":")
+    try:
+        module = importlib.import_module(module_name)
+    except Exception as e:  # noqa: BLE001
+        raise MethodImportError(f"method {name!r}: cannot import module {module_name!r} ({type(e).__name__}: {e}); "
+                                f"install your package (pip install -e PATH) or put it on PYTHONPATH") from None
+    if not hasattr(module, attr):
+        raise MethodImportError(f"method {name!r}: module {module_name!r} ({getattr(module, '__file__', '?')}) has no "
+                                f"attribute {attr!r}")
+    return getattr(module, attr), {"import_path": name, **_distribution_of(module_name)}
+
+
+def _distribution_of(module_name: str) -> dict:
+    """{"package": distribution, "version": its version} of the distribution that provides the
+    module's top-level package, or {} for a module on the path that no distribution installed."""
+    top = module_name.split(".")[0]
+    for dist in metadata.packages_distributions().get(top, []):
+        try:
+            return {"package": dist, "version": metadata.version(dist)}
+        except metadata.PackageNotFoundError:
+            continue
+    return {}
+
+
+def method_source(name: str) -> dict | None:
+    """Where an external method came from ({"import_path", "package", "version"}), None for a built-in."""
+    if name not in _METHODS:
+        resolve(name)
+    return _SOURCES.get(name)
 
 
 def method_revision(name: str, task: str) -> int | None:
     """The revision `name` runs at on `task` now (SupportMethod.revisions), None for an unknown method."""
-    factory = _METHODS.get(name)
-    if factory is None:
+    try:
+        factory = resolve(name)
+    except UnknownMethod:
         return None
     return factory.revision_on(task) if hasattr(factory, "revision_on") else FIRST_REVISION
 
 
 def make_method(name: str, **kwargs: Any) -> SupportMethod:
     check_method_args(name, kwargs)
-    return _METHODS[name](**kwargs)
+    try:
+        method = _METHODS[name](**kwargs)
+    except MethodArgumentError:
+        raise
+    except Exception as e:  # noqa: BLE001 - a constructor that raises: name the method and the error
+        if name in _SOURCES:
+            raise MethodImportError(f"method {name!r}: its constructor raised {type(e).__name__}: {e}") from e
+        raise
+    if not isinstance(method, SupportMethod):
+        raise MethodImportError(f"method {name!r}: its factory returned {type(method).__name__}, not a SupportMethod")
+    return method
