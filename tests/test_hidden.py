@@ -64,6 +64,34 @@ def test_observation_carries_no_hidden_state(task):
     assert not hasattr(a, "op_direction")
 
 
+@pytest.mark.parametrize("task", ["screw", "push", "pull", "pickup"])
+def test_no_hidden_parameter_shows_in_the_observation(task, monkeypatch):
+    """Rule: for every task and every hidden parameter of its prior, two episodes of one seed that
+    differ only in that parameter's value (its two extremes, or two of its choices) observe exactly
+    the same thing before the first attempt (mutation: any parameter leaking into the clouds, p_op or
+    the tool's poses, e.g. a rail asymmetry that shifts the door)."""
+    env = make_env(task, "train")
+    try:
+        u = env.unwrapped
+        prior = type(u).hidden_prior
+        assert prior, task
+        nominal = {p.name: float(p.nominal) for p in prior}
+        for p in prior:
+            values = (p.choices[0], p.choices[-1]) if p.choices else (p.lo, p.hi)
+            seen = []
+            for v in values:
+                draw = {**nominal, p.name: float(v)}
+                monkeypatch.setattr(u, "_draw_hidden", lambda d=draw: setattr(u, "hidden", dict(d)))
+                obs, _ = env.reset(seed=4)
+                assert u.privileged()["hidden"][p.name] == float(v)  # the draw was applied
+                seen.append(obs)
+            a, b = seen
+            for k in a:
+                assert np.array_equal(a[k], b[k]), (task, p.name, k)
+    finally:
+        env.close()
+
+
 def _values(x) -> list:
     """Every leaf value of a nested dict / list / array, flattened to floats where numeric."""
     if isinstance(x, dict):
