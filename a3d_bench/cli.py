@@ -456,6 +456,15 @@ def tasks() -> None:
         typer.echo(f"{name:7s} {env_id:15s} train: {', '.join(sp['train'])}; test: {', '.join(sp['test'])}")
 
 
+def _paper_values_or_fail(runs: Path, warnings: list[str], stale: dict | None = None):
+    from .report import ReportError, paper_values
+
+    try:
+        return paper_values(runs, warnings, stale)
+    except ReportError as e:
+        _fail(str(e))
+
+
 @app.command()
 def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding evaluation result folders"),
            out: Optional[Path] = typer.Option(None, help="write the table as Markdown here"),
@@ -498,7 +507,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
     if significance:
         from .report_formats import significance_markdown
 
-        values = paper_values(runs, warnings)
+        values = _paper_values_or_fail(runs, warnings)
         if values.success.isna().all().all():
             _fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
         md = significance_markdown(values)
@@ -518,7 +527,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
     if publish is not None:
         from .report_formats import publish as write_tables
 
-        values = paper_values(runs, warnings, stale)
+        values = _paper_values_or_fail(runs, warnings, stale)
         if values.success.isna().all().all():
             _fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
         for p in write_tables(values, publish):

@@ -30,9 +30,10 @@ def flatten(d: dict, prefix: str = "") -> dict:
 
 
 def config_key(config: dict) -> dict:
-    """What makes two cells comparable: the task config's departures from its task's defaults (a
-    `--set`), the method config and the versions; not the episode count, rounds or seed of the
-    evaluation, which only change the sample."""
+    """What makes two cells one row of the table: the task config's departures from its task's
+    defaults (a `--set`), the method config, the versions and the protocol's sample (episodes per
+    round, rounds, base seed: two runs on other seeds are two measurements, never one cell chosen by
+    folder name)."""
     from .tasks import ENV_CLASSES
 
     ident = config.get("identity", config)
@@ -43,8 +44,10 @@ def config_key(config: dict) -> dict:
         cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
     method_config = _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task),
                                                  (ident.get("eval") or {}).get("method"), task)
+    ev = ident.get("eval") or {}
     return {"task_overrides": cfg, "method_config": method_config,
-            "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version")}
+            "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version"),
+            "protocol": {k: ev.get(k) for k in ("episodes", "rounds", "seed")}}
 
 
 def _current_revision_as_default(method_config, method, task):
@@ -164,7 +167,7 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
 def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None) -> None:
     """df["row"]: the method, or `method @config_id` where a method's folders ran under several
     configs (a warning names the folders and the differing fields); a warning for two folders of
-    one config and cell (the last is used). `stale` ({folder: reason}, eval/benchmark.py's
+    one config and cell is a ReportError naming them. `stale` ({folder: reason}, eval/benchmark.py's
     stale_folders): a stale folder's config does not split its method's row when the method's
     other folders share one config; it joins that row, marked STALE_MARK by the caller."""
     stale = stale or {}
@@ -186,9 +189,10 @@ def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None
     df["row"] = [labels[(m, c)] for m, c in zip(df["method"], df["config_id"])]
     df["stale"] = [stale.get(f, "") for f in df["folder"]]
     for (row, sp, t), g in df.groupby(["row", "split", "task"]):
-        if len(g) > 1:
-            warnings.append(f"{row} on {t}/{sp}: {len(g)} folders with the same config "
-                            f"({', '.join(g['folder'])}); the table shows the last")
+        if len(g) > 1:  # the same config and seeds twice: which one is the cell is not the report's to guess
+            raise ReportError(f"{row} on {t}/{sp}: {len(g)} folders hold the same cell (same config and seeds): "
+                              f"{', '.join(sorted(g['folder']))}; keep one (move the others out of "
+                              f"the results folder) and report again")
 
 
 COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split

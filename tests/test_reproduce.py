@@ -23,3 +23,27 @@ def test_a_cell_reproduces_and_a_changed_episode_is_found(tmp_path):
             df.to_parquet(path) if name.endswith(".parquet") else df.to_csv(path, index=False)
     r = reproduce_cell(out, episodes=2)
     assert not r["reproduces"] and r["max_translation_equal"] == 1 and r["success_equal"] == 2
+
+
+# one committed cell per method row and per task (and both splits): the published table's guard
+PUBLISHED_SAMPLE = ("screw-train-random", "push-test-heuristic", "pull-train-dp3", "pickup-test-a3d",
+                    "push-train-a3d-no-topk", "pull-test-a3d-no-adapt", "screw-test-a3d")
+
+
+def test_the_published_cells_reproduce_bit_for_bit():
+    """Rule: the committed leaderboard re-runs exactly on this install (first episode of a sample
+    covering every method row and every task): a change that silently moves the published table
+    fails here (issue 40 item 8). A change that moves results on purpose re-runs the cells or bumps
+    the benchmark version (docs/design.md)."""
+    from pathlib import Path
+
+    cells = Path(__file__).resolve().parents[1] / "leaderboard" / "v0.3" / "cells"
+    methods, tasks = set(), set()
+    for name in PUBLISHED_SAMPLE:
+        r = reproduce_cell(cells / name, episodes=1)
+        assert r["reproduces"], r
+        task, split, method = name.split("-", 2)
+        methods.add(method)
+        tasks.add(task)
+    assert tasks == {"screw", "push", "pull", "pickup"}
+    assert methods == {"random", "heuristic", "dp3", "a3d", "a3d-no-topk", "a3d-no-adapt"}

@@ -128,3 +128,26 @@ def test_paired_support_probe_pairs_the_committed_cells_by_seed():
 
     assert out["paired_episodes"] == 300 and sum(b["episodes"] for b in out["bins"]) == 300
     assert (out["a3d_success"], out["heuristic_success"]) == (first("a3d"), first("heuristic"))
+
+
+def test_two_runs_of_one_cell_are_never_chosen_between_by_folder_name(tmp_path):
+    """Issue 40 item 2: runs of one method and cell on other seeds or episode counts are two rows,
+    with a warning naming the fields; two folders of the very same cell (config and seeds) are refused,
+    naming both, in the table and in the paper's layout alike."""
+    from a3d_bench.report import ReportError, paper_values, results_table
+
+    root = tmp_path / "runs"
+    evaluate(EvalConfig("push", "none", "train", episodes=2, rounds=1, seed=0), out=root / "z-seed0", progress=False)
+    evaluate(EvalConfig("push", "none", "train", episodes=1, rounds=1, seed=3), out=root / "a-seed3", progress=False)
+    warnings: list[str] = []
+    table = results_table(root, "success", warnings)
+    assert len(table.index) == 2 and all(r.startswith("none @") for r in table.index), list(table.index)
+    assert any("protocol.seed" in w and "protocol.episodes" in w for w in warnings), warnings
+    assert len(paper_values(root).success.dropna(how="all").index) == 2
+    import shutil
+
+    shutil.copytree(root / "z-seed0", root / "copy-of-seed0")
+    for call in (lambda: results_table(root, "success"), lambda: paper_values(root)):
+        with pytest.raises(ReportError, match="2 folders hold the same cell") as e:
+            call()
+        assert str(root / "z-seed0") in str(e.value) and str(root / "copy-of-seed0") in str(e.value)
