@@ -137,3 +137,48 @@ def test_a_resume_on_other_packages_keeps_the_first_runs_environment_and_records
     assert stored["identity"] == first["identity"] and stored["seeds"] == first["seeds"]
     evaluate(cfg, out=out, progress=False, resume=True)  # the same install again: nothing new to record
     assert json.loads(path.read_text())["resumed"] == stored["resumed"]
+
+
+def _episodes_in_recording(rrd) -> set[int]:
+    """The `episode` timeline values of the /metrics/success rows of a recording, read back with the
+    `rerun` CLI."""
+    import os
+    import re
+
+    from a3d_bench.viz.rerun_log import rerun_cli
+
+    out = subprocess.run([rerun_cli(), "rrd", "print", "-vvv", str(rrd)], capture_output=True, text=True,
+                         env={**os.environ, "RERUN_ANALYTICS": "0"}).stdout
+    found, in_metric = set(), False
+    for line in out.splitlines():
+        if line.startswith("Chunk("):
+            in_metric = "- /metrics/success -" in line
+        elif in_metric and "row_" in line:
+            cells = [c.strip() for c in re.split(r"[┆│]", line) if c.strip()]
+            found.add(int(cells[2]))  # RowId, attempt, episode, ...
+    return found
+
+
+def test_a_resumed_runs_recording_holds_every_episode_and_is_never_silently_replaced(tmp_path):
+    """Issue 40 item 3: `--resume --rerun` adds the resumed episodes to the first run's recording
+    (before: only the resumed ones remained); a new run onto an existing .rrd is refused without
+    --overwrite, before any results folder is made."""
+    from a3d_bench.eval.runner import EvaluationInterrupted
+
+    cfg = EvalConfig("push", "none", "train", episodes=2, rounds=1)
+    out, rrd = tmp_path / "run", tmp_path / "r.rrd"
+
+    def stop_after_one(done, total, successes, stored):
+        if done == 1:
+            raise KeyboardInterrupt
+    with pytest.raises(EvaluationInterrupted):
+        evaluate(cfg, out=out, rerun=rrd, progress=False, on_episode=stop_after_one)
+    assert _episodes_in_recording(rrd) == {0}
+    with pytest.raises(ResultsError, match="Rerun recording .* exists: pass --resume"):
+        evaluate(cfg, out=tmp_path / "other", rerun=rrd, progress=False)
+    assert not (tmp_path / "other").exists(), "a refused run leaves no folder behind"
+    evaluate(cfg, out=out, rerun=rrd, progress=False, resume=True)
+    assert _episodes_in_recording(rrd) == {0, 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.rrd", "run"]  # the part file was merged away
+    evaluate(cfg, out=tmp_path / "fresh", rerun=rrd, progress=False, overwrite=True)
+    assert _episodes_in_recording(rrd) == {0, 1}  # replaced by a full new run of the same two episodes

@@ -11,6 +11,7 @@ Output folder (crash-safe and resumable: eval/results_store.py):
 from __future__ import annotations
 
 import json
+import os
 import signal
 import threading
 from dataclasses import asdict, dataclass, field
@@ -137,6 +138,21 @@ class _GracefulInterrupt:
             self._previous = None
 
 
+def _check_recording_target(rerun: Path, resume: bool, overwrite: bool) -> None:
+    """An existing recording is appended to (resume) or replaced (overwrite), never silently
+    replaced; the folder it goes to must be writable."""
+    if rerun.exists() and not (resume or overwrite):
+        raise ResultsError(f"the Rerun recording {rerun} exists: pass --resume to add this run's episodes to it, "
+                           f"--overwrite to replace it, or choose another --rerun file")
+    if rerun.exists() and rerun.is_dir():
+        raise ResultsError(f"--rerun {rerun} is a folder: give a file name ending in .rrd")
+    parent = rerun.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise ResultsError(f"cannot write the Rerun recording {rerun}: {parent} is not writable")
+
+
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
              on_episode=None, backend: str = "local", ray_options=None, ray_pools=None) -> dict:
@@ -172,6 +188,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         if source:  # a method from outside the package: its import path, distribution and version
             identity["method_source"] = source
         identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
+        if rerun is not None:  # before the results folder is made: a refused recording leaves nothing behind
+            _check_recording_target(Path(rerun), resume, overwrite)
         store = None
         if out is not None:
             store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds},
@@ -181,7 +199,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
             from ..viz.rerun_log import EpisodeRecorder
 
             try:
-                recorder = EpisodeRecorder(rerun)
+                recorder = EpisodeRecorder(rerun, append=resume)
             except Exception as e:  # noqa: BLE001 - any failure to open the recording, before any episode
                 raise ResultsError(f"cannot write the Rerun recording {rerun}: {e}") from e
             if store is not None:  # `a3d-bench view OUT` finds it here
@@ -230,9 +248,14 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     finally:
         interrupts.restore()
         bar.close()
-        if recorder is not None:
-            recorder.close()
         env.close()
+        if recorder is not None:
+            from ..viz.rerun_log import RecordingError
+
+            try:
+                recorder.close()
+            except RecordingError as e:  # the results are stored; the recording's parts are kept and named
+                raise ResultsError(str(e)) from None
     episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
     summary = summarize(episodes, attempts)
     summary.update(task=cfg.task, method=cfg.method, split=cfg.split)

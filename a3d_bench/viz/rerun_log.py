@@ -27,6 +27,11 @@ operation). Entities, per attempt:
 """
 from __future__ import annotations
 
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -66,13 +71,32 @@ def default_blueprint() -> rrb.Blueprint:
         collapse_panels=True)
 
 
-class EpisodeRecorder:
-    """Writes one .rrd per run; call `attempt(...)` for every attempt of every episode."""
+class RecordingError(RuntimeError):
+    """A recording that cannot be written or merged (the files involved are kept and named)."""
 
-    def __init__(self, path: Path, app_id: str = "a3d-bench"):
-        self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.rec = rr.RecordingStream(app_id)
+
+def rerun_cli() -> str:
+    """The `rerun` command installed with rerun-sdk (beside this interpreter, else on PATH)."""
+    beside = Path(sys.executable).with_name("rerun")
+    return str(beside) if beside.exists() else (shutil.which("rerun") or "rerun")
+
+
+class EpisodeRecorder:
+    """Writes one .rrd per run; call `attempt(...)` for every attempt of every episode.
+
+    `append=True` (a resumed run) keeps what the file holds: the new episodes are written to a part
+    file beside it and merged into it on `close` (`rerun rrd merge`, then an atomic replace), so the
+    recording of a resumed run holds every episode, the first run's and the resumed ones. The
+    recording id is derived from the file's path, so both parts are one recording."""
+
+    def __init__(self, path: Path, app_id: str = "a3d-bench", append: bool = False):
+        self.final = Path(path)
+        self.final.parent.mkdir(parents=True, exist_ok=True)
+        self.path = self.final
+        if append and self.final.exists():
+            self.path = self.final.with_name(self.final.name + ".resume-part.rrd")
+        rec_id = hashlib.sha256(str(self.final.resolve()).encode()).hexdigest()[:32]
+        self.rec = rr.RecordingStream(app_id, recording_id=rec_id)
         self.rec.save(str(self.path), default_blueprint=default_blueprint())
         for root in ("world", "affordance/before", "affordance/after"):
             self.rec.log(root, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -157,3 +181,15 @@ class EpisodeRecorder:
     def close(self) -> None:
         self.rec.flush()
         self.rec.disconnect()
+        if self.path != self.final:
+            self._merge()
+
+    def _merge(self) -> None:
+        tmp = self.final.with_name(self.final.name + ".merging.rrd")
+        r = subprocess.run([rerun_cli(), "rrd", "merge", str(self.final), str(self.path), "-o", str(tmp)],
+                           capture_output=True, text=True, env={**os.environ, "RERUN_ANALYTICS": "0"})
+        if r.returncode != 0 or not tmp.exists():
+            raise RecordingError(f"could not merge the resumed episodes' recording {self.path} into {self.final} "
+                                 f"(both kept): {r.stderr.strip()[-500:]}")
+        os.replace(tmp, self.final)
+        self.path.unlink()
