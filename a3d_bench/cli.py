@@ -302,6 +302,8 @@ def train(
     threads: int = typer.Option(0, help="torch CPU threads (0 = torch's default)"),
     device: str = typer.Option("auto", help="where the networks train: auto (a GPU if torch sees one, else "
                                "the CPU) | cpu | cuda | cuda:N"),
+    val_fraction: float = typer.Option(0.1, help="a3d: share of the dataset's episodes held out for validation "
+                                       "(0 = train without validation, for a tiny dataset)"),
     augment_yaw: float = typer.Option(0.0, help="a3d: turn each training row about gravity by up to this many "
                                       "deg (0 = off; 180 = any yaw; docs/design.md 'Yaw augmentation')"),
     set_: list[str] = typer.Option([], "--set", help="A3D model config override key=value (repeatable)"),
@@ -321,6 +323,8 @@ def train(
     if method == "dp3":
         if augment_yaw:
             _fail(f"--augment-yaw {augment_yaw} is an A3D training option; DP3 trains without it (pass 0 or leave it out)")
+        if val_fraction != 0.1:
+            _fail(f"--val-fraction {val_fraction} is an A3D training option; DP3 trains on every example (leave it out)")
         return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_, config, quiet)
     if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
         _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint), dp3")
@@ -334,7 +338,8 @@ def train(
         keys.update(parse_overrides(set_))
         mcfg = A3DConfig.from_dict(keys)
         tcfg = TrainConfig(str(dataset), str(out), tuple(int(s) for s in steps.split(",")), batch_size, lr,
-                           seed=seed, threads=threads, augment_yaw=augment_yaw, device=device)
+                           seed=seed, threads=threads, augment_yaw=augment_yaw, device=device,
+                           val_fraction=val_fraction)
         path = run_train(mcfg, tcfg, progress=not quiet)
     except (ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))

@@ -111,6 +111,7 @@ def test_unwritable_outputs_fail_before_the_first_episode(tmp_path):
         evaluate(cfg, out=blocker / "run", progress=False)
     with pytest.raises(ResultsError, match="Rerun recording"):
         evaluate(cfg, out=tmp_path / "run", rerun=blocker / "x.rrd", progress=False)
+    assert not (tmp_path / "run").exists(), "a refused recording leaves no results folder that blocks the next run"
     res = subprocess.run(CLI + ["evaluate", "--method", "none", "--task", "push", "--episodes", "1", "--out",
                                 str(blocker / "run")], capture_output=True, text=True)
     assert res.returncode == 2 and "cannot write results" in res.stderr and "Traceback" not in res.stderr

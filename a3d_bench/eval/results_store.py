@@ -22,6 +22,11 @@ from pathlib import Path
 import numpy as np
 
 
+# what an evaluation (and the table runner) writes into its folder: all that --overwrite removes
+RESULT_ENTRIES = ("config.json", "episodes", "episodes.csv", "attempts.csv", "episodes.parquet", "attempts.parquet",
+                  "summary.json", "recording.json", "not_run.json")
+
+
 class ResultsError(ValueError):
     """A results folder that cannot be used as asked (exists, another config, not writable)."""
 
@@ -59,8 +64,13 @@ class ResultsStore:
             if not existing.exists():  # never delete or mix into a folder that is not ours
                 raise ResultsError(f"{self.out} is not empty and holds no a3d-bench results (no config.json); "
                                    f"choose another --out")
-            if overwrite:
-                shutil.rmtree(self.out)
+            if overwrite:  # only what a run wrote: a user's own files in the folder stay
+                for name in RESULT_ENTRIES:
+                    p = self.out / name
+                    if p.is_dir() and not p.is_symlink():
+                        shutil.rmtree(p)
+                    elif p.exists() or p.is_symlink():
+                        p.unlink()
             elif not resume:
                 raise ResultsError(f"{self.out} already holds results{self._describe(existing)}: pass --resume to "
                                    f"continue that run, --overwrite to replace it, or choose another --out")

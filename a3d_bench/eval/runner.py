@@ -83,6 +83,8 @@ class EvalConfig:
         check_method_args(self.method, self.method_kwargs)
         if self.episodes < 1 or self.rounds < 1:
             raise ConfigError(f"episodes and rounds must be >= 1, got {self.episodes} and {self.rounds}")
+        if self.seed < 0:  # the env's and the methods' generators take non-negative seeds only
+            raise ConfigError(f"seed must be >= 0, got {self.seed}")
 
 
 def make_env(task: str, split: str, overrides: dict | None = None, catalog: Catalog | None = None, **kwargs):

@@ -76,8 +76,13 @@ class TaskConfig:
             raise ConfigError(f"sim_freq ({self.sim_freq}) must be a multiple of control_freq ({self.control_freq})")
         if not 64 <= self.camera_width <= 1280 or not 64 <= self.camera_height <= 720:
             raise ConfigError(f"camera resolution {self.camera_width}x{self.camera_height} outside 64x64..1280x720")
-        if self.support_preload < 0 or self.op_speed < 0 or not 0 <= self.goal_tolerance < 1:
-            raise ConfigError("support_preload and op_speed must be >= 0 and goal_tolerance in [0, 1)")
+        non_negative = ("support_damping", "support_preload", "support_max_overshoot", "point_tolerance", "op_speed",
+                        "settle_time", "pos_noise", "reward_alpha", "reward_beta")
+        for name in non_negative:
+            if getattr(self, name) < 0:
+                raise ConfigError(f"TaskConfig.{name} must be >= 0, got {getattr(self, name)!r}")
+        if not 0 <= self.goal_tolerance < 1:
+            raise ConfigError(f"TaskConfig.goal_tolerance must be in [0, 1), got {self.goal_tolerance!r}")
         if self.tool_arm not in TOOL_ARM_MODES:
             raise ConfigError(f"TaskConfig.tool_arm must be one of {', '.join(TOOL_ARM_MODES)}, got {self.tool_arm!r}")
         if self.tool_arm_collisions and self.tool_arm != "posed":
