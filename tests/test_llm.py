@@ -217,3 +217,29 @@ def test_llm_episode_end_to_end_against_the_local_server(server, tmp_path, monke
                              env={"RERUN_ANALYTICS": "0", "PATH": str(rerun.parent)}).stdout
     for entity in ("/views/front", "/views/back", "/views/front/answer", "/llm/answer", "/world/support/point"):
         assert f"- {entity} -" in printed, entity
+
+
+def test_a_dead_endpoint_is_no_success_rate(tmp_path, monkeypatch):
+    """Issue 40 item 4: nothing listening at the endpoint made every attempt `http_error`, exit 0 and a
+    "0.0 %" cell; now the run stops with exit 2 naming the endpoint, writes no summary (so `report`
+    shows no rate) and keeps no episode (a resume once the endpoint answers runs them for real)."""
+    import socket
+
+    with socket.socket() as s:  # a free port on the loopback, closed again: nothing listens there
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    url = f"http://127.0.0.1:{port}/v1"
+    monkeypatch.setenv("A3D_LLM_BASE_URL", url)
+    monkeypatch.setenv("A3D_LLM_MODEL", "nobody")
+    monkeypatch.setenv("A3D_LLM_API_KEY", "sk-test")
+    out = tmp_path / "run"
+    done = subprocess.run([sys.executable, "-m", "a3d_bench.cli", "evaluate", "--method", "llm", "--task", "screw",
+                           "--episodes", "1", "--rounds", "1", "--out", str(out), "--quiet",
+                           "--method-arg", "retries=0", "--method-arg", "timeout=2", "--method-arg", "width=64",
+                           "--method-arg", "height=64"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 2, done.stdout[-1500:] + done.stderr[-1500:]
+    assert url in done.stderr and "http_error" in done.stderr and "no success rate" in done.stderr
+    assert not (out / "summary.json").exists() and not list((out / "episodes").glob("*.json"))
+    from a3d_bench.report import results_table
+
+    assert results_table(tmp_path).empty

@@ -213,8 +213,9 @@ def _cant_run_errors() -> tuple[type, ...]:
     'not run'), as opposed to a failure."""
     from ..llm.client import LLMConfigError
     from ..training.checkpoint import CheckpointError
+    from .runner import EndpointUnreachable
 
-    return LLMConfigError, CheckpointError
+    return LLMConfigError, CheckpointError, EndpointUnreachable
 
 
 def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> dict:

@@ -132,6 +132,11 @@ class ResultsStore:
                 continue  # a stray file: the episode runs again
         return out
 
+    def discard_episodes(self) -> None:
+        """Remove every stored episode (a run that measured nothing: eval/runner.EndpointUnreachable)."""
+        for p in self.episodes_dir.glob("*.json"):
+            p.unlink()
+
     def write_episode(self, round_index: int, episode_index: int, episode_row: dict, attempt_rows: list[dict]) -> None:
         text = json.dumps({"episode": episode_row, "attempts": attempt_rows}, default=to_plain)
         write_atomic(self.episodes_dir / self._name(round_index, episode_index), text)

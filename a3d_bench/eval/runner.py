@@ -116,6 +116,12 @@ class EvaluationInterrupted(RuntimeError):
     """Ctrl-C during an evaluation; the message says what is stored and how to resume."""
 
 
+class EndpointUnreachable(ResultsError):
+    """Every attempt of a run failed for transport reasons (SupportMethod.transport_reasons): no
+    success rate is written, and the stored episodes (transport failures only) are removed so that a
+    resume once the endpoint answers runs them for real."""
+
+
 class _GracefulInterrupt:
     """Ctrl-C stops the evaluation after the episode in flight (a KeyboardInterrupt raised inside a
     SAPIEN call can surface as a misleading TypeError from its bindings, measured); a second Ctrl-C
@@ -258,6 +264,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 recorder.close()
             except RecordingError as e:  # the results are stored; the recording's parts are kept and named
                 raise ResultsError(str(e)) from None
+    _check_reached(method, cfg, at_rows, store)
     episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
     summary = summarize(episodes, attempts)
     summary.update(task=cfg.task, method=cfg.method, split=cfg.split)
@@ -292,6 +299,21 @@ def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_s
             if on_episode is not None:
                 on_episode(n, cfg.rounds * cfg.episodes, successes, False)
     return got
+
+
+def _check_reached(method, cfg: EvalConfig, attempt_rows: list[dict], store) -> None:
+    """Raise EndpointUnreachable when every attempt failed for one of the method's transport reasons."""
+    reasons = method.transport_reasons
+    if not reasons or not attempt_rows or any(a.get("reason") not in reasons for a in attempt_rows):
+        return
+    seen = sorted({a["reason"] for a in attempt_rows})
+    removed = ""
+    if store is not None:
+        store.discard_episodes()
+        removed = f"; the {len(attempt_rows)} failed attempts were not kept as results"
+    raise EndpointUnreachable(f"every attempt of {cfg.method} on {cfg.task}/{cfg.split} failed to reach "
+                              f"{method.transport_target() or 'its endpoint'} ({', '.join(seen)}): this is no success "
+                              f"rate{removed}. Check the endpoint (docs/methods.md) and run again")
 
 
 def episode_entry(env, method, base_seed: int, r: int, i: int):

@@ -77,6 +77,9 @@ class SupportMethod(ABC):
 
     name = "method"
     needs_env = False
+    # failure reasons that say the method could not reach what it depends on (an endpoint), not that
+    # its support failed: a run in which every attempt fails so is no success rate (eval/runner.py)
+    transport_reasons: frozenset = frozenset()
     # per task, how many times the method's behaviour changed in ways its config() does not show
     # (a fixed bug, a new default); part of a stored cell's identity, so older cells read as stale
     revisions: dict[str, int] = {}
@@ -94,6 +97,10 @@ class SupportMethod(ABC):
 
     def config(self) -> dict:
         return {}
+
+    def transport_target(self) -> str:
+        """What a transport failure could not reach (for the message), e.g. an endpoint's URL."""
+        return ""
 
     @classmethod
     def revision_on(cls, task: str) -> int:

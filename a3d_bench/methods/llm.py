@@ -43,6 +43,7 @@ def _png_data_url(rgb: np.ndarray) -> str:
 class LLMGuidedSupport(SupportMethod):
     name = "llm"
     needs_env = True  # renders its own views; never reads the env's privileged state
+    transport_reasons = frozenset({"timeout", "http_error"})
     arg_ranges = {"width": (64, 1920), "height": (64, 1080), "timeout": (0.1, None), "retries": (0, 10),
                   "budget": (1, None), "snap_tolerance": (0.0, None)}
     revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
@@ -63,6 +64,9 @@ class LLMGuidedSupport(SupportMethod):
         kwargs = {"cache_dir": self.cache} if self.cache is not None else {}
         self.client = ChatClient(Endpoint.from_environment(), timeout=self.timeout, retries=self.retries,
                                  budget=self.budget, **kwargs)
+
+    def transport_target(self) -> str:
+        return self.client.endpoint.base_url if self.client is not None else ""
 
     def messages(self, task: str, furniture_type: str, views) -> list:
         content = [{"type": "text", "text": build_prompt(task, furniture_type)}]
