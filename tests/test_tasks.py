@@ -8,6 +8,7 @@ import pytest
 from a3d_bench.eval.protocol import run_episode
 from a3d_bench.geometry import pose_to_mat
 from a3d_bench.eval.runner import EvalConfig, make_env
+from a3d_bench.tasks.support import SupportAction
 from a3d_bench.methods import Decision, SupportMethod, make_method
 from a3d_bench.parts.spec import CatalogError
 from a3d_bench.tasks import TASKS, ConfigError
@@ -110,7 +111,7 @@ class Garbage(SupportMethod):
             return Decision(np.full(12, np.nan))
         if self.kind == "string":
             return "support here please"
-        return Decision(np.r_[obs.p_op + [5.0, 5.0, 0], np.eye(3).ravel()])  # far off the part
+        return Decision(SupportAction(obs.p_op + [5.0, 5.0, 0], np.eye(3)))  # far off the part
 
 
 @pytest.mark.parametrize("kind, reason", [("raise", "method_error"), ("nan", "nan"), ("string", "type"),
@@ -124,6 +125,28 @@ def test_garbage_method_is_a_recorded_failed_attempt(kind, reason):
     assert len(rec.attempts) == 3
     assert all(a.result.reason == reason and not a.result.valid for a in rec.attempts)
     assert not rec.success
+
+
+def test_a_sampled_gym_action_is_a_real_attempt():
+    """Issue 40 item 5: `action_space.sample()` (a random 3x3 is no rotation, the point lies anywhere in
+    the workspace) is executed as the support at the nearest base point with the nearest rotation,
+    so a random agent runs real attempts; NaN stays a recorded invalid attempt."""
+    from a3d_bench.tasks.support import nearest_rotation
+
+    env = make_env("push", "train", {"max_attempts": 2})
+    try:
+        obs, _ = env.reset(seed=3)
+        env.action_space.seed(0)
+        a = env.action_space.sample()
+        assert env.action_space.contains(a)
+        R = nearest_rotation(a[3:].reshape(3, 3))
+        assert np.allclose(R.T @ R, np.eye(3), atol=1e-9) and np.isclose(np.linalg.det(R), 1.0)
+        _, _, _, _, info = env.step(a)
+        assert info["result"].valid and info["result"].reason not in ("rotation", "off_part"), info["result"].reason
+        _, _, _, _, info = env.step(np.full(12, np.nan))
+        assert info["result"].reason == "nan" and not info["result"].valid
+    finally:
+        env.close()
 
 
 def test_bad_input_errors_list_valid_choices():

@@ -2,8 +2,11 @@
 
 Observation: a Dict of the fused per-part cloud (P parts x N points x [xyz, normal]), the
 operation point and the tool's own state and grasp pose (tasks/observation.py). Action: one
-support u = (p_sp, R) as 12 numbers [p (3, m, world), R row-major (9)] (tasks/support.py); an
-action outside SO(3) or off the base part is a recorded failed attempt, not an error.
+support u = (p_sp, R) as 12 numbers [p (3, m, world), R row-major (9)] (tasks/support.py), bounded
+by the workspace box and [-1, 1] per rotation entry. Any such vector is executed as the support at
+the observed base point nearest p and the rotation nearest R (SVD), so `action_space.sample()` is a
+real attempt; a SupportAction object (what the benchmark's methods return) is executed as given,
+and one outside SO(3) or off the base part is a recorded failed attempt, not an error.
 """
 from __future__ import annotations
 

@@ -54,11 +54,32 @@ def make_action(point, direction, roll: float = 0.0) -> SupportAction:
     return SupportAction(np.asarray(point, dtype=np.float64), rotation_from_direction(d, roll))
 
 
+def nearest_rotation(m: np.ndarray) -> np.ndarray:
+    """The rotation nearest to a 3x3 matrix in the Frobenius norm (SVD, determinant fixed to +1)."""
+    u, _, vt = np.linalg.svd(m)
+    d = np.sign(np.linalg.det(u @ vt)) or 1.0
+    return u @ np.diag([1.0, 1.0, d]) @ vt
+
+
+def project_vector_action(v, base_points: np.ndarray) -> SupportAction:
+    """A 12-number action (the Gymnasium interface: a sample of the action space, a network's raw
+    output) made an executable support: R -> the nearest rotation, p_sp -> the nearest observed base
+    point. NaN / inf and wrong shapes stay invalid attempts."""
+    a = np.asarray(v, dtype=np.float64)
+    if a.shape != (12,):
+        raise InvalidAction("shape", f"a vector action has 12 numbers [p_sp (3), R row-major (9)], got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise InvalidAction("nan", "support action contains NaN or inf")
+    p = base_points[int(np.argmin(np.linalg.norm(base_points[:, :3] - a[:3], axis=1))), :3].astype(np.float64)
+    return SupportAction(p, nearest_rotation(a[3:].reshape(3, 3)))
+
+
 def validate_action(action, base_points: np.ndarray, tolerance: float) -> SupportAction:
-    """Coerce and check an action; raises InvalidAction naming the problem."""
+    """Coerce and check an action; raises InvalidAction naming the problem. A SupportAction (what
+    methods return) is checked as given; a 12-number vector is projected first (project_vector_action)."""
     if not isinstance(action, SupportAction):
         try:
-            action = SupportAction.from_vector(action)
+            action = project_vector_action(action, base_points)
         except InvalidAction:
             raise
         except Exception as e:  # noqa: BLE001 - any garbage is an invalid action
