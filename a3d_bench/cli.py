@@ -208,6 +208,8 @@ def evaluate(
 def view(run: Path = typer.Argument(..., help="a results folder (evaluate --out ... --rerun ...) or an .rrd file"),
          web: bool = typer.Option(False, "--web", help="serve the web viewer (http://localhost:9090) instead of "
                                   "opening the native one (for a machine without a display)"),
+         bind: str = typer.Option("127.0.0.1", help="--web: the address the viewer listens on (default this "
+                                  "machine only; 0.0.0.0 or :: serves every network interface)"),
          dry_run: bool = typer.Option(False, "--dry-run", help="print the viewer command instead of running it"),
          ) -> None:
     """Open a run's Rerun recording in the viewer (its default blueprint: scene with the affordance,
@@ -227,7 +229,13 @@ def view(run: Path = typer.Argument(..., help="a results folder (evaluate --out 
     exe = str(viewer) if viewer.exists() else shutil.which("rerun")
     if exe is None:
         _fail("the Rerun viewer (`rerun`, installed with rerun-sdk) is not on PATH")
-    cmd = [exe, *(["--serve-web"] if web else []), str(rrd)]
+    import os
+
+    if not web and not dry_run and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        _fail(f"no display here for the native viewer (neither DISPLAY nor WAYLAND_DISPLAY is set): serve the web "
+              f"viewer instead with `a3d-bench view {run} --web` and open http://localhost:9090 (over ssh: "
+              f"forward port 9090, e.g. ssh -L 9090:localhost:9090 HOST)")
+    cmd = [exe, *(["--serve-web", "--bind", bind] if web else []), str(rrd)]
     if dry_run:
         typer.echo(" ".join(cmd))
         return
