@@ -38,7 +38,8 @@ def _bin_of(param, values: np.ndarray, bins: int) -> tuple[np.ndarray, list[str]
 def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
     """One row per (parameter, bin, method, split) of `task`'s episodes (results.load_many's table):
     episodes, success, first_attempt_success and gain in %. Bins without episodes are left out."""
-    from .tasks import ENV_CLASSES, TASKS
+    from .tasks import TASKS
+    from .tasks.defaults import TASK_DEFAULTS
 
     if task not in TASKS:
         raise BreakdownError(f"unknown task {task!r}; valid: {', '.join(TASKS)}")
@@ -49,7 +50,7 @@ def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
         raise BreakdownError(f"no episodes of task {task!r} in these results (tasks: "
                              f"{', '.join(sorted(map(str, episodes['task'].unique()))) or 'none'})")
     parts = []
-    for param in ENV_CLASSES[task].hidden_prior:
+    for param in TASK_DEFAULTS[task].hidden_prior:
         col = f"hidden_{param.name}"
         if col not in eps:
             raise BreakdownError(f"the results hold no {col!r} labels: they predate benchmark v0.3's hidden "

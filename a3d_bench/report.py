@@ -34,13 +34,13 @@ def config_key(config: dict) -> dict:
     defaults (a `--set`), the method config, the versions and the protocol's sample (episodes per
     round, rounds, base seed: two runs on other seeds are two measurements, never one cell chosen by
     folder name)."""
-    from .tasks import ENV_CLASSES
+    from .tasks.defaults import TASK_DEFAULTS
 
     ident = config.get("identity", config)
     task = (ident.get("eval") or {}).get("task")
     cfg = ident.get("task_config") or {}
-    if task in ENV_CLASSES:
-        default = json.loads(json.dumps(ENV_CLASSES[task].default_config.to_dict(), default=str))
+    if task in TASK_DEFAULTS:
+        default = json.loads(json.dumps(TASK_DEFAULTS[task].config.to_dict(), default=str))
         cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
     method_config = _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task),
                                                  (ident.get("eval") or {}).get("method"), task)

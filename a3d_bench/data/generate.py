@@ -80,10 +80,11 @@ class GenerateConfig:
         if self.random_max_tilt != DEFAULT_MAX_TILT and self.method_name != "hybrid":
             raise DatasetError(f"random_max_tilt {self.random_max_tilt} applies to the hybrid sampler only, not "
                                f"{self.sampler!r} (the random method takes --method-arg max_tilt=...)")
-        from ..tasks import ENV_CLASSES, ConfigError
+        from ..tasks import ConfigError
+        from ..tasks.defaults import TASK_DEFAULTS
 
         try:
-            ENV_CLASSES[self.task].default_config.with_(**self.task_overrides)
+            TASK_DEFAULTS[self.task].config.with_(**self.task_overrides)
         except ConfigError as e:
             raise DatasetError(f"bad task override (--set): {e}") from e
 
@@ -115,7 +116,7 @@ class GenerateConfig:
         """What must match for a re-run to resume (workers and output root may differ). It holds the
         resolved task config, so a change of a task default (v0.2 posed the tool arm) is a new
         dataset, not a resume that mixes two scenes."""
-        from ..tasks import ENV_CLASSES
+        from ..tasks.defaults import TASK_DEFAULTS
 
         d = asdict(self)
         d.pop("workers")
@@ -126,7 +127,7 @@ class GenerateConfig:
             d.pop("random_max_tilt")
         if not d["face_weight"]:  # datasets <= 3.2.0 predate it: the same
             d.pop("face_weight")
-        d["task_config"] = ENV_CLASSES[self.task].default_config.with_(**self.task_overrides).to_dict()
+        d["task_config"] = TASK_DEFAULTS[self.task].config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d
 

@@ -139,11 +139,11 @@ def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
     """The STALE_KEYS of the identity `evaluate` would store for this cell now, as they read back
     from config.json. Raises what binding the method raises (a missing checkpoint or endpoint)."""
     from ..methods import make_method
-    from ..tasks import ENV_CLASSES
+    from ..tasks.defaults import TASK_DEFAULTS
 
     method = make_method(cell.method, **cfg.method_kwargs.get(cell.method, {}))
     method.bind(cell.task)
-    ident = {"task_config": ENV_CLASSES[cell.task].default_config.to_dict(), "method_config": method.identity(cell.task),
+    ident = {"task_config": TASK_DEFAULTS[cell.task].config.to_dict(), "method_config": method.identity(cell.task),
              "benchmark_version": BENCHMARK_VERSION}
     return json.loads(json.dumps(ident, default=str))
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import sapien
 
 from .prompt import VIEW_ORDER
 
@@ -32,9 +31,10 @@ class ViewCameras:
             raise ValueError(f"LLM view resolution {width}x{height} outside 64x64..1920x1080")
         self.width, self.height = width, height
         self._scene = None
-        self._cams: dict[str, sapien.render.RenderCameraComponent] = {}
+        self._cams: dict = {}  # name -> sapien.render.RenderCameraComponent
 
     def _build(self, env) -> None:
+        import sapien  # here, not at import: the views exist only beside a live scene
         from mani_skill.render.shaders import PREBUILT_SHADER_CONFIGS, set_shader_pack
 
         set_shader_pack(PREBUILT_SHADER_CONFIGS["default"])  # as ManiSkill does before each of its cameras

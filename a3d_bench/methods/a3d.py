@@ -107,11 +107,11 @@ class A3DSupport(SupportMethod):
     def _startable(obs, p: np.ndarray, d: np.ndarray) -> np.ndarray:
         """(C,) bool: the candidates whose start pose is clear, or all of them if none is (the best
         one is then tried and refused, as without the check)."""
-        from ..tasks import ENV_CLASSES
+        from ..tasks.defaults import task_defaults
 
-        env_cls = ENV_CLASSES[obs.task]
+        facts = task_defaults(obs.task)
         clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, protocol_rotations(obs, p, d),
-                                 env_cls.default_config.support_clearance, env_cls.support_finger_start)
+                                 facts.config.support_clearance, facts.finger_start)
         return clear if clear.any() else np.ones_like(clear)
 
     @staticmethod

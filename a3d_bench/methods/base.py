@@ -21,9 +21,9 @@ def stored_revision(method_config: dict) -> int:
 
 
 def _fingers_radial(task: str) -> bool:
-    from ..tasks import ENV_CLASSES  # lazily: the envs import ManiSkill
+    from ..tasks.defaults import task_defaults
 
-    return ENV_CLASSES[task].support_fingers_radial
+    return task_defaults(task).fingers_radial
 
 
 def _radial(obs: Observation, points: np.ndarray) -> np.ndarray:

@@ -14,8 +14,7 @@ from functools import lru_cache
 import numpy as np
 import torch
 
-from ..sim.gripper_shape import gripper_pieces
-from ..sim.support_gripper import TCP_OFFSET
+from ..sim.gripper_shape import TCP_OFFSET, gripper_pieces
 
 TABLE_TOP_Z = 0.0  # the table's top face (world z), where every part rests
 

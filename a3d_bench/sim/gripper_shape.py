@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+TCP_OFFSET = 0.1034  # hand origin -> TCP along the hand's z (approach) axis
+
 
 @dataclass(frozen=True)
 class ConvexPiece:

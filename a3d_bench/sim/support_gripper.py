@@ -13,7 +13,7 @@ from mani_skill.agents.controllers import PDJointPosControllerConfig, PDJointPos
 from mani_skill.agents.registration import register_agent
 from mani_skill.agents.robots.floating_panda_gripper import FloatingPandaGripper
 
-TCP_OFFSET = 0.1034  # hand origin -> TCP along the hand's z (approach) axis
+from .gripper_shape import TCP_OFFSET  # noqa: F401  (re-exported: the hand's geometry lives there)
 
 
 @register_agent()

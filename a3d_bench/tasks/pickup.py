@@ -22,28 +22,22 @@ from ..sim.builders import actor_pose
 from ..geometry import pose_to_mat, quat_to_mat
 from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv
-from .config import TaskConfig
 from .registration import register_task
 from ..sim.builders import rigid_component
 from .coupling import ball_joint, remove_joint, set_kinematic_target
-from .hidden import BASE_HIDDEN, HiddenParam
+from .defaults import PICKUP_FINGERS_OPEN, TASK_DEFAULTS
 
 
-OPEN, CLOSED = 0.04, -0.01
+OPEN, CLOSED = PICKUP_FINGERS_OPEN, -0.01
 
 
 @register_task("pickup")  # registers TASKS["pickup"], without the TimeLimit wrapper
 class PickUpEnv(A3DSupportEnv):
-    default_config = TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0)
+    default_config = TASK_DEFAULTS["pickup"].config
     default_op_speed = 0.1  # m/s
-    support_finger_start = OPEN  # the support approaches with open fingers and closes them on the object
-    support_fingers_radial = True  # a rim grasp: one finger inside the wall, one outside
-    hidden_prior = (
-        HiddenParam("com_offset", 0.0, 0.0, 0.9, doc="horizontal centre-of-mass shift / half-extent"),
-        HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),
-        HiddenParam("mass_scale", 1.0, 1.0, 2.5, doc="the object's mass and inertia / the catalog's (a load)"),
-        BASE_HIDDEN[1],
-    )
+    support_finger_start = TASK_DEFAULTS["pickup"].finger_start  # open fingers, closed on the object
+    support_fingers_radial = TASK_DEFAULTS["pickup"].fingers_radial  # a rim grasp: one finger inside the wall
+    hidden_prior = TASK_DEFAULTS["pickup"].hidden_prior
 
     def _apply_task_hidden(self, hidden: dict) -> None:
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()

@@ -26,7 +26,7 @@ from ..sim.tool_arm import approach_pose, translated
 from .base_env import A3DSupportEnv, Assembly
 from ..sim.builders import rigid_component
 from .coupling import rail_joint, set_kinematic_target, set_rail_friction
-from .hidden import BASE_HIDDEN, HiddenParam
+from .defaults import RAIL_PRIOR
 
 # The rails' play (wooden runners, a drawer loose in its opening). Within it the base turns about
 # whatever holds it (the support's contact), not about the carriage, so the support's side against
@@ -40,11 +40,7 @@ class RailEnv(A3DSupportEnv):
     default_op_speed = 0.1  # m/s
     sign = 1.0              # +1: pull (out along the axis), -1: push (in)
     start_open = False      # push starts with the part pulled out by its travel
-    hidden_prior = (
-        HiddenParam("rail_friction_scale", 1.0, 0.7, 1.5, doc="rail friction / the catalog's"),
-        HiddenParam("rail_asymmetry", 0.0, -0.8, 0.8,
-                    doc="signed yaw torque on the base / (rail friction x half-width); sign = side"),
-    ) + BASE_HIDDEN
+    hidden_prior = RAIL_PRIOR
 
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling

@@ -26,10 +26,9 @@ from ..sim.builders import actor_pose
 from ..geometry import quat_to_mat
 from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
-from .config import TaskConfig
 from .registration import register_task
 from .coupling import screw_joint, set_kinematic_target, set_twist_friction
-from .hidden import BASE_HIDDEN, HiddenParam
+from .defaults import TASK_DEFAULTS
 
 GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free end
 
@@ -38,13 +37,9 @@ GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free
 class ScrewEnv(A3DSupportEnv):
     # the preload is the support model's bound: calibrated so that pressing alone does not win
     # across the hidden torque range (docs/results.md, benchmark v0.3)
-    default_config = TaskConfig(support_preload=8.0)
+    default_config = TASK_DEFAULTS["screw"].config
     default_op_speed = 180.0  # deg/s
-    hidden_prior = (
-        HiddenParam("thread_hand", 1.0, choices=(1.0, -1.0),
-                    doc="+1 right-hand (tighten clockwise seen from above), -1 left-hand"),
-        HiddenParam("torque_scale", 1.0, 0.5, 1.8, doc="thread friction torque / the catalog's"),
-    ) + BASE_HIDDEN
+    hidden_prior = TASK_DEFAULTS["screw"].hidden_prior
 
     def _make_coupling(self, a: Assembly):
         c = a.spec.coupling
