@@ -602,8 +602,9 @@ def generate(
         man = json.loads((d / "manifest.json").read_text())
     except (DatasetError, BackendError) as e:
         _fail(str(e))
-    typer.echo(f"{d}: {man['samples']} samples in {man['episodes']} episodes, success ratio "
-               f"{man['success_ratio']:.2f}, {man['bytes_per_sample'] / 1e3:.1f} kB/sample")
+    typer.echo(f"{d}: {man['samples']} samples in {man['episodes']} episodes; {man['successes']} successful "
+               f"attempts: {man['success_ratio']:.2f} of the samples, {man['successes'] / max(1, man['episodes']):.2f} "
+               f"of the episodes solved (the progress bar's `solved`); {man['bytes_per_sample'] / 1e3:.1f} kB/sample")
 
 
 @dataset_app.command("list")

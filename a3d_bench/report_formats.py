@@ -40,6 +40,7 @@ def _fmt(mean: float, std: float | None, rounds: float | None, digits: int = 1) 
 def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, bold: str, digits: int = 1,
            higher: bool = True, mark: str = STALE_MARK) -> pd.DataFrame:
     best = _best(values, frame, higher)
+    mixed = values.episodes.stack().dropna().nunique() > 1
     out = pd.DataFrame(index=frame.index, columns=COLUMNS, dtype=object)
     for r in frame.index:
         for c in COLUMNS:
@@ -48,6 +49,8 @@ def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, b
                 text = bold.format(text)
             if text != NOT_RUN and (r, c) in values.stale:
                 text += mark
+            if text != NOT_RUN and mixed:  # cells of other sizes: each says its own
+                text += f" (n={int(values.episodes.loc[r, c])})"
             out.loc[r, c] = text
     return out
 
@@ -119,6 +122,8 @@ def mean_attempts_markdown(values: PaperValues) -> str:
 def success_csv(values: PaperValues) -> str:
     """Columns method, screw, push, pull, pickup, screw*, ...: mean success in %, empty = not run."""
     df = values.success.round(2)
+    n = values.episodes.rename(columns=lambda c: f"{c} episodes")
+    df = pd.concat([df, n.astype("Int64")], axis=1)[[x for c in COLUMNS for x in (c, f"{c} episodes")]]
     df.index.name = "method"
     return df.reset_index().to_csv(index=False)
 

@@ -164,7 +164,8 @@ def test_publish_writes_the_papers_table(bench, tmp_path):
     paths = publish(values, tmp_path / "lb")
     assert sorted(p.name for p in paths) == sorted(TABLE_FILES)
     csv = pd.read_csv(tmp_path / "lb" / "table1.csv")
-    assert list(csv.columns) == ["method"] + COLUMNS
+    assert list(csv.columns) == ["method"] + [x for c in COLUMNS for x in (c, f"{c} episodes")]
+    assert csv.set_index("method").loc["random", "screw episodes"] == values.episodes.loc["random", "screw"]
     random_success = json.loads((out / "screw-train-random" / "summary.json").read_text())["success_mean"]
     row = csv.set_index("method")
     assert row.loc["random", "screw"] == pytest.approx(100 * random_success, abs=0.01)

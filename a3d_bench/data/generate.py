@@ -286,5 +286,6 @@ def _update(bar, chunk_dir: Path, cfg: GenerateConfig, t0: float, start_n, done:
     eps = max(1, len(done))
     bar.n = n
     rate = (n - (start_n or 0)) / max(time.time() - t0, 1e-9)
-    bar.set_postfix(samples_per_s=f"{rate:.2f}", success=f"{sum(v[1] for v in done.values()) / eps:.2f}")
+    # solved = the share of episodes that ended in a success (the summary gives it beside the per-sample ratio)
+    bar.set_postfix(samples_per_s=f"{rate:.2f}", solved=f"{sum(v[1] for v in done.values()) / eps:.2f}")
     bar.refresh()
