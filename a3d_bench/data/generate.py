@@ -1,6 +1,6 @@
 """`a3d-bench generate`: the versioned HDF5 interaction dataset, sharded over workers, crash-safe.
 
-Episodes are numbered 0, 1, 2, ...; episode i uses env seed `1e9 + seed * 1_000_003 + i` (the 1e9
+Episodes are numbered 0, 1, 2, ...; episode i uses env seed `seeds.dataset_seed(seed, i)` = `1e9 + seed * 1_000_003 + i` (the 1e9
 offset keeps dataset episodes disjoint from evaluation seeds, which start at 0) and runs the
 full multi-attempt protocol with the sampler, so later attempts carry real interaction context.
 Worker w of W runs episodes w, w + W, ... and writes each finished episode as its own chunk
@@ -23,6 +23,7 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from ..seeds import DATASET_OFFSET, dataset_seed
 from ..methods import list_methods, make_method
 from ..methods.hybrid import check_weights
 from ..methods.registry import UnknownMethod, resolve
@@ -33,7 +34,7 @@ from .chunks import FinishedPrefix, chunk_name, finished_chunks
 from .schema import DatasetError
 
 SAMPLERS = ("random", "heuristic", "hybrid", "oracle")
-DATASET_SEED_OFFSET = 1_000_000_000  # evaluation seeds are base + 1_000_003 k + i, far below
+DATASET_SEED_OFFSET = DATASET_OFFSET  # seeds.py: the dataset space, far above the evaluation seeds
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,7 @@ class GenerateConfig:
         return kwargs
 
     def episode_seed(self, i: int) -> int:
-        return int(DATASET_SEED_OFFSET + self.seed * 1_000_003 + i)
+        return dataset_seed(self.seed, i)
 
     def identity(self) -> dict:
         """What must match for a re-run to resume (workers and output root may differ). It holds the

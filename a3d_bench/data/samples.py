@@ -2,12 +2,12 @@
 from __future__ import annotations
 
 import io
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from ..atomic import write_bytes
 from ..tasks.support import SupportAction
 from .schema import FIELDS, HIDDEN_PREFIX, STR, DatasetError, empty_columns, hidden_field, row_fields, to_array
 
@@ -56,13 +56,8 @@ def encode_chunk(rows: list[dict], n_points: int) -> bytes:
 
 
 def write_chunk_bytes(path: Path, data: bytes) -> None:
-    """Write an encoded chunk to `path` atomically (temp file, fsync, rename)."""
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    """Write an encoded chunk to `path` atomically (atomic.py: temp file, fsync, rename)."""
+    write_bytes(path, data)
 
 
 def write_chunk(path: Path, rows: list[dict], n_points: int) -> None:

@@ -9,12 +9,12 @@ made it (`environment`).
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from ..atomic import atomic_path, write_text
 from .. import BENCHMARK_VERSION, __version__, benchmark_of
 from ..digest import sha256_file
 from ..environment import package_versions
@@ -45,8 +45,7 @@ def finalize(cfg, chunk_dir: Path) -> Path:
         n += take
         i += 1
     d = cfg.dataset_dir
-    tmp = d / "data.h5.tmp"
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(d / "data.h5") as tmp, h5py.File(tmp, "w") as f:
         for fld in fields:
             arr = np.concatenate(cols[fld.name])
             kw = dict(chunks=(min(CHUNK_ROWS, len(arr)),) + arr.shape[1:], compression="gzip", compression_opts=4)
@@ -62,7 +61,6 @@ def finalize(cfg, chunk_dir: Path) -> Path:
         f.attrs["catalog_version"] = catalog.catalog_version
         f.attrs["catalog_digest"] = catalog.task_digest(cfg.task)
         f.attrs["task"], f.attrs["split"] = cfg.task, cfg.split
-    os.replace(tmp, d / "data.h5")
     write_manifest(d)
     write_card(d)
     return d / "data.h5"
@@ -94,9 +92,7 @@ def write_manifest(d: Path) -> dict:
             man["catalog_digest"] = str(f.attrs["catalog_digest"])
     man.update(bytes=path.stat().st_size, bytes_per_sample=path.stat().st_size / max(1, man["samples"]),
                sha256=sha256_file(path), file="data.h5", environment=package_versions())
-    tmp = d / "manifest.json.tmp"
-    tmp.write_text(json.dumps(man, indent=1, sort_keys=True))
-    os.replace(tmp, d / "manifest.json")
+    write_text(d / "manifest.json", json.dumps(man, indent=1, sort_keys=True))
     return man
 
 

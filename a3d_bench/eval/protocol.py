@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..seeds import evaluation_seed
 from ..methods.base import ContextEntry, Decision, SupportMethod
 from ..methods.env_access import env_for
 from ..tasks.support import InvalidAction, SupportAction
@@ -62,7 +63,7 @@ class EpisodeRecord:
 
 
 def episode_seed(base_seed: int, round_index: int, episode_index: int) -> int:
-    return int(base_seed + 1_000_003 * round_index + episode_index)
+    return evaluation_seed(base_seed, round_index, episode_index)
 
 
 def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:

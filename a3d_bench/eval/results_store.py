@@ -15,11 +15,11 @@ number of episodes stored before it, so that every episode's software stays trac
 from __future__ import annotations
 
 import json
-import os
 import shutil
 from pathlib import Path
 
 import numpy as np
+from ..atomic import write_text
 
 
 # what an evaluation (and the table runner) writes into its folder: all that --overwrite removes
@@ -41,12 +41,7 @@ def to_plain(x):
 
 
 def write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    write_text(path, text)
 
 
 class ResultsStore:

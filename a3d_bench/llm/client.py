@@ -20,6 +20,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..atomic import write_text
 from ..tasks.config import ConfigError
 
 ENV_VARS = ("A3D_LLM_BASE_URL", "A3D_LLM_MODEL", "A3D_LLM_API_KEY")
@@ -120,8 +121,5 @@ class ChatClient:
         else:
             raise err
         if cached is not None:
-            cached.parent.mkdir(parents=True, exist_ok=True)
-            tmp = cached.with_suffix(".tmp")
-            tmp.write_text(json.dumps({"answer": text, "model": self.endpoint.model}))
-            os.replace(tmp, cached)
+            write_text(cached, json.dumps({"answer": text, "model": self.endpoint.model}))
         return text, False

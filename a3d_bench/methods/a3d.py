@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from ..seeds import method_episode_seed
 from ..digest import sha256_file
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
@@ -78,7 +79,7 @@ class A3DSupport(SupportMethod):
         self.checkpoint_sha256 = sha256_file(path)
 
     def reset(self, episode_seed: int) -> None:
-        self.generator = torch.Generator().manual_seed(self.seed * 1_000_003 + int(episode_seed))
+        self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
 
     def act(self, obs, context, env=None) -> Decision:
         if self.model is None or self.task != obs.task:

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from ..seeds import method_episode_seed
 from ..digest import sha256_file
 from ..models.dp3 import action_to_world, policy_inputs
 from .a3d import CHECKPOINT_DIR
@@ -49,7 +50,7 @@ class DP3Support(SupportMethod):
         self.checkpoint_sha256 = sha256_file(path)
 
     def reset(self, episode_seed: int) -> None:
-        self.generator = torch.Generator().manual_seed(self.seed * 1_000_003 + int(episode_seed))
+        self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
 
     def act(self, obs, context, env=None) -> Decision:
         if self.model is None or self.task != obs.task:

@@ -29,6 +29,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from ..seeds import ADAPT_OFFSET, adapt_batch_seed, adaptation_seed
 from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..digest import sha256_file
 from ..models.config import ConfigError
@@ -37,7 +38,7 @@ from .checkpoint import CheckpointError, load_model, save_checkpoint
 from .losses import LOSSES, STAGES, network_of, stage_rows
 from .prepared import COLUMNS, dataset_identity, inputs_from_columns, prepare, select_rows
 
-ADAPT_SEED_OFFSET = 2_000_000_000  # disjoint from evaluation seeds and dataset seeds (1e9 + ...)
+ADAPT_SEED_OFFSET = ADAPT_OFFSET  # seeds.py: disjoint from evaluation and dataset seeds
 
 
 @dataclass(frozen=True)
@@ -64,7 +65,7 @@ class AdaptConfig:
             raise ConfigError(f"adapt: lr must be > 0, got {self.lr}")
 
     def episode_seed(self, round_index: int, i: int) -> int:
-        return ADAPT_SEED_OFFSET + self.seed * 1_000_003 + round_index * 1_000 + i
+        return adaptation_seed(self.seed, round_index, i)
 
 
 REBUILD_KEYS = ("name", "version", "task", "split", "samples", "catalog_digest", "schema_version")
@@ -185,7 +186,7 @@ def _update(model, cfg: AdaptConfig, opts, offline, fresh_in, fresh_y, round_ind
         off_rows = stage_rows(stage, offline.targets, all_off)
         fr_rows = stage_rows(stage, fresh_y, all_fresh) if len(all_fresh) else all_fresh
         for k in range(cfg.updates):
-            g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + round_index * 1_009 + si * 101 + k)
+            g = torch.Generator().manual_seed(adapt_batch_seed(cfg.seed, round_index, si, k))
             parts_x, parts_y = [], []
             for rows, n, x_all, y_all in ((fr_rows, cfg.fresh_batch, fresh_in, fresh_y),
                                           (off_rows, cfg.offline_batch, offline.inputs, offline.targets)):

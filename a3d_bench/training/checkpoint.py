@@ -6,11 +6,11 @@ sha256, schema), the stage reached, validation metrics, history and the state di
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import torch
 
+from ..atomic import atomic_path
 from ..data.schema import SCHEMA_VERSION
 from ..models.config import A3DConfig
 from ..models.networks import A3DModel
@@ -24,11 +24,8 @@ class CheckpointError(ValueError):
 
 
 def save_checkpoint(path: Path, payload: dict) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save({"format": FORMAT, "format_version": FORMAT_VERSION, **payload}, tmp)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        torch.save({"format": FORMAT, "format_version": FORMAT_VERSION, **payload}, tmp)
 
 
 def read_checkpoint(path: Path) -> dict:

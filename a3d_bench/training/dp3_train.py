@@ -22,6 +22,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from ..seeds import dp3_batch_seed
 from .. import BENCHMARK_VERSION
 from ..data.schema import DatasetError
 from ..faults import unit_written
@@ -132,7 +133,7 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     saved = 0
     while step < cfg.steps:
         t_step = time.perf_counter()
-        g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + step)
+        g = torch.Generator().manual_seed(dp3_batch_seed(cfg.seed, step))
         idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=g)
         model.train()
         loss = model.loss(*(data[k][idx].to(device) for k in ("xyz", "state", "action")), noise, g)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from ..atomic import atomic_path
 from .. import benchmark_of
 from ..data.schema import DatasetError, check_compatible
 from ..data.store import read_manifest, resolve, validate
@@ -168,8 +168,6 @@ def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64
         col = {k: f[k][...] for k in COLUMNS if k in f}
         inputs, targets = inputs_from_columns(col, lambda r: f["points"][r], cfg, chunk, progress)
     if cache is not None:
-        cache.parent.mkdir(parents=True, exist_ok=True)
-        tmp = cache.with_name(cache.name + ".tmp")
-        torch.save({"inputs": inputs, "targets": targets}, tmp)
-        os.replace(tmp, cache)
+        with atomic_path(cache) as tmp:
+            torch.save({"inputs": inputs, "targets": targets}, tmp)
     return PreparedData(inputs, targets, ident)

@@ -18,6 +18,7 @@ from pathlib import Path
 import torch
 from tqdm.auto import tqdm
 
+from ..seeds import a3d_batch_seed
 from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
@@ -159,7 +160,7 @@ def train(model_cfg: A3DConfig, cfg: TrainConfig, progress: bool = True) -> Path
         step = start
         while step < total and opt.param_groups[0]["lr"] >= cfg.min_lr:
             t_step = time.perf_counter()
-            g = torch.Generator().manual_seed(cfg.seed * 1_000_003 + si * 100_003 + step)
+            g = torch.Generator().manual_seed(a3d_batch_seed(cfg.seed, si, step))
             x, y = _batch(data, rows, cfg.batch_size, g)
             x, y = _on(device, augment_batch(x, cfg.augment_yaw, g, model_cfg), y)
             model.eval()

@@ -37,6 +37,7 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+from ..atomic import atomic_path
 
 PART_COLORS = np.array([[70, 130, 220], [230, 150, 40], [120, 120, 120]], dtype=np.uint8)
 
@@ -185,11 +186,10 @@ class EpisodeRecorder:
             self._merge()
 
     def _merge(self) -> None:
-        tmp = self.final.with_name(self.final.name + ".merging.rrd")
-        r = subprocess.run([rerun_cli(), "rrd", "merge", str(self.final), str(self.path), "-o", str(tmp)],
-                           capture_output=True, text=True, env={**os.environ, "RERUN_ANALYTICS": "0"})
-        if r.returncode != 0 or not tmp.exists():
-            raise RecordingError(f"could not merge the resumed episodes' recording {self.path} into {self.final} "
-                                 f"(both kept): {r.stderr.strip()[-500:]}")
-        os.replace(tmp, self.final)
+        with atomic_path(self.final) as tmp:
+            r = subprocess.run([rerun_cli(), "rrd", "merge", str(self.final), str(self.path), "-o", str(tmp)],
+                               capture_output=True, text=True, env={**os.environ, "RERUN_ANALYTICS": "0"})
+            if r.returncode != 0 or not tmp.exists():
+                raise RecordingError(f"could not merge the resumed episodes' recording {self.path} into "
+                                     f"{self.final} (both kept): {r.stderr.strip()[-500:]}")
         self.path.unlink()
