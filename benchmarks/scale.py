@@ -27,6 +27,13 @@ import tempfile
 import time
 
 
+
+def _pid_unit(env, method) -> int:
+    """A unit that does nothing but answer: the actors' round trip alone."""
+    import os
+
+    return os.getpid()
+
 class CpuMeter:
     """CPU seconds used during a `with` block, per kind of process on this machine: the driver
     (this process), the workers (local worker processes or Ray actors), Ray's daemons (raylet,
@@ -141,9 +148,9 @@ def overhead_ms(task: str, units: int) -> tuple[float, float]:
     with RaySession(opts):
         t_init = time.perf_counter() - t0
         with RayPool(opts, task, "train") as pool:
-            list(pool.map_unordered("pid", [()] * 20))  # warm
+            list(pool.map_unordered([(_pid_unit, "none", {})] * 20))  # warm
             t1 = time.perf_counter()
-            list(pool.map_unordered("pid", [()] * units))
+            list(pool.map_unordered([(_pid_unit, "none", {})] * units))
             per = (time.perf_counter() - t1) / units * 1e3
     assert not ray.is_initialized()
     return t_init, per

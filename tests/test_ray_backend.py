@@ -103,13 +103,15 @@ def test_a_dataset_has_the_same_sha256_on_either_backend(head, tmp_path):
 def test_a_killed_worker_is_restarted_and_its_units_rerun(head, reference):
     """SIGKILL one actor's process after the first result: Ray restarts it and re-runs what it held;
     every unit comes back exactly once with the result of an undisturbed run."""
+    from a3d_bench.eval.runner import ray_evaluation_unit
+
     keys = [(r, i) for r in range(REFERENCE.rounds) for i in range(REFERENCE.episodes)]
-    units = [("heuristic", {}, REFERENCE.seed, r, i) for r, i in keys]
+    units = [(ray_evaluation_unit, "heuristic", {}, REFERENCE.seed, r, i) for r, i in keys]
     opts = RayOptions(address=head, workers=2, in_flight=2)
     with RaySession(opts), RayPool(opts, "push", "train") as pool:
         before = pool.pids()
         got, killed = {}, None
-        for key, entry in pool.map_unordered("evaluate_episode", units):
+        for key, entry in pool.map_unordered(units):
             got[key] = entry
             if killed is None:
                 killed = before[1]

@@ -144,8 +144,17 @@ def episode_rows(env, method, cfg: GenerateConfig, i: int) -> tuple[list[dict], 
     return [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts], rec.success
 
 
+def ray_generation_unit(env, method, cfg_dict: dict, i: int):
+    """One dataset episode as a Ray actor runs it: its rows encoded as a chunk (the driver writes it)."""
+    from .samples import encode_chunk
+
+    cfg = GenerateConfig(**cfg_dict)
+    rows, success = episode_rows(env, method, cfg, i)
+    return i, (encode_chunk(rows, env.unwrapped.cfg.points_per_part), len(rows), success)
+
+
 def _worker(cfg_dict: dict, worker: int, n_workers: int, chunk_dir: str) -> None:
-    from ..eval.runner import make_env
+    from ..tasks.make import make_env
     from ..faults import unit_written
     from ..scale.parent_watch import die_with_parent
     from .samples import write_chunk
@@ -234,7 +243,7 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
         i = 0
         while not prefix.enough(done):
             if i not in done:
-                yield (asdict(cfg), i)
+                yield (ray_generation_unit, cfg.method_name, cfg.sampler_kwargs, asdict(cfg), i)
             i += 1
 
     bar = tqdm(total=cfg.samples, desc=f"generate {cfg.dataset_name} {cfg.version} (ray)", unit="sample",
@@ -242,7 +251,7 @@ def _generate_on_ray(cfg: GenerateConfig, chunk_dir: Path, opts, progress: bool)
     t0, start_n, written = time.time(), None, 0
     try:
         with pool_for(opts, cfg.task, cfg.split, cfg.task_overrides) as pool:
-            for i, (data, n_rows, success) in pool.map_unordered("generate_episode", units()):
+            for i, (data, n_rows, success) in pool.map_unordered(units()):
                 path = chunk_dir / chunk_name(i, n_rows, success)
                 write_chunk_bytes(path, data)
                 done[i] = (n_rows, int(success), path)

@@ -17,15 +17,15 @@ import threading
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-import gymnasium as gym
 import pandas as pd
 from tqdm.auto import tqdm
 
+from ..tasks.make import make_env  # noqa: F401  (re-exported: callers import it from here too)
 from .. import BENCHMARK_VERSION, __version__
 from ..environment import package_versions
 from ..faults import unit_written
 from ..results import write_tables
-from ..methods import list_methods, make_method
+from ..methods import make_method
 from ..methods.registry import UnknownMethod, check_method_args, method_source, resolve
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
@@ -85,17 +85,6 @@ class EvalConfig:
             raise ConfigError(f"episodes and rounds must be >= 1, got {self.episodes} and {self.rounds}")
         if self.seed < 0:  # the env's and the methods' generators take non-negative seeds only
             raise ConfigError(f"seed must be >= 0, got {self.seed}")
-
-
-def make_env(task: str, split: str, overrides: dict | None = None, catalog: Catalog | None = None, **kwargs):
-    """gym.make of a task with its default config updated by `overrides` (validated)."""
-    if task not in TASKS:
-        raise ConfigError(f"unknown task {task!r}; valid: {', '.join(TASKS)}")
-    env_id = TASKS[task]
-    from ..tasks import ENV_CLASSES
-
-    cfg = ENV_CLASSES[task].default_config.with_(**(overrides or {}))
-    return gym.make(env_id, split=split, config=cfg, catalog=catalog, render_backend="cpu", **kwargs)
 
 
 def summarize(episodes: pd.DataFrame, attempts: pd.DataFrame) -> dict:
@@ -279,7 +268,7 @@ def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_s
     this call's own); each stored (if `store`) as it returns."""
     from ..scale.ray_backend import pool_for
 
-    todo = [(cfg.method, dict(cfg.method_kwargs), cfg.seed, r, i)
+    todo = [(ray_evaluation_unit, cfg.method, dict(cfg.method_kwargs), cfg.seed, r, i)
             for r in range(cfg.rounds) for i in range(cfg.episodes) if (r, i) not in stored]
     got: dict = {}
     bar.update(n_stored)
@@ -287,7 +276,7 @@ def _run_on_ray(cfg: EvalConfig, opts, stored: dict, store, bar, on_episode, n_s
     if not todo:
         return got
     with pool_for(opts, cfg.task, cfg.split, cfg.task_overrides, pools) as pool:
-        for (r, i), entry in pool.map_unordered("evaluate_episode", todo):
+        for (r, i), entry in pool.map_unordered(todo):
             if store is not None:
                 store.write_episode(r, i, entry["episode"], entry["attempts"])
                 unit_written(len(got) + 1)
@@ -314,6 +303,12 @@ def _check_reached(method, cfg: EvalConfig, attempt_rows: list[dict], store) -> 
     raise EndpointUnreachable(f"every attempt of {cfg.method} on {cfg.task}/{cfg.split} failed to reach "
                               f"{method.transport_target() or 'its endpoint'} ({', '.join(seen)}): this is no success "
                               f"rate{removed}. Check the endpoint (docs/methods.md) and run again")
+
+
+def ray_evaluation_unit(env, method, base_seed: int, r: int, i: int):
+    """One evaluation episode as a Ray actor runs it (scale/ray_backend.EpisodeRunner.run_unit)."""
+    entry, _ = episode_entry(env, method, base_seed, r, i)
+    return (r, i), entry
 
 
 def episode_entry(env, method, base_seed: int, r: int, i: int):

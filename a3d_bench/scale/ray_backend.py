@@ -111,7 +111,7 @@ class EpisodeRunner:
             raise BackendError(f"worker on {socket.gethostname()} (pid {os.getpid()}) differs from the driver: "
                                + "; ".join(f"{k} {a} here vs {b} on the driver" for k, (a, b) in diff.items())
                                + ": install the same a3d-bench and catalog on every node (docs/scale-out.md)")
-        from ..eval.runner import make_env
+        from ..tasks.make import make_env
 
         self.task = task
         self.env = make_env(task, split, overrides)
@@ -127,19 +127,12 @@ class EpisodeRunner:
             self.methods[key] = m
         return self.methods[key]
 
-    def evaluate_episode(self, method: str, kwargs: dict, base_seed: int, r: int, i: int):
-        from ..eval.runner import episode_entry
-
-        entry, _ = episode_entry(self.env, self._method(method, kwargs), base_seed, r, i)
-        return (r, i), entry
-
-    def generate_episode(self, cfg_dict: dict, i: int):
-        from ..data.generate import GenerateConfig, episode_rows
-        from ..data.samples import encode_chunk
-
-        cfg = GenerateConfig(**cfg_dict)
-        rows, success = episode_rows(self.env, self._method(cfg.method_name, cfg.sampler_kwargs), cfg, i)
-        return i, (encode_chunk(rows, self.env.unwrapped.cfg.points_per_part), len(rows), success)
+    def run_unit(self, fn, method: str, kwargs: dict, *args):
+        """One unit of work: `fn(env, method, *args)`, with this actor's env and its cached method.
+        `fn` is the caller's unit function (eval/runner.ray_evaluation_unit, data/generate.
+        ray_generation_unit), sent by reference and imported here, so this backend depends on
+        neither the evaluation nor the generation code."""
+        return fn(self.env, self._method(method, kwargs), *args)
 
     def pid(self) -> int:
         return os.getpid()
@@ -178,9 +171,10 @@ class RayPool:
         ray = require_ray()
         return ray.get([a.pid.remote() for a in self.actors])
 
-    def map_unordered(self, call: str, units: Iterable[tuple]) -> Iterator[tuple]:
-        """Run actor method `call` on every argument tuple of `units` (consumed lazily, so it may
-        stop early), `in_flight` per actor; yields (key, result) as units finish."""
+    def map_unordered(self, units: Iterable[tuple]) -> Iterator[tuple]:
+        """Run every unit (fn, method, method_kwargs, *args) of `units` (consumed lazily, so it may
+        stop early) on the actors' `run_unit`, `in_flight` per actor; yields each fn's result as
+        units finish."""
         ray = require_ray()
         it = iter(units)
         pending: dict = {}
@@ -188,7 +182,7 @@ class RayPool:
         def feed(actor) -> None:
             args = next(it, None)
             if args is not None:
-                pending[getattr(actor, call).remote(*args)] = actor
+                pending[actor.run_unit.remote(*args)] = actor
 
         for _ in range(self.opts.in_flight):
             for a in self.actors:
