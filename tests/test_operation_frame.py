@@ -63,9 +63,7 @@ def _method(task: str) -> A3DSupport:
     what is tested is where its inputs and outputs live, not what it learned)."""
     torch.manual_seed(0)
     model = A3DModel(A3DConfig.from_dict({**SMALL_A3D, "task": task})).eval()
-    m = A3DSupport(seed=0, start_check=False)
-    m.model, m.task, m.meta = model, task, {}
-    return m
+    return A3DSupport.from_model(model, seed=0, start_check=False)
 
 
 def test_frame_axes_follow_the_tool_and_p_op():

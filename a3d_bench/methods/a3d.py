@@ -78,6 +78,15 @@ class A3DSupport(SupportMethod):
         self.path = path
         self.checkpoint_sha256 = sha256_file(path)
 
+    @classmethod
+    def from_model(cls, model, meta: dict | None = None, **kwargs) -> "A3DSupport":
+        """The method around a model in memory (online adaptation's, a test's) instead of a checkpoint
+        file: bound to the model's task; `meta` is the checkpoint dict it came from, if any. The model is
+        used as it is (no batch-norm fusion: it may still be trained)."""
+        m = cls(**kwargs)
+        m.model, m.task, m.meta = model, model.cfg.task, dict(meta or {})
+        return m
+
     def reset(self, episode_seed: int) -> None:
         self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
 

@@ -109,7 +109,7 @@ def _fresh_columns(chunks: list[Path]) -> dict[str, np.ndarray]:
 
 def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
     from ..eval.protocol import run_episode
-    from ..eval.runner import make_env
+    from ..tasks.make import make_env
     from ..methods.a3d import A3DSupport
 
     out = Path(cfg.out)
@@ -142,8 +142,7 @@ def adapt(cfg: AdaptConfig, progress: bool = True) -> Path:
             opts[s].load_state_dict(ck["adapt_optim"][s])
     env = make_env(mcfg.task, cfg.split)
     u = env.unwrapped
-    method = A3DSupport(seed=cfg.seed)
-    method.model, method.task, method.meta = model, mcfg.task, ck
+    method = A3DSupport.from_model(model, ck, seed=cfg.seed)  # the model being adapted, not a file
     n_pts = u.cfg.points_per_part
     yaw = float((ck.get("train_config") or {}).get("augment_yaw", 0.0))
     bar = tqdm(total=cfg.rounds, initial=start, desc="adapt", unit="round", disable=not progress)
