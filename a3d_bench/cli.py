@@ -1,6 +1,7 @@
 """The `a3d-bench` command line: a thin Typer layer over the library functions."""
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Optional
@@ -336,8 +337,9 @@ def train(
         return _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_, config, quiet)
     if method not in ("a3d", "a3d-no-topk", "a3d-no-adapt"):
         _fail(f"method {method!r} is not trainable here; valid: a3d (its ablations use the same checkpoint), dp3")
-    steps = steps or "1500,1500,1500"
-    lr = 1e-3 if lr is None else lr
+    defaults = {f.name: f.default for f in dataclasses.fields(TrainConfig)}  # one place for the recipe
+    steps = steps or ",".join(str(s) for s in defaults["steps"])
+    lr = defaults["lr"] if lr is None else lr
     try:
         ident = dataset_identity(dataset)
         keys = {"task": ident["task"]}
@@ -373,8 +375,9 @@ def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_,
         mcfg = DP3Config.from_dict(keys)
         if steps is not None and not steps.strip().isdigit():
             raise ValueError(f"--steps for dp3 is one number of updates, got {steps!r}")
-        tcfg = DP3TrainConfig(str(dataset), str(out), int(steps) if steps else 3000, batch_size,
-                              1e-4 if lr is None else lr, seed=seed, threads=threads, device=device)
+        defaults = {f.name: f.default for f in dataclasses.fields(DP3TrainConfig)}
+        tcfg = DP3TrainConfig(str(dataset), str(out), int(steps) if steps else defaults["steps"], batch_size,
+                              defaults["lr"] if lr is None else lr, seed=seed, threads=threads, device=device)
         path = train_dp3(mcfg, tcfg, progress=not quiet)
     except (DP3ConfigError, DatasetError, CheckpointError, ValueError) as e:
         _fail(str(e))
@@ -497,7 +500,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                              "column, paired by episode seed (exact McNemar)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from .report import TASK_ORDER, ReportError, paper_values, results_table, to_markdown
+    from .report import TASK_ORDER, ReportError, results_table, to_markdown
 
     if by_hidden:
         from . import results
