@@ -46,16 +46,21 @@ def _flipped_tool(obs: Observation) -> Observation:
     return Observation(obs.points, obs.p_op, obs.tool_state, g, obs.part_names, obs.task)
 
 
-@pytest.fixture(scope="module")
-def push_obs():
+def _observe(task: str, seed: int) -> Observation:
+    """The first observation of episode `seed` of `task` (train split), from real rendering."""
     from a3d_bench.eval.runner import make_env
 
-    env = make_env("push", "train")
+    env = make_env(task, "train")
     try:
-        obs, _ = env.reset(seed=5)
+        obs, _ = env.reset(seed=seed)
     finally:
         env.close()
     return obs
+
+
+@pytest.fixture(scope="module")
+def push_obs():
+    return _observe("push", 5)
 
 
 def _method(task: str) -> A3DSupport:
@@ -160,13 +165,7 @@ def test_dp3_inputs_turn_with_the_scene(push_obs):
 
 @pytest.mark.parametrize("task", ["push", "pull"])
 def test_face_sampler_spreads_over_the_face_the_tool_drags_toward(task):
-    from a3d_bench.eval.runner import make_env
-
-    env = make_env(task, "train")
-    try:
-        obs, _ = env.reset(seed=11)
-    finally:
-        env.close()
+    obs = _observe(task, 11)
     f = tool_motion_axes(task, obs.tool_grasp[None])[0]
     f[2] = 0.0
     f /= np.linalg.norm(f)
@@ -187,13 +186,7 @@ def test_face_sampler_spreads_over_the_face_the_tool_drags_toward(task):
 
 
 def test_face_sampler_grasps_all_around_the_rim():
-    from a3d_bench.eval.runner import make_env
-
-    env = make_env("pickup", "train")
-    try:
-        obs, _ = env.reset(seed=4)
-    finally:
-        env.close()
+    obs = _observe("pickup", 4)
     sampler = make_method("face", seed=0)
     c = obs.base_points[:, :3].mean(0)
     tool_side = (obs.p_op - c)[:2] / np.linalg.norm((obs.p_op - c)[:2])
