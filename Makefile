@@ -7,7 +7,7 @@ DEMO_OUT ?= runs/demo
 # worker (--dist loadfile) so a module's fixtures (a Ray head, a small dataset) are built once.
 TEST_WORKERS ?= 2
 
-.PHONY: setup demo test test-slow benchmark clean-venv
+.PHONY: setup demo test test-slow benchmark mutation clean-venv
 
 setup:
 	@bash scripts/setup.sh
@@ -39,6 +39,13 @@ test: setup
 
 test-slow: setup
 	$(BIN)/python -m pytest -m slow
+
+# mutation testing of the pure rule modules (pyproject.toml [tool.mutmut]; docs/extending.md); not in `make test`
+mutation: setup
+	$(BIN)/python -m pip install -q "mutmut==3.10.0"
+	rm -rf mutants
+	$(BIN)/mutmut run
+	$(BIN)/mutmut results
 
 clean-venv:
 	rm -rf $(VENV)
