@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from a3d_bench.eval.runner import make_env
-from a3d_bench.tasks.support import make_action
+from a3d_bench.tasks.support import SupportAction, make_action
 
 LOOSE = {"max_translation": 0.5, "max_rotation": 90.0}  # let the operation run on until the arm arrives
 
@@ -21,7 +21,9 @@ def test_invalid_actions_are_named_scored_zero_and_move_nothing():
         # approached from below the table: d points down, the hand would start under the table top
         _, reward, _, _, info = env.step(make_action(low, [0.0, 0.0, -1.0]).to_vector())
         assert info["result"].reason == "unreachable" and not info["result"].valid and reward == 0.0
-        bad_r = np.r_[obs.base_points[0, :3], (2.0 * np.eye(3)).reshape(-1)]  # not a rotation
+        # a method's SupportAction that is not a rotation (a 12-number vector would be projected onto
+        # SO(3) instead: tests/test_tasks.py::test_a_sampled_gym_action_is_a_real_attempt)
+        bad_r = SupportAction(obs.base_points[0, :3].astype(np.float64), 2.0 * np.eye(3))
         _, reward, _, _, info = env.step(bad_r)
         assert info["result"].reason == "rotation" and not info["result"].valid and reward == 0.0
         assert np.allclose(u.base_pose(), before, atol=1e-4)
