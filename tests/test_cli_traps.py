@@ -37,3 +37,16 @@ def test_overwrite_replaces_the_results_and_keeps_the_users_own_files(tmp_path):
 def test_the_training_advice_names_an_option_that_exists():
     res = invoke(["train", "--help"])
     assert "--val-fraction" in res.output
+
+
+def test_view_without_a_display_says_how_to_serve_the_web_viewer(tmp_path, monkeypatch):
+    """Issue 40 item 7: no display gave winit's raw error; now exit 2 naming --web, and --web listens on
+    this machine only unless --bind says otherwise."""
+    rrd = tmp_path / "run.rrd"
+    rrd.write_bytes(b"")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    res = invoke(["view", str(rrd)])
+    assert res.exit_code == 2 and "--web" in res.output and "localhost:9090" in res.output, res.output
+    shown = invoke(["view", str(rrd), "--web", "--dry-run"]).output
+    assert "--serve-web --bind 127.0.0.1" in shown, shown
