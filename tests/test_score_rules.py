@@ -64,3 +64,35 @@ def test_an_invalid_attempt_is_never_a_success_even_within_everything():
     cfg = ENV_CLASSES["push"].default_config
     res = score_attempt(AttemptResult(False, "collision"), STILL, STILL, 1.0, cfg)
     assert not res.success and res.reward == 0.0 and res.reason == "collision"
+
+
+def test_the_attempts_motion_and_reward_follow_the_formula():
+    """Rule: m, motion, translation and rotation are the base's start -> end transform; r = clip(1 -
+    (alpha g_d + beta g_c), 0, 1) with g_d = max(t / t_max, r / r_max) and g_c = 1 - completion
+    (mutations: any term, sign or clip bound of the formula, a motion field left unset)."""
+    import math
+
+    cfg = ENV_CLASSES["push"].default_config.with_(reward_alpha=0.5, reward_beta=2.0)
+    a = math.radians(3.0)
+    end = np.array([0.003, -0.004, 0.0, math.cos(a / 2), 0.0, 0.0, math.sin(a / 2)])  # 5 mm, 3 deg about z
+    start = STILL.copy()
+    start[:3] = [0.1, 0.2, 0.3]
+    end[:3] += start[:3]
+    res = score_attempt(AttemptResult(True, "ok", max_translation=0.01, max_rotation=4.0), start, end, 0.8, cfg)
+    assert res.translation == pytest.approx(0.005) and res.rotation == pytest.approx(3.0)
+    assert np.allclose(res.motion[:3], [0.003, -0.004, 0.0]) and np.allclose(res.motion[3:], [0, 0, a])
+    assert np.allclose(res.m[:, 3], [0.003, -0.004, 0.0], atol=1e-12)
+    g_d = max(0.01 / cfg.max_translation, 4.0 / cfg.max_rotation)  # 0.5 vs 0.8
+    assert res.reward == pytest.approx(1 - (0.5 * g_d + 2.0 * 0.2))
+    assert res.reason == "goal_missed" and not res.success
+    hi = score_attempt(AttemptResult(True, "ok"), STILL, STILL, 1.0, ENV_CLASSES["push"].default_config)
+    assert hi.reward == 1.0 and hi.reason == "ok"
+    lo = score_attempt(AttemptResult(True, "ok", max_translation=0.5), STILL, STILL, 0.0, cfg)
+    assert lo.reward == 0.0  # clipped at 0
+    neg = score_attempt(AttemptResult(True, "ok"), STILL, STILL, -0.3, cfg)
+    assert neg.goal_completion == 0.0 and neg.reward == 0.0  # completion clipped at 0, so g_c = 1
+    bad = score_attempt(AttemptResult(False, "off_part"), STILL, STILL, 1.0, cfg)
+    assert bad.reason == "off_part" and bad.reward == 0.0  # an invalid attempt keeps its reason
+    # a valid attempt that stopped for another reason keeps it (only "ok" becomes goal_missed)
+    kept = score_attempt(AttemptResult(True, "displaced", max_translation=0.05), STILL, STILL, 0.4, cfg)
+    assert kept.reason == "displaced"
