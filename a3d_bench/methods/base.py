@@ -50,6 +50,16 @@ def protocol_rotations(obs: Observation, points: np.ndarray, directions: np.ndar
     return rotations_from_directions(directions)
 
 
+def clear_of_failed(xyz: np.ndarray, context, radius: float) -> np.ndarray:
+    """(N,) bool: the points at least `radius` from every earlier failed support of the episode
+    (a sampler's next try goes elsewhere)."""
+    keep = np.ones(len(xyz), bool)
+    for c in context:
+        if c.action is not None:
+            keep &= np.linalg.norm(xyz - c.action.point, axis=1) >= radius
+    return keep
+
+
 @dataclass(frozen=True)
 class ContextEntry:
     """One earlier failed attempt of this episode: (O, u, m) plus its scalar outcome."""

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..operation_frame import tool_motion_axes
-from .base import Decision, SupportMethod, protocol_action
+from .base import Decision, SupportMethod, clear_of_failed, protocol_action
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
@@ -63,10 +63,7 @@ class FaceSampler(SupportMethod):
         pts = obs.base_points.astype(np.float64)
         xyz, nrm = pts[:, :3], pts[:, 3:6]
         face = loaded_face(obs, self.min_facing, self.rim_band)
-        allowed = face.copy()
-        for c in context:
-            if c.action is not None:
-                allowed &= np.linalg.norm(xyz - c.action.point, axis=1) >= self.avoid_radius
+        allowed = face & clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # the whole face tried (or no such face seen): the face, then any point
             allowed = face if face.any() else np.ones(len(pts), bool)
         i = int(self.rng.choice(np.flatnonzero(allowed)))

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..tasks.support import make_action
-from .base import Decision, SupportMethod
+from .base import Decision, SupportMethod, clear_of_failed
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
@@ -42,9 +42,7 @@ class SideSampler(SupportMethod):
         pts = obs.base_points.astype(np.float64)
         xyz, nrm = pts[:, :3], pts[:, 3:6]
         allowed = np.abs(nrm[:, 2]) <= self.max_normal_z
-        for c in context:
-            if c.action is not None:
-                allowed &= np.linalg.norm(xyz - c.action.point, axis=1) >= self.avoid_radius
+        allowed &= clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # no side face left (or none at all): any side-facing point, then any point
             allowed = np.abs(nrm[:, 2]) <= self.max_normal_z
             if not allowed.any():
