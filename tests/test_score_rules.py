@@ -96,3 +96,28 @@ def test_the_attempts_motion_and_reward_follow_the_formula():
     # a valid attempt that stopped for another reason keeps it (only "ok" becomes goal_missed)
     kept = score_attempt(AttemptResult(True, "displaced", max_translation=0.05), STILL, STILL, 0.4, cfg)
     assert kept.reason == "displaced"
+
+
+def test_an_attempts_stored_row_holds_every_field_but_the_trace():
+    """The row an attempt adds to attempts.csv (AttemptResult.summary): every scored field, `m` and
+    the motion flattened, the recording-only trace left out; equality compares field by field."""
+    res = AttemptResult(True, "ok", max_translation=0.004, max_rotation=1.0, contact_force=2.5, contact_with="seat")
+    start = STILL.copy()
+    end = STILL.copy()
+    end[:3] = [0.003, 0.0, 0.0]
+    score_attempt(res, start, end, 0.97, ENV_CLASSES["push"].default_config)
+    res.trace = np.ones((5, 4))
+    row = res.summary()
+    assert set(row) == {"valid", "reason", "success", "goal_completion", "translation", "rotation", "yaw",
+                        "max_translation", "max_rotation", "m", "motion", "reward", "contact_force",
+                        "contact_with", "sim_time"}
+    assert row["m"] == [1.0, 0.0, 0.0, 0.003, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    assert row["motion"] == pytest.approx([0.003, 0.0, 0.0, 0.0, 0.0, 0.0])
+    assert row["success"] is True and row["translation"] == pytest.approx(0.003)
+    assert row["contact_with"] == "seat" and row["contact_force"] == 2.5
+    twin = AttemptResult(**{k: v for k, v in res.__dict__.items()})
+    twin.trace = np.zeros((0, 4))  # the trace is not compared
+    assert twin == res
+    twin.m = res.m.copy()
+    twin.m[0, 3] = 0.004
+    assert twin != res and res != row
