@@ -7,7 +7,7 @@ DEMO_OUT ?= runs/demo
 # worker (--dist loadfile) so a module's fixtures (a Ray head, a small dataset) are built once.
 TEST_WORKERS ?= 2
 
-.PHONY: setup demo test test-slow benchmark mutation clean-venv
+.PHONY: setup demo test test-unit test-slow benchmark mutation clean-venv
 
 setup:
 	@bash scripts/setup.sh
@@ -36,6 +36,10 @@ benchmark: setup
 
 test: setup
 	$(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
+
+# the fast tier alone (pure rules, no simulator, no training: under a minute); tests/README.md
+test-unit: setup
+	$(BIN)/python -m pytest tests/unit -p no:xdist
 
 test-slow: setup
 	$(BIN)/python -m pytest -m slow

@@ -138,7 +138,7 @@ def assets_show(part_id: str, root: Optional[Path] = ROOT_OPT) -> None:
 def assets_render(out: Path = typer.Option(Path("docs/catalog-contact-sheet.png"), help="PNG to write"),
                   size: int = typer.Option(160, help="pixels per part"), root: Optional[Path] = ROOT_OPT) -> None:
     """Render every part into one labelled contact sheet (PNG)."""
-    from .parts.contact_sheet import contact_sheet
+    from .envs.contact_sheet import contact_sheet
 
     typer.echo(f"wrote {contact_sheet(_catalog(root), out, size=size)}")
 
@@ -183,7 +183,7 @@ def evaluate(
     from .eval.runner import EvalConfig, EvaluationInterrupted, evaluate as run_eval, format_summary
     from .methods.registry import MethodArgumentError, UnknownMethod
     from .scale.ray_backend import BackendError
-    from .training.checkpoint import CheckpointError
+    from .models.checkpoint import CheckpointError
     from .tasks.config import ConfigError
 
     opts = _ray_options(backend, address, workers, cpus_per_worker, torch_threads)
@@ -322,8 +322,8 @@ def train(
     """Train A3D in the paper's order (scoring, proposal, affordance); resumes from OUT/last.pt."""
     from .data.schema import DatasetError
     from .models.config import A3DConfig, ConfigError, parse_overrides
-    from .training.checkpoint import CheckpointError
-    from .training.prepared import dataset_identity
+    from .models.checkpoint import CheckpointError
+    from .data.store import dataset_identity
     from .torch_device import check_device_name
     from .training.train import TrainConfig, train as run_train
 
@@ -363,9 +363,9 @@ def _train_dp3(dataset, out, steps, batch_size, lr, seed, threads, device, set_,
     from .data.schema import DatasetError
     from .models.config import parse_overrides
     from .models.dp3 import DP3Config, DP3ConfigError
-    from .training.checkpoint import CheckpointError
+    from .models.checkpoint import CheckpointError
     from .training.dp3_train import DP3TrainConfig, train_dp3
-    from .training.prepared import dataset_identity
+    from .data.store import dataset_identity
 
     try:
         keys = {"task": dataset_identity(dataset)["task"]}
@@ -407,8 +407,8 @@ def adapt(
     mixed fresh + offline batches, repeat."""
     from .data.schema import DatasetError
     from .models.config import ConfigError
-    from .training.adapt import AdaptConfig, adapt as run_adapt
-    from .training.checkpoint import CheckpointError
+    from .workflows.adapt import AdaptConfig, adapt as run_adapt
+    from .models.checkpoint import CheckpointError
 
     try:
         cfg = AdaptConfig(str(checkpoint), str(dataset), str(out), rounds, episodes, updates, fresh_batch,
@@ -591,7 +591,7 @@ def generate(
     quiet: bool = typer.Option(False, help="no progress bar"),
 ) -> None:
     """Generate (or resume) the versioned HDF5 interaction dataset with the multi-attempt protocol."""
-    from .data.generate import GenerateConfig, generate as run_generate
+    from .workflows.generate import GenerateConfig, generate as run_generate
     from .data.schema import DatasetError
     from .scale.ray_backend import BackendError
 

@@ -89,7 +89,7 @@ def _scene() -> Check:
 def _render() -> Check:
     try:
         from .parts.catalog import Catalog
-        from .parts.contact_sheet import render_parts
+        from .envs.contact_sheet import render_parts
 
         cat = Catalog.load()
         img = render_parts(cat, [sorted(cat.parts)[0]], size=64)[0]

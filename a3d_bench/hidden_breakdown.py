@@ -92,3 +92,14 @@ def to_markdown(table: pd.DataFrame) -> str:
             lines.append(f"| {key[0]} | {key[2]} | {n.loc[key]} | " + " | ".join(cells) + " |")
         blocks.append("\n".join(lines))
     return "\n\n".join(blocks)
+
+
+def breakdown_report(runs, bins: int = 3) -> str:
+    """`report --by-hidden`: one Markdown section per task present under `runs` (results folders),
+    in the registry's task order."""
+    from . import results
+    from .tasks.registration import TASKS
+
+    episodes, _ = results.load_many(runs)
+    present = [t for t in TASKS if t in set(episodes["task"])]
+    return "\n\n".join(f"## {t}\n\n{to_markdown(breakdown(episodes, t, bins))}" for t in present)

@@ -1,7 +1,7 @@
 """Farthest-point sampling: the one sampler behind observation clouds and the model's geometry.
 
 Built on `fpsample` (compiled, bucket-based "QuickFPS" with a k-d tree; exact farthest-point
-order, measured against a plain loop in tests/test_point_sampling.py). Two properties the rest of
+order, measured against a plain loop in tests/sim/test_point_sampling.py). Two properties the rest of
 the code relies on:
 
 - the output is a true farthest-point ORDER, so any prefix of it is the farthest-point sample of

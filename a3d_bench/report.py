@@ -8,25 +8,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from .results import stored_files
+from .methods.registry import METHOD_ORDER, PAPER_ROWS  # noqa: F401  (the table's rows; read from here too)
+from .results import flatten, stored_files
+from .tasks.registration import TASKS
 
-TASK_ORDER = ["screw", "push", "pull", "pickup"]
-METHOD_ORDER = ["none", "random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "oracle-blind", "oracle"]
-PAPER_ROWS = ["random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d"]  # the paper's Table 1
+TASK_ORDER = list(TASKS)  # the table's columns: the registry's order
 NOT_RUN = "not run"
 
 
 SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
-
-
-def flatten(d: dict, prefix: str = "") -> dict:
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(flatten(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
 
 
 def config_key(config: dict) -> dict:

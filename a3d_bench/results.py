@@ -99,3 +99,14 @@ def load_many(root: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     if not eps:
         raise ResultsFolderError(f"no finished evaluation results below {root}")
     return pd.concat(eps, ignore_index=True), pd.concat(ats, ignore_index=True)
+
+
+def flatten(d: dict, prefix: str = "") -> dict:
+    """A nested dict as one level, its keys joined by dots ({"a": {"b": 1}} -> {"a.b": 1})."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out

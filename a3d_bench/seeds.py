@@ -7,7 +7,7 @@ Episode seeds (what `env.reset(seed=...)` gets; docs/protocol.md "Seeds and resu
     dataset     DATASET_OFFSET + seed STRIDE + i           (a dataset's episode i)
     adaptation  ADAPT_OFFSET + seed STRIDE + 1000 r + i     (online adaptation, round r, episode i)
 STRIDE is a prime above any per-round episode count, so a run's rounds never share a seed, and the
-offsets keep the three spaces apart for every base below DATASET_OFFSET (tests/test_protocol_rules.py).
+offsets keep the three spaces apart for every base below DATASET_OFFSET (tests/sim/test_protocol_rules.py).
 Streams (a method's noise per episode, a trainer's batch per step) mix their run's seed in by the
 same stride, so two runs with other seeds draw other numbers. Changing any formula here changes
 published episodes, datasets and trained weights: it is a benchmark-version change.

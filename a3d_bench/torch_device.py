@@ -13,7 +13,7 @@ import re
 
 import torch
 
-from .models.config import ConfigError
+from .errors import ConfigError
 
 DEVICE_NAMES = ("auto", "cpu", "cuda", "cuda:N")
 

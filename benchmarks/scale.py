@@ -105,7 +105,7 @@ class CpuMeter:
 
 
 def generation(task: str, samples: int, workers: int, backend: str) -> tuple[float, str]:
-    from a3d_bench.data.generate import GenerateConfig, generate
+    from a3d_bench.workflows.generate import GenerateConfig, generate
     from a3d_bench.scale.ray_backend import RayOptions
 
     with tempfile.TemporaryDirectory() as tmp:

@@ -270,3 +270,34 @@ def list_datasets(root: Path) -> list[dict]:
     return out
 
 
+def dataset_identity(path) -> dict:
+    """What a trained model records about its dataset (name, version, sha256, schema, task, split,
+    catalog, benchmark version, path), from the dataset folder's manifest."""
+    d = resolve(Path(path))
+    man = read_manifest(d)
+    cfg = man.get("config", {})
+    return {"name": cfg.get("name") or f"a3d-{man['task']}-{man['split']}", "version": cfg.get("version", ""),
+            "sha256": man["sha256"], "schema_version": man["schema_version"], "task": man["task"],
+            "split": man["split"], "samples": man["samples"], "catalog_version": man.get("catalog_version"),
+            "catalog_digest": man.get("catalog_digest"), "code_version": man.get("code_version"),
+            "benchmark_version": man.get("benchmark_version") or benchmark_of(man.get("code_version")),
+            "path": str(d)}
+
+
+def verify_dataset(ident: dict) -> None:
+    """Refuse a dataset whose data file is missing or differs from its manifest (sha256, schema,
+    shapes, NaNs, context references: store.validate) before anything trains on it; the prepared
+    cache is keyed by the manifest, so a damaged file would otherwise train on stale data or crash
+    halfway."""
+    d = Path(ident["path"])
+    if not (d / "data.h5").exists():
+        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} has no data.h5 (only its card and "
+                           f"manifest are committed): rebuild it with the command in {d / 'README.md'}")
+    try:
+        problems = validate(d)
+    except (OSError, DatasetError) as e:
+        problems = [str(e)]
+    if problems:
+        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} failed verification: "
+                           f"{'; '.join(problems)}. Rebuild it with the command in {d / 'README.md'}, or inspect "
+                           f"it with `a3d-bench dataset validate {d}`")

@@ -31,11 +31,13 @@ from tqdm.auto import tqdm
 
 from .. import BENCHMARK_VERSION
 from ..methods import list_methods
-from ..methods.registry import method_revision
+from ..methods.registry import PAPER_ROWS, method_revision
 from ..methods.base import stored_revision
 from ..parts.catalog import SPLIT_NAMES
-from ..report import PAPER_ROWS, TASK_ORDER, flatten
+from ..results import flatten
+from ..tasks.registration import TASKS
 from ..scale.parent_watch import die_with_parent
+from ..scale.worker_setup import init_worker
 from ..tasks.config import ConfigError
 from .results_store import write_atomic
 
@@ -61,7 +63,7 @@ class Cell:
 class BenchmarkConfig:
     out: str = "runs/benchmark"
     methods: tuple[str, ...] = tuple(PAPER_ROWS)
-    tasks: tuple[str, ...] = tuple(TASK_ORDER)
+    tasks: tuple[str, ...] = tuple(TASKS)
     splits: tuple[str, ...] = ("train", "test")
     episodes: int = 100
     rounds: int = 3
@@ -83,7 +85,7 @@ class BenchmarkConfig:
             except UnknownMethod as e:
                 errs.append(str(e))
         known = list_methods()
-        for kind, values, valid in (("task", self.tasks, TASK_ORDER), ("split", self.splits, SPLIT_NAMES)):
+        for kind, values, valid in (("task", self.tasks, tuple(TASKS)), ("split", self.splits, SPLIT_NAMES)):
             bad = [v for v in values if v not in valid]
             if bad or not values:
                 errs.append(f"unknown {kind}(s) {bad or 'none given'}; valid: {', '.join(valid)}")
@@ -212,7 +214,7 @@ def _cant_run_errors() -> tuple[type, ...]:
     """Errors that mean the method cannot run on this machine / benchmark version (the row is
     'not run'), as opposed to a failure."""
     from ..llm.client import LLMConfigError
-    from ..training.checkpoint import CheckpointError
+    from ..models.checkpoint import CheckpointError
     from .runner import EndpointUnreachable
 
     return LLMConfigError, CheckpointError, EndpointUnreachable
@@ -240,9 +242,6 @@ def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> d
 
 def _run_cell(cfg_dict: dict, cell: Cell, progress_q) -> dict:
     """In a worker process: one cell, reporting each episode to the driver's queue."""
-    import torch
-
-    torch.set_num_threads(1)  # one core per cell: the pool supplies the parallelism
     cfg = BenchmarkConfig(**cfg_dict)
 
     def report(done, total, successes, stored):
@@ -355,7 +354,7 @@ def _run_pool(cfg: BenchmarkConfig, todo: list[Cell], progress: bool) -> list[di
     rows: list[dict] = []
     try:
         with ProcessPoolExecutor(max_workers=min(cfg.workers, len(todo)), mp_context=ctx,
-                                 initializer=die_with_parent) as pool:
+                                 initializer=init_worker) as pool:
             futures = {pool.submit(_run_cell, asdict(cfg), c, q): c for c in todo}
             pending = set(futures)
             while pending:

@@ -1,7 +1,7 @@
 """Does a stored evaluation reproduce on this install? `reproduce_cell` re-runs the first K episodes
 of round 0 (the same seeds, method arguments and task overrides) and compares them, episode by
 episode, with the stored ones: success and the base's largest translation, to 1e-9 m (an episode
-of the same code and packages is bit-identical: tests/test_episode_independence.py). A cell that
+of the same code and packages is bit-identical: tests/sim/test_episode_independence.py). A cell that
 does not reproduce was made with other code or packages than the ones installed (its
 config.json's `environment`, where recorded). scripts/reproduce_cells.py runs it over a table.
 """

@@ -64,7 +64,7 @@ class A3DSupport(SupportMethod):
         self.generator = torch.Generator().manual_seed(self.seed)
 
     def bind(self, task: str) -> None:
-        from ..training.checkpoint import CheckpointError, load_model
+        from ..models.checkpoint import CheckpointError, load_model
 
         path = Path(self.checkpoint) if self.checkpoint else default_checkpoint(task, self.checkpoint_dir)
         if not path.is_file():
@@ -141,7 +141,7 @@ class A3DSupport(SupportMethod):
         if self.checkpoint_sha256:
             c["checkpoint_sha256"] = self.checkpoint_sha256
         if self.meta:
-            from ..training.checkpoint import checkpoint_benchmark
+            from ..models.checkpoint import checkpoint_benchmark
 
             c["dataset"] = self.meta.get("dataset")
             c["trained_on_benchmark"] = checkpoint_benchmark(self.meta)

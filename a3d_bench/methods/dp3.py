@@ -38,8 +38,8 @@ class DP3Support(SupportMethod):
         self.generator = torch.Generator().manual_seed(self.seed)
 
     def bind(self, task: str) -> None:
-        from ..training.checkpoint import CheckpointError
-        from ..training.dp3_train import load_dp3
+        from ..models.checkpoint import CheckpointError
+        from ..models.checkpoint import load_dp3
 
         path = Path(self.checkpoint) if self.checkpoint else CHECKPOINT_DIR / f"dp3-{task}.pt"
         if not path.is_file():

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, fields, replace
 
+from ..errors import ConfigError  # noqa: F401  (raised here; imported from here by callers)
 from ..tasks.registration import TASKS as TASK_ENV_IDS
 from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
 
@@ -24,10 +25,6 @@ FRAMES = {
                  "(screw, pick-up), origin the base centroid",
     "world": "the world's axes, origin the base centroid (checkpoints before the operation frame)",
 }
-
-
-class ConfigError(ValueError):
-    pass
 
 
 @dataclass(frozen=True)

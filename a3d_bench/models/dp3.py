@@ -31,13 +31,14 @@ from torch import nn
 import numpy as np
 
 from .. import torch_device as draws
+from ..errors import ConfigError
 from ..operation_frame import from_frame, grasp_in_frame, operation_yaw, to_frame
 
 ACTION_DIM = 6
 FRAMES = ("operation", "world")
 
 
-class DP3ConfigError(ValueError):
+class DP3ConfigError(ConfigError):
     """A DP3 config value outside what the model accepts."""
 
 

@@ -102,9 +102,9 @@ class EpisodeRunner:
     """The body of a Ray actor: one env of (task, split, overrides), methods built on first use."""
 
     def __init__(self, task: str, split: str, overrides: dict, expect: dict, torch_threads: int):
-        import torch
+        from .worker_setup import init_worker
 
-        torch.set_num_threads(torch_threads)
+        init_worker(torch_threads, with_parent=False)
         mine = install_identity(task)
         if mine != expect:
             diff = {k: (mine.get(k), expect.get(k)) for k in expect if mine.get(k) != expect.get(k)}
@@ -129,7 +129,7 @@ class EpisodeRunner:
 
     def run_unit(self, fn, method: str, kwargs: dict, *args):
         """One unit of work: `fn(env, method, *args)`, with this actor's env and its cached method.
-        `fn` is the caller's unit function (eval/runner.ray_evaluation_unit, data/generate.
+        `fn` is the caller's unit function (eval/runner.ray_evaluation_unit, workflows/generate.
         ray_generation_unit), sent by reference and imported here, so this backend depends on
         neither the evaluation nor the generation code."""
         return fn(self.env, self._method(method, kwargs), *args)

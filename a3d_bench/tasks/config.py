@@ -7,12 +7,9 @@ from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
 
+from ..errors import ConfigError  # noqa: F401  (raised here; imported from here by callers)
 
 TOOL_ARM_MODES = ("posed", "parked")
-
-
-class ConfigError(ValueError):
-    """A configuration value outside what the tasks accept."""
 
 
 @dataclass(frozen=True)

@@ -26,14 +26,13 @@ from ..seeds import dp3_batch_seed
 from .. import BENCHMARK_VERSION
 from ..data.schema import DatasetError
 from ..faults import unit_written
-from ..models.dp3 import PRE_OPERATION_FRAME, DP3Config, DP3Policy, action_to_frame, policy_inputs
+from ..models.dp3 import DP3Config, DP3Policy, action_to_frame, policy_inputs
 from ..operation_frame import HORIZONTAL_MOTION_TASKS
 from ..torch_device import check_device_name, cpu_state, resolve_device
-from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
+from ..models.checkpoint import DP3_KIND as KIND, CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
-from .prepared import dataset_identity, verify_dataset
+from ..data.store import dataset_identity, verify_dataset
 
-KIND = "dp3"
 
 
 @dataclass(frozen=True)
@@ -179,15 +178,3 @@ def _save(path, model, ema, mcfg, cfg, ident, step, history, opt, sched, n) -> N
     save_checkpoint(path, {**_record(mcfg, cfg, ident, n), "step": step, "history": history,
                            "model": cpu_state(model), "ema": cpu_state(ema), "optim": opt.state_dict(),
                            "sched": sched.state_dict()})
-
-
-def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
-    ck = read_checkpoint(path)
-    if ck.get("kind") != KIND:
-        raise CheckpointError(f"{path} is not a DP3 checkpoint (kind {ck.get('kind', 'a3d')!r})")
-    mcfg = DP3Config.from_dict({**PRE_OPERATION_FRAME, **ck["model_config"]})
-    if task is not None and mcfg.task != task:
-        raise CheckpointError(f"{path} was trained for task {mcfg.task!r}, not {task!r}")
-    model = DP3Policy(mcfg)
-    model.load_state_dict(ck["model"])
-    return model.eval(), ck

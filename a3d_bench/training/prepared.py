@@ -19,9 +19,8 @@ import torch
 from tqdm.auto import tqdm
 
 from ..atomic import atomic_path
-from .. import benchmark_of
 from ..data.schema import DatasetError, check_compatible
-from ..data.store import read_manifest, resolve, validate
+from ..data.store import dataset_identity, verify_dataset  # noqa: F401  (also read from here)
 from ..models.config import A3DConfig
 from ..parts.catalog import Catalog
 from ..models.inputs import build_inputs, index_inputs
@@ -56,18 +55,6 @@ class PreparedData:
 
 def select_rows(inputs: dict, targets: dict, pick) -> tuple[dict, dict]:
     return index_inputs(inputs, pick), {k: v[pick] for k, v in targets.items()}
-
-
-def dataset_identity(path) -> dict:
-    d = resolve(Path(path))
-    man = read_manifest(d)
-    cfg = man.get("config", {})
-    return {"name": cfg.get("name") or f"a3d-{man['task']}-{man['split']}", "version": cfg.get("version", ""),
-            "sha256": man["sha256"], "schema_version": man["schema_version"], "task": man["task"],
-            "split": man["split"], "samples": man["samples"], "catalog_version": man.get("catalog_version"),
-            "catalog_digest": man.get("catalog_digest"), "code_version": man.get("code_version"),
-            "benchmark_version": man.get("benchmark_version") or benchmark_of(man.get("code_version")),
-            "path": str(d)}
 
 
 def context_arrays(episode: np.ndarray, attempt: np.ndarray, has_support: np.ndarray, sp: np.ndarray,
@@ -120,25 +107,6 @@ def _cache_key(ident: dict, cfg: A3DConfig) -> str:
                                           "translation_scale", "rotation_scale", "displacement_clip", "frame")}
     blob = json.dumps({"v": PREP_VERSION, "sha": ident["sha256"], "cfg": keys}, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
-
-
-def verify_dataset(ident: dict) -> None:
-    """Refuse a dataset whose data file is missing or differs from its manifest (sha256, schema,
-    shapes, NaNs, context references: store.validate) before anything trains on it; the prepared
-    cache is keyed by the manifest, so a damaged file would otherwise train on stale data or crash
-    halfway."""
-    d = Path(ident["path"])
-    if not (d / "data.h5").exists():
-        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} has no data.h5 (only its card and "
-                           f"manifest are committed): rebuild it with the command in {d / 'README.md'}")
-    try:
-        problems = validate(d)
-    except (OSError, DatasetError) as e:
-        problems = [str(e)]
-    if problems:
-        raise DatasetError(f"dataset {ident['name']} {ident['version']} at {d} failed verification: "
-                           f"{'; '.join(problems)}. Rebuild it with the command in {d / 'README.md'}, or inspect "
-                           f"it with `a3d-bench dataset validate {d}`")
 
 
 def prepare(path, cfg: A3DConfig, cache_dir: Path | None = None, chunk: int = 64,

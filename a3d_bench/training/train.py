@@ -24,7 +24,7 @@ from ..models.config import A3DConfig, ConfigError
 from ..models.networks import A3DModel
 from ..torch_device import check_device_name, cpu_state, resolve_device, to_device
 from .augment import augment_batch
-from .checkpoint import CheckpointError, read_checkpoint, save_checkpoint
+from ..models.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from .curves import write_curves
 from .losses import LOSSES, STAGES, network_of, stage_rows
 from .prepared import PreparedData, prepare

@@ -1,0 +1,49 @@
+"""A stored evaluation re-run on this install: the same episodes come back bit for bit, and a
+stored episode that is not what this install makes is counted."""
+from __future__ import annotations
+
+import pandas as pd
+
+from a3d_bench.eval.reproduce import reproduce_cell
+from a3d_bench.eval.runner import EvalConfig, evaluate
+
+
+def test_a_cell_reproduces_and_a_changed_episode_is_found(tmp_path):
+    out = tmp_path / "push-train-heuristic"
+    evaluate(EvalConfig("push", "heuristic", "train", episodes=2, rounds=2, seed=5), out=out, progress=False)
+    r = reproduce_cell(out, episodes=2)
+    assert r["reproduces"] and r["episodes"] == 2 and r["success_equal"] == r["max_translation_equal"] == 2
+    assert r["stored_environment"]["sapien"], "the install the cell was made with is shown"
+    for name in ("episodes.parquet", "episodes.csv"):  # as a cell made where the base moved 1 um more
+        path = out / name
+        if path.exists():
+            df = pd.read_parquet(path) if name.endswith(".parquet") else pd.read_csv(path)
+            first = (df["round"] == 0) & (df["episode"] == 1)
+            df.loc[first, "max_translation"] += 1e-6
+            df.to_parquet(path) if name.endswith(".parquet") else df.to_csv(path, index=False)
+    r = reproduce_cell(out, episodes=2)
+    assert not r["reproduces"] and r["max_translation_equal"] == 1 and r["success_equal"] == 2
+
+
+# one committed cell per method row and per task (and both splits): the published table's guard
+PUBLISHED_SAMPLE = ("screw-train-random", "push-test-heuristic", "pull-train-dp3", "pickup-test-a3d",
+                    "push-train-a3d-no-topk", "pull-test-a3d-no-adapt", "screw-test-a3d")
+
+
+def test_the_published_cells_reproduce_bit_for_bit():
+    """Rule: the committed leaderboard re-runs exactly on this install (first episode of a sample
+    covering every method row and every task): a change that silently moves the published table
+    fails here (issue 40 item 8). A change that moves results on purpose re-runs the cells or bumps
+    the benchmark version (docs/design.md)."""
+    from pathlib import Path
+
+    cells = Path(__file__).resolve().parents[2] / "leaderboard" / "v0.3" / "cells"
+    methods, tasks = set(), set()
+    for name in PUBLISHED_SAMPLE:
+        r = reproduce_cell(cells / name, episodes=1)
+        assert r["reproduces"], r
+        task, split, method = name.split("-", 2)
+        methods.add(method)
+        tasks.add(task)
+    assert tasks == {"screw", "push", "pull", "pickup"}
+    assert methods == {"random", "heuristic", "dp3", "a3d", "a3d-no-topk", "a3d-no-adapt"}
