@@ -1,0 +1,37 @@
+"""The `a3d-bench` command line: a thin Typer layer over the library functions, one module per
+command group. This file is the front door's plan: every command, in the order `--help` lists
+them, with the module that holds it.
+
+    doctor, methods, tasks        info.py        what this install has
+    evaluate, view, benchmark     evaluation.py  the protocol: one cell, its recording, the table
+    train, adapt                  training.py    A3D and DP3 training, online adaptation
+    compare, report               results.py     the table, intervals, by-hidden, your cells vs ours
+    generate, dataset ...         data.py        the HDF5 interaction dataset
+    assets ...                    assets.py      the procedural part catalog
+Each command imports what it runs on first use, so `a3d-bench --help` stays fast (no ManiSkill)."""
+from __future__ import annotations
+
+import typer
+
+from . import assets, data, evaluation, info, results, training
+
+app = typer.Typer(help="a3d-bench: dual-arm assembly with adaptive support (A3D) — tasks, data, methods, reports.",
+                  no_args_is_help=True, add_completion=False)
+assets_app = typer.Typer(help="Build, verify, list, show and render the procedural part catalog.",
+                         no_args_is_help=True)
+dataset_app = typer.Typer(help="List, inspect and validate generated HDF5 datasets.", no_args_is_help=True)
+app.add_typer(assets_app, name="assets")
+app.add_typer(dataset_app, name="dataset")
+
+for command in (info.doctor, evaluation.evaluate, evaluation.view, evaluation.benchmark, training.train,
+                training.adapt, results.compare, info.methods, info.tasks, results.report, data.generate):
+    app.command()(command)
+for name, command in (("build", assets.assets_build), ("verify", assets.assets_verify), ("list", assets.assets_list),
+                      ("show", assets.assets_show), ("render", assets.assets_render)):
+    assets_app.command(name)(command)
+for name, command in (("list", data.dataset_list), ("info", data.dataset_info), ("validate", data.dataset_validate)):
+    dataset_app.command(name)(command)
+
+
+def main() -> None:
+    app()

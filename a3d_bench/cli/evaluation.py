@@ -1,0 +1,149 @@
+"""`a3d-bench evaluate`, `view` and `benchmark`: the protocol for one cell, its recording, the whole table."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from ..parts.spec import CatalogError
+from .common import address_opt, backend_opt, cpus_opt, fail, parse_pairs, ray_options, threads_opt
+
+
+def evaluate(
+    method: str = typer.Option(..., "--method", "-m", help="registered method (see `a3d-bench methods`)"),
+    task: str = typer.Option("screw", "--task", "-t", help="screw | push | pull | pickup"),
+    split: str = typer.Option("train", "--split", "-s", help="train | test (unseen furniture types)"),
+    episodes: int = typer.Option(100, help="episodes per round"),
+    rounds: int = typer.Option(3, help="rounds (success is reported as mean +- std over rounds)"),
+    seed: int = typer.Option(0, help="base seed; episode seeds are derived from it and stored"),
+    out: Optional[Path] = typer.Option(None, help="results folder (default runs/eval/TASK-SPLIT-METHOD)"),
+    rerun: Optional[Path] = typer.Option(None, "--rerun", help="write a Rerun recording (.rrd) here"),
+    set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
+    method_arg: list[str] = typer.Option([], "--method-arg", help="method option key=value (repeatable)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run stored in --out (same config)"),
+    overwrite: bool = typer.Option(False, "--overwrite", help="replace the results stored in --out"),
+    backend: str = backend_opt(),
+    address: Optional[str] = address_opt(),
+    workers: int = typer.Option(2, help="ray: workers (actors, one env each); local runs in this process"),
+    cpus_per_worker: float = cpus_opt(),
+    torch_threads: int = threads_opt(),
+    quiet: bool = typer.Option(False, help="no progress bar"),
+) -> None:
+    """Run the protocol for one method on one task and split; store results as each episode ends
+    (crash-safe; --resume continues a killed run); print the summary."""
+    from ..eval.results_store import ResultsError
+    from ..eval.runner import EvalConfig, EvaluationInterrupted, evaluate as run_eval, format_summary
+    from ..methods.registry import MethodArgumentError, UnknownMethod
+    from ..scale.ray_backend import BackendError
+    from ..models.checkpoint import CheckpointError
+    from ..tasks.config import ConfigError
+
+    opts = ray_options(backend, address, workers, cpus_per_worker, torch_threads)
+    try:
+        cfg = EvalConfig(task, method, split, episodes, rounds, seed, parse_pairs(method_arg, "--method-arg"),
+                         parse_pairs(set_, "--set"))
+        out = out or Path("runs/eval") / f"{task}-{split}-{method}"
+        res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet, resume=resume, overwrite=overwrite,
+                       backend=backend, ray_options=opts)
+    except EvaluationInterrupted as e:
+        typer.secho(str(e), fg="yellow", err=True)
+        raise typer.Exit(130)
+    except (ConfigError, CatalogError, UnknownMethod, MethodArgumentError, ResultsError, TypeError,
+            CheckpointError, BackendError) as e:
+        fail(str(e))
+    typer.echo(format_summary(res["summary"]))
+    typer.echo(f"results: {out}")
+    if rerun is not None:
+        typer.echo(f"rerun recording: {rerun}  (open with `rerun {rerun}`)")
+
+
+def view(run: Path = typer.Argument(..., help="a results folder (evaluate --out ... --rerun ...) or an .rrd file"),
+         web: bool = typer.Option(False, "--web", help="serve the web viewer (http://localhost:9090) instead of "
+                                  "opening the native one (for a machine without a display)"),
+         bind: str = typer.Option("127.0.0.1", help="--web: the address the viewer listens on (default this "
+                                  "machine only; 0.0.0.0 or :: serves every network interface)"),
+         dry_run: bool = typer.Option(False, "--dry-run", help="print the viewer command instead of running it"),
+         ) -> None:
+    """Open a run's Rerun recording in the viewer (its default blueprint: scene with the affordance,
+    before/after comparison, base displacement, status)."""
+    import shutil
+    import subprocess
+    import sys
+
+    from ..eval.runner import recording_of
+    from ..eval.results_store import ResultsError
+
+    try:
+        rrd = recording_of(run)
+    except ResultsError as e:
+        fail(str(e))
+    viewer = Path(sys.executable).with_name("rerun")
+    exe = str(viewer) if viewer.exists() else shutil.which("rerun")
+    if exe is None:
+        fail("the Rerun viewer (`rerun`, installed with rerun-sdk) is not on PATH")
+    import os
+
+    if not web and not dry_run and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        fail(f"no display here for the native viewer (neither DISPLAY nor WAYLAND_DISPLAY is set): serve the web "
+              f"viewer instead with `a3d-bench view {run} --web` and open http://localhost:9090 (over ssh: "
+              f"forward port 9090, e.g. ssh -L 9090:localhost:9090 HOST)")
+    cmd = [exe, *(["--serve-web", "--bind", bind] if web else []), str(rrd)]
+    if dry_run:
+        typer.echo(" ".join(cmd))
+        return
+    raise typer.Exit(subprocess.call(cmd))
+
+
+def benchmark(
+    out: Path = typer.Option(Path("runs/benchmark"), help="results root: one folder per cell, OUT/TASK-SPLIT-METHOD"),
+    methods: str = typer.Option("paper", help="paper (the paper's seven rows) | all (every registered method) | "
+                                "a comma list"),
+    tasks: str = typer.Option("screw,push,pull,pickup", help="comma list of tasks"),
+    splits: str = typer.Option("train,test", help="comma list of splits"),
+    episodes: int = typer.Option(100, help="episodes per round and cell"),
+    rounds: int = typer.Option(3, help="rounds per cell"),
+    seed: int = typer.Option(0, help="base seed (the episode seeds of every cell derive from it)"),
+    workers: int = typer.Option(2, help="cells run at once, one process and one core each"),
+    method_arg: list[str] = typer.Option([], "--method-arg", help="METHOD:key=value for one method "
+                                         "(repeatable), e.g. a3d:checkpoint=runs/a3d/model.pt"),
+    retry_not_run: bool = typer.Option(False, "--retry-not-run", help="try cells marked 'not run' again"),
+    rerun_stale: bool = typer.Option(False, "--rerun-stale", help="replace the results of stale cells (made with "
+                                     "another checkpoint or config than would run now) by a fresh run; the old "
+                                     "results move to OUT/.replaced/"),
+    backend: str = typer.Option("local", "--backend", help="local (cells on --workers processes) | ray (each "
+                                "cell's episodes on --workers Ray actors; the extra a3d-bench[ray])"),
+    address: Optional[str] = address_opt(),
+    quiet: bool = typer.Option(False, help="no progress bars"),
+) -> None:
+    """Run the whole results table (methods x tasks x splits x rounds), resumable cell by cell, on
+    `--workers` processes; then `a3d-bench report --runs OUT --paper` fills the paper's table."""
+    from ..eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark
+    from ..tasks.config import ConfigError
+
+    kwargs: dict[str, dict] = {}
+    for item in method_arg:
+        if ":" not in item.split("=", 1)[0]:
+            fail(f"--method-arg {item!r} must look like METHOD:key=value (e.g. a3d:checkpoint=PATH)")
+        m, pair = item.split(":", 1)
+        kwargs.setdefault(m.strip(), {}).update(parse_pairs([pair], "--method-arg"))
+    split_list = lambda s: tuple(v.strip() for v in s.split(",") if v.strip())  # noqa: E731
+    try:
+        cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks), split_list(splits), episodes,
+                              rounds, seed, workers, kwargs, backend, address)
+    except ConfigError as e:
+        fail(str(e))
+    if backend == "ray":
+        from ..scale.ray_backend import BackendError, require_ray
+
+        try:
+            require_ray()
+        except BackendError as e:
+            fail(str(e))
+    df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run, rerun_stale=rerun_stale)
+    typer.echo(format_cells(df))
+    if (df["state"] == "stale").any():
+        typer.echo("stale cells were left as they are: --rerun-stale replaces them with a run of what is configured now")
+    typer.echo(f"results: {out}; table: a3d-bench report --runs {out} --paper")
+    if (df["state"] == "failed").any():
+        raise typer.Exit(1)

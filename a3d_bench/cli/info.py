@@ -1,0 +1,43 @@
+"""`a3d-bench doctor`, `methods` and `tasks`: what this install has and can do."""
+from __future__ import annotations
+
+
+import typer
+
+from .common import catalog
+
+
+def doctor() -> None:
+    """Check versions, the render device, the catalog and a tiny ManiSkill scene."""
+    from ..doctor import run_checks
+
+    checks = run_checks()
+    for c in checks:
+        mark = typer.style("PASS", fg="green") if c.ok else typer.style("FAIL", fg="red")
+        typer.echo(f"[{mark}] {c.name}: {c.detail}")
+        if not c.ok and c.fix:
+            typer.echo(f"       fix: {c.fix}")
+    if not all(c.ok for c in checks):
+        raise typer.Exit(1)
+
+
+def methods() -> None:
+    """List the registered support methods (and those installed packages offer as entry points)."""
+    from ..methods import list_methods
+    from ..methods.registry import ENTRY_POINT_GROUP, entry_point_methods
+
+    for m in list_methods():
+        typer.echo(m)
+    for m in entry_point_methods():
+        if m not in list_methods():
+            typer.echo(f"{m}  (entry point, group {ENTRY_POINT_GROUP})")
+
+
+def tasks() -> None:
+    """List the tasks, their env ids and their train/test furniture types."""
+    from ..tasks import TASKS
+
+    cat = catalog(None)
+    for name, env_id in TASKS.items():
+        sp = cat.splits[name]
+        typer.echo(f"{name:7s} {env_id:15s} train: {', '.join(sp['train'])}; test: {', '.join(sp['test'])}")

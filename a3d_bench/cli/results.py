@@ -1,0 +1,112 @@
+"""`a3d-bench report` (the paper-style table, its intervals, the by-hidden breakdown) and `compare` (your cells beside the published ones)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from .common import fail
+
+
+def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your evaluation result folders"),
+            against: Path = typer.Option(Path("leaderboard/v0.3/cells"), "--against",
+                                         help="the published cells to compare with"),
+            methods: Optional[str] = typer.Option(None, help="published methods to compare with, comma list "
+                                                  "(default: every published method of the same task and split)"),
+            out: Optional[Path] = typer.Option(None, help="also write the comparison as Markdown here"),
+            ) -> None:
+    """Your cells beside the published ones of the same task and split, each difference paired by
+    episode seed (exact McNemar); refuses cells run under another protocol, naming the fields."""
+    from ..compare import CompareError, compare as run_compare, to_markdown as compare_markdown
+    from ..significance import PairingError
+
+    try:
+        table = run_compare(runs, against, tuple(m.strip() for m in methods.split(",")) if methods else None)
+    except (CompareError, PairingError) as e:
+        fail(str(e))
+    md = compare_markdown(table)
+    _echo_and_write(md, out, md + "\n")
+
+
+def _paper_values_or_fail(runs: Path, warnings: list[str], stale: dict | None = None):
+    from ..report import ReportError, paper_values
+
+    try:
+        return paper_values(runs, warnings, stale)
+    except ReportError as e:
+        fail(str(e))
+
+
+def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding evaluation result folders"),
+           out: Optional[Path] = typer.Option(None, help="write the table as Markdown here"),
+           metric: str = typer.Option("success", help="success | first_attempt_success | mean_attempts | "
+                                      "invalid_attempt_rate | median_max_translation_cm | median_max_rotation_deg"),
+           paper: bool = typer.Option(False, "--paper", help="the paper's Table 1 layout: its seven method rows "
+                                      "and eight columns always, cells without results written 'not run'"),
+           publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
+                                                  "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
+                                                  "mean_attempts.md, significance.md (e.g. leaderboard/v0.3)"),
+           by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
+                                          "first-attempt success per bin of each hidden parameter, per method "
+                                          "and split, for every task in the results"),
+           bins: int = typer.Option(3, help="--by-hidden: equal-width bins per range parameter"),
+           significance: bool = typer.Option(False, "--significance", help="instead of the table: every cell's "
+                                             "95 % Wilson interval and A3D against the heuristic and DP3 per "
+                                             "column, paired by episode seed (exact McNemar)"),
+           ) -> None:
+    """Fill the paper-style results table (method x task x split success) from stored results."""
+    from ..report import ReportError, results_table, to_markdown
+
+    if by_hidden:
+        from ..hidden_breakdown import BreakdownError, breakdown_report
+        from ..results import ResultsFolderError
+
+        try:
+            md = breakdown_report(runs, bins)
+        except (ResultsFolderError, BreakdownError) as e:
+            fail(str(e))
+        return _echo_and_write(md, out, md + "\n")
+    warnings: list[str] = []
+    if significance:
+        from ..report_formats import significance_markdown
+
+        values = _paper_values_or_fail(runs, warnings)
+        if values.success.isna().all().all():
+            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+        md = significance_markdown(values)
+        for w in warnings:
+            typer.secho(f"warning: {w}", fg="yellow", err=True)
+        return _echo_and_write(md, out, md)
+    from ..eval.benchmark import stale_folders
+
+    stale = stale_folders(runs)  # cells made with another revision / config than would run now
+    for folder, why in stale.items():
+        warnings.append(f"{folder} is stale ({why}); marked † in the table")
+    if publish is not None:
+        from ..report_formats import publish as write_tables
+
+        values = _paper_values_or_fail(runs, warnings, stale)
+        if values.success.isna().all().all():
+            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+        for p in write_tables(values, publish):
+            typer.echo(f"wrote {p}")
+    try:
+        table = results_table(runs, metric, warnings, paper=paper, stale=stale)
+    except ReportError as e:
+        fail(str(e))
+    for w in warnings:
+        typer.secho(f"warning: {w}", fg="yellow", err=True)
+    if table.empty:
+        fail(f"no summary.json found under {runs}; run `a3d-bench evaluate` first")
+    md = to_markdown(table, metric)
+    _echo_and_write(md, out, md + "\n")
+
+
+def _echo_and_write(md: str, out: Optional[Path], text: str) -> None:
+    """Print `md`; with --out also write `text` there (its folder made) and say so."""
+    typer.echo(md)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text)
+        typer.echo(f"wrote {out}")
