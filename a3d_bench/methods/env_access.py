@@ -5,11 +5,12 @@ The rule (docs/protocol.md, "Observation"): only methods *registered* as privile
 what-ifs. A method that declares `needs_env` without that registration (the LLM baseline renders
 its own camera views) gets `BlindEnv`, which forwards everything else and refuses the privileged
 API with `PrivilegedAccess`; a method without `needs_env` gets None. The registry decides, not the
-method's own attributes, so a heuristic cannot make itself an oracle by setting `needs_env`.
+method's own attributes: the env goes to an instance of exactly the registered class, so a heuristic
+cannot make itself an oracle by setting `needs_env`, by naming itself `oracle` or by subclassing one.
 """
 from __future__ import annotations
 
-from .registry import is_privileged
+from .registry import holds_privilege
 
 # the simulator's privileged API: the hidden draw, the operation's true direction, and what-if
 # simulation (snapshots let a method try an action and rewind)
@@ -42,10 +43,10 @@ class BlindEnv:
 
 
 def env_for(method, env):
-    """What `method` is handed as `env` by the protocol: env (privileged), BlindEnv (needs_env), or None."""
-    name = getattr(method, "method_name", getattr(method, "name", ""))
-    if is_privileged(name):
+    """What `method` (a SupportMethod) is handed as `env` by the protocol: the env itself (an
+    instance of a class registered as privileged), BlindEnv (`needs_env`), or None."""
+    if holds_privilege(method):
         return env
-    if getattr(method, "needs_env", False):
-        return BlindEnv(env, name)
+    if method.needs_env:
+        return BlindEnv(env, getattr(method, "method_name", type(method).__name__))
     return None

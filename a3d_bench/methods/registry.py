@@ -111,6 +111,12 @@ def is_privileged(name: str) -> bool:
     return name in _PRIVILEGED
 
 
+def holds_privilege(method) -> bool:
+    """Whether `method` is an instance of exactly a class registered as privileged: a subclass, or a
+    class that names itself after an oracle (`method_name = "oracle"`), is not."""
+    return any(type(method) is _METHODS.get(name) for name in _PRIVILEGED)
+
+
 def list_methods() -> list[str]:
     """The registered names (built-in, and any external method loaded so far in this process)."""
     return sorted(_METHODS)

@@ -36,7 +36,7 @@ def test_a_results_folder_resumes_only_under_its_identity(tmp_path):
     other = {**ident, "task_config": {"max_rotation": 6.0}}
     with pytest.raises(ResultsError, match="another config .*task_config"):
         ResultsStore(out, {"x": 1}, other, resume=True)
-    with pytest.raises(ResultsError, match="exclude each other"):
+    with pytest.raises(ResultsError, match="^--resume and --overwrite exclude each other$"):
         ResultsStore(out, {"x": 1}, ident, resume=True, overwrite=True)
     (out / "notes.txt").write_text("mine")
     ResultsStore(out, {"x": 1}, other, overwrite=True)
@@ -78,11 +78,30 @@ def test_only_registered_privileged_methods_get_the_env():
     assert is_privileged("oracle") and is_privileged("oracle-blind") and not is_privileged("heuristic")
     blind = env_for(Asks(), env)
     assert isinstance(blind, BlindEnv) and blind.scene == "the scene"
-    with pytest.raises(PrivilegedAccess, match="not registered as privileged"):
+    with pytest.raises(PrivilegedAccess, match="^method 'heuristic' is not registered as privileged and may not "
+                                               "use the simulator's 'privileged'"):
         blind.privileged()
-    with pytest.raises(PrivilegedAccess):
+    with pytest.raises(PrivilegedAccess, match="^method 'heuristic' may not change the env \\('scene'\\)$"):
         blind.scene = "changed"
-    assert env_for(Oracle(), env) is env
+    # naming itself after an oracle, or subclassing one, is not being the registered oracle
+    assert isinstance(env_for(Oracle(), env), BlindEnv)
+    from a3d_bench.methods.oracle import OracleSupport
+    from a3d_bench.methods.oracle_blind import BlindOracleSupport
+
+    class MyOracle(OracleSupport):
+        pass
+
+    assert isinstance(env_for(MyOracle(), env), BlindEnv)
+    assert env_for(OracleSupport(), env) is env and env_for(BlindOracleSupport(), env) is env
+
+    class Unnamed(SupportMethod):  # a method never registered: the refusal names its class
+        needs_env = True
+
+        def act(self, obs, context, env=None):
+            return None
+
+    with pytest.raises(PrivilegedAccess, match="^method 'Unnamed' is not registered"):
+        env_for(Unnamed(), env).hidden
     class Quiet(SupportMethod):
         method_name = "random"
 

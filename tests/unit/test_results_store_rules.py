@@ -69,6 +69,28 @@ def test_a_resumed_run_keeps_the_first_config_and_records_what_changed(tmp_path)
     assert _stored(out)["environment"] == {"a3d_bench": "0.3.0"}
 
 
+def test_resuming_with_the_stored_config_records_nothing(tmp_path):
+    """A run resumed with the config.json it stored (its identity and `resumed` entries inside) is
+    the same run: nothing is appended, nothing of the first run's record is lost."""
+    out = tmp_path / "run"
+    ResultsStore(out, _config(), IDENT).write_episode(0, 0, {"success": True}, [])
+    ResultsStore(out, _config(environment={"a3d_bench": "0.3.1"}), IDENT, resume=True)
+    stored = _stored(out)
+    ResultsStore(out, {**stored, "environment": {"a3d_bench": "0.3.1"}}, IDENT, resume=True)
+    assert _stored(out) == stored
+
+
+def test_a_configs_own_identity_and_resumed_keys_are_never_recorded(tmp_path):
+    """A config that carries `identity` or `resumed` keys of its own (another run's config.json
+    passed as the config) records neither as a change: the folder's identity is the argument's, its
+    resume history its own."""
+    out = tmp_path / "run"
+    ResultsStore(out, _config(), IDENT).write_episode(0, 0, {"success": True}, [])
+    ResultsStore(out, {**_config(), "identity": {"other": 1}, "resumed": [{"episodes_stored": 9}]}, IDENT,
+                 resume=True)
+    assert _stored(out) == {**_config(), "identity": IDENT}
+
+
 def test_a_resumed_config_compares_values_as_they_read_back(tmp_path):
     """Values that JSON turns into other types (tuples, paths) are not reported as changes."""
     from pathlib import Path
@@ -103,6 +125,10 @@ def test_resume_names_every_differing_identity_key_and_keeps_the_folder(tmp_path
     with pytest.raises(ResultsError) as e:
         ResultsStore(out, _config(), other, resume=True)
     assert "differs in eval, extra, task_config)" in str(e.value)
+    with pytest.raises(ResultsError) as e:  # only the key that differs is named
+        ResultsStore(out, _config(), {**IDENT, "task_config": {"max_rotation": 6.0}}, resume=True)
+    assert str(e.value) == (f"cannot resume {out}: it holds a run with another config (differs in task_config); "
+                            f"use --overwrite to replace it or another --out")
     assert (out / "config.json").read_text() == before and len(list((out / "episodes").iterdir())) == 1
 
 
@@ -200,7 +226,7 @@ def test_an_unwritable_folder_fails_before_any_episode(tmp_path):
     if os.geteuid() == 0:  # root writes anywhere: make the target's parent a file instead
         parent = tmp_path / "file"
         parent.write_text("x")
-        with pytest.raises(ResultsError, match="cannot write results to"):
+        with pytest.raises(ResultsError, match=f"^cannot write results to {parent / 'run'}: Not a directory$"):
             ResultsStore(parent / "run", _config(), IDENT)
     else:
         ro = tmp_path / "ro"
