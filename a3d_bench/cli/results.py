@@ -18,8 +18,8 @@ def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your e
             ) -> None:
     """Your cells beside the published ones of the same task and split, each difference paired by
     episode seed (exact McNemar); refuses cells run under another protocol, naming the fields."""
-    from ..compare import CompareError, compare as run_compare, to_markdown as compare_markdown
-    from ..significance import PairingError
+    from ..results.compare import CompareError, compare as run_compare, to_markdown as compare_markdown
+    from ..results.significance import PairingError
 
     try:
         table = run_compare(runs, against, tuple(m.strip() for m in methods.split(",")) if methods else None)
@@ -30,7 +30,7 @@ def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your e
 
 
 def _paper_values_or_fail(runs: Path, warnings: list[str], stale: dict | None = None):
-    from ..report import ReportError, paper_values
+    from ..results.table import ReportError, paper_values
 
     try:
         return paper_values(runs, warnings, stale)
@@ -56,10 +56,10 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                              "column, paired by episode seed (exact McNemar)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from ..report import ReportError, results_table, to_markdown
+    from ..results.table import ReportError, results_table, to_markdown
 
     if by_hidden:
-        from ..hidden_breakdown import BreakdownError, breakdown_report
+        from ..results.by_hidden import BreakdownError, breakdown_report
         from ..results import ResultsFolderError
 
         try:
@@ -69,7 +69,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
         return _echo_and_write(md, out, md + "\n")
     warnings: list[str] = []
     if significance:
-        from ..report_formats import significance_markdown
+        from ..results.formats import significance_markdown
 
         values = _paper_values_or_fail(runs, warnings)
         if values.success.isna().all().all():
@@ -84,7 +84,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
     for folder, why in stale.items():
         warnings.append(f"{folder} is stale ({why}); marked † in the table")
     if publish is not None:
-        from ..report_formats import publish as write_tables
+        from ..results.formats import publish as write_tables
 
         values = _paper_values_or_fail(runs, warnings, stale)
         if values.success.isna().all().all():

@@ -18,8 +18,8 @@ import pytest
 
 from a3d_bench.eval.benchmark import BenchmarkConfig, cell_state, parse_methods, run_benchmark, stale_folders
 from a3d_bench.faults import KILL_AFTER_ENV
-from a3d_bench.report import COLUMNS, paper_values
-from a3d_bench.report_formats import TABLE_FILES, publish, success_markdown
+from a3d_bench.results.table import COLUMNS, paper_values
+from a3d_bench.results.formats import TABLE_FILES, publish, success_markdown
 from a3d_bench.tasks.config import ConfigError
 
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
@@ -100,7 +100,7 @@ def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(be
     assert run_benchmark(other, progress=False)["state"].tolist() == ["done"]
     kept = list((out / ".replaced").glob("screw-train-random-*/summary.json"))
     assert len(kept) == 1 and kept[0].read_text() == before, "the replaced cell is kept, not deleted"
-    from a3d_bench.report import load_summaries
+    from a3d_bench.results.table import load_summaries
     from a3d_bench.results import load_many
 
     assert len(load_summaries(out)) == 1, "the table reads the fresh cell only"
@@ -143,7 +143,7 @@ def test_revisions_count_per_task_and_do_not_split_a_methods_row(bench, monkeypa
     """The heuristic is at revision 2 on pick-up and 1 elsewhere: cells at their task's current
     revision share the method's row key; a cell of an older revision does not."""
     from a3d_bench.methods.random import RandomSupport
-    from a3d_bench.report import config_key
+    from a3d_bench.results.table import config_key
     from a3d_bench.tasks import ENV_CLASSES
 
     screw = json.loads((bench[0] / "screw-train-random" / "config.json").read_text())

@@ -100,7 +100,7 @@ def test_report_paper_layout_writes_not_run_for_missing_cells(tmp_path):
 
 
 def test_a_methods_shipped_checkpoint_per_task_is_one_config():
-    from a3d_bench.report import config_key
+    from a3d_bench.results.table import config_key
 
     def cfg(task, ckpt):
         return {"identity": {"eval": {"task": task}, "task_config": {},

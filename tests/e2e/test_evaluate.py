@@ -15,7 +15,7 @@ from a3d_bench.cli import app
 from a3d_bench.eval.protocol import run_episode
 from a3d_bench.eval.runner import EvalConfig, evaluate, make_env
 from a3d_bench.methods import make_method
-from a3d_bench.report import results_table
+from a3d_bench.results.table import results_table
 
 RERUN = Path(sys.executable).with_name("rerun")
 

@@ -11,7 +11,7 @@ import pytest
 LIGHT = ["a3d_bench", "a3d_bench.cli", "a3d_bench.tasks", "a3d_bench.tasks.support",
          "a3d_bench.tasks.observation", "a3d_bench.data.samples", "a3d_bench.data.store",
          "a3d_bench.models.config", "a3d_bench.training.train", "a3d_bench.training.dp3_train",
-         "a3d_bench.report", "a3d_bench.methods", "a3d_bench.tasks.defaults", "a3d_bench.compare"]
+         "a3d_bench.results.table", "a3d_bench.methods", "a3d_bench.tasks.defaults", "a3d_bench.results.compare"]
 
 
 def _loaded_after(statement: str, modules: list[str]) -> dict[str, bool]:

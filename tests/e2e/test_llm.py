@@ -240,6 +240,6 @@ def test_a_dead_endpoint_is_no_success_rate(tmp_path, monkeypatch):
     assert done.returncode == 2, done.stdout[-1500:] + done.stderr[-1500:]
     assert url in done.stderr and "http_error" in done.stderr and "no success rate" in done.stderr
     assert not (out / "summary.json").exists() and not list((out / "episodes").glob("*.json"))
-    from a3d_bench.report import results_table
+    from a3d_bench.results.table import results_table
 
     assert results_table(tmp_path).empty

@@ -58,7 +58,7 @@ def test_unfinished_or_foreign_folders_are_clear_errors(tmp_path):
 
 
 def test_report_keeps_configs_apart_and_skips_foreign_summaries(tmp_path):
-    from a3d_bench.report import results_table
+    from a3d_bench.results.table import results_table
 
     root = tmp_path / "runs"
     evaluate(EvalConfig("push", "none", "train", episodes=1, rounds=1), out=root / "a", progress=False)
@@ -84,7 +84,7 @@ def test_success_per_hidden_parameter_bins_every_episode(two_runs):
     from typer.testing import CliRunner
 
     from a3d_bench.cli import app
-    from a3d_bench.hidden_breakdown import BreakdownError, breakdown, to_markdown
+    from a3d_bench.results.by_hidden import BreakdownError, breakdown, to_markdown
 
     episodes, _ = results.load_many(two_runs)
     table = breakdown(episodes, "push", bins=3)
@@ -134,7 +134,7 @@ def test_two_runs_of_one_cell_are_never_chosen_between_by_folder_name(tmp_path):
     """Issue 40 item 2: runs of one method and cell on other seeds or episode counts are two rows,
     with a warning naming the fields; two folders of the very same cell (config and seeds) are refused,
     naming both, in the table and in the paper's layout alike."""
-    from a3d_bench.report import ReportError, paper_values, results_table
+    from a3d_bench.results.table import ReportError, paper_values, results_table
 
     root = tmp_path / "runs"
     evaluate(EvalConfig("push", "none", "train", episodes=2, rounds=1, seed=0), out=root / "z-seed0", progress=False)

@@ -13,16 +13,15 @@ ROOT = Path(__file__).resolve().parents[2] / "a3d_bench"
 
 # bottom to top; "__init__" is the package root (its version constants)
 LAYERS = [
-    {"__init__", "atomic", "digest", "environment", "errors", "faults", "geometry", "point_sampling", "results",
-     "seeds"},
-    {"torch_device", "parts", "operation_frame", "significance", "viz"},
-    {"sim", "compare"},
+    {"__init__", "atomic", "digest", "environment", "errors", "faults", "geometry", "point_sampling", "seeds"},
+    {"torch_device", "parts", "operation_frame", "viz"},
+    {"sim"},
     {"tasks"},
     {"data", "llm"},
     {"models", "envs"},
     {"methods", "doctor"},
-    {"scale", "report", "training"},
-    {"eval", "hidden_breakdown", "report_formats"},
+    {"scale", "results", "training"},
+    {"eval"},
     {"workflows"},
     {"cli"},
 ]

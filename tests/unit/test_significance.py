@@ -1,4 +1,4 @@
-"""How sure the table is (significance.py, report.comparisons): Wilson intervals against their
+"""How sure the table is (results/significance.py, results/table.comparisons): Wilson intervals against their
 closed form, the exact McNemar test against hand-computed binomial tails, pairing by episode seed,
 and the published comparison on the committed v0.3 cells."""
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from a3d_bench.significance import PairingError, exact_mcnemar, paired_comparison, wilson_interval
+from a3d_bench.results.significance import PairingError, exact_mcnemar, paired_comparison, wilson_interval
 
 CELLS = Path(__file__).resolve().parents[2] / "leaderboard" / "v0.3" / "cells"
 
@@ -47,7 +47,7 @@ def test_pairs_are_matched_by_seed_not_by_row_order():
 
 
 def test_the_committed_table_compares_a3d_paired_by_seed():
-    from a3d_bench.report import comparisons, paper_values
+    from a3d_bench.results.table import comparisons, paper_values
 
     values = paper_values(CELLS)
     comp = comparisons(values)

@@ -8,7 +8,7 @@ method and split: the episodes, the success and the first-attempt success (%), a
 points won after the first attempt (success - first-attempt success): where adaptation helps.
 
     from a3d_bench import results
-    from a3d_bench.hidden_breakdown import breakdown, to_markdown
+    from a3d_bench.results.by_hidden import breakdown, to_markdown
     episodes, _ = results.load_many("leaderboard/v0.3/cells")
     print(to_markdown(breakdown(episodes, "push")))
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .report import METHOD_ORDER
+from ..methods.registry import METHOD_ORDER
 
 
 class BreakdownError(ValueError):
@@ -38,8 +38,8 @@ def _bin_of(param, values: np.ndarray, bins: int) -> tuple[np.ndarray, list[str]
 def breakdown(episodes: pd.DataFrame, task: str, bins: int = 3) -> pd.DataFrame:
     """One row per (parameter, bin, method, split) of `task`'s episodes (results.load_many's table):
     episodes, success, first_attempt_success and gain in %. Bins without episodes are left out."""
-    from .tasks import TASKS
-    from .tasks.defaults import TASK_DEFAULTS
+    from ..tasks import TASKS
+    from ..tasks.defaults import TASK_DEFAULTS
 
     if task not in TASKS:
         raise BreakdownError(f"unknown task {task!r}; valid: {', '.join(TASKS)}")
@@ -97,9 +97,9 @@ def to_markdown(table: pd.DataFrame) -> str:
 def breakdown_report(runs, bins: int = 3) -> str:
     """`report --by-hidden`: one Markdown section per task present under `runs` (results folders),
     in the registry's task order."""
-    from . import results
-    from .tasks.registration import TASKS
+    from . import load_many
+    from ..tasks.registration import TASKS
 
-    episodes, _ = results.load_many(runs)
+    episodes, _ = load_many(runs)
     present = [t for t in TASKS if t in set(episodes["task"])]
     return "\n\n".join(f"## {t}\n\n{to_markdown(breakdown(episodes, t, bins))}" for t in present)

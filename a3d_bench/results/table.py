@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from .methods.registry import METHOD_ORDER, PAPER_ROWS  # noqa: F401  (the table's rows; read from here too)
-from .results import flatten, stored_files
-from .tasks.registration import TASKS
+from ..methods.registry import METHOD_ORDER, PAPER_ROWS  # noqa: F401  (the table's rows; read from here too)
+from . import flatten, stored_files
+from ..tasks.registration import TASKS
 
 TASK_ORDER = list(TASKS)  # the table's columns: the registry's order
 NOT_RUN = "not run"
@@ -24,7 +24,7 @@ def config_key(config: dict) -> dict:
     defaults (a `--set`), the method config, the versions and the protocol's sample (episodes per
     round, rounds, base seed: two runs on other seeds are two measurements, never one cell chosen by
     folder name)."""
-    from .tasks.defaults import TASK_DEFAULTS
+    from ..tasks.defaults import TASK_DEFAULTS
 
     ident = config.get("identity", config)
     task = (ident.get("eval") or {}).get("task")
@@ -45,8 +45,8 @@ def _current_revision_as_default(method_config, method, task):
     its task's current revision reads "current", so that the count does not split the method into
     rows; an older one keeps its number, another experiment. A cell stored before revisions existed
     has none: methods.base.stored_revision reads it, as the stale check does."""
-    from .methods import registry
-    from .methods.base import stored_revision
+    from ..methods import registry
+    from ..methods.base import stored_revision
 
     if not isinstance(method_config, dict):
         return method_config

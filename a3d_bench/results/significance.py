@@ -71,6 +71,6 @@ def paired_comparison(a: pd.DataFrame, b: pd.DataFrame, key: str = "seed", outco
 
 
 def episodes_of(folder: str | Path) -> pd.DataFrame:
-    from .results import load
+    from . import load
 
     return load(folder)[0]

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .results import stored_files
+from . import stored_files
 from .significance import episodes_of, paired_comparison, wilson_interval
 
 # what must agree for two cells to be compared (keys of config.json's identity; eval.* flattened)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .report import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
+from .table import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
 
 TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md",
                "significance.md")
@@ -190,7 +190,7 @@ def success_figure(values: PaperValues, path: Path) -> Path:
 
 def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
     """(rival row, column) pairs whose paired difference from A3D is not significant at 5 %."""
-    from .report import comparisons
+    from .table import comparisons
 
     comp = comparisons(values)
     return set() if comp.empty else {(r, c) for r, c, sig in zip(comp["rival"], comp["column"], comp["significant"])
@@ -200,7 +200,7 @@ def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
 def significance_markdown(values: PaperValues) -> str:
     """Every cell's 95 % Wilson interval, then A3D against the heuristic and DP3 per column, paired
     by episode seed (exact McNemar)."""
-    from .report import cell_intervals, comparisons
+    from .table import cell_intervals, comparisons
     from .significance import ALPHA
 
     iv = cell_intervals(values)

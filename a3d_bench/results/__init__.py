@@ -10,6 +10,10 @@
 real list columns (`m` 12 floats, `p_sp`, `direction`, `p_op` 3, `rotation_matrix` 9; in the CSVs
 they are JSON strings). Folders written before the Parquet files existed are read from their CSVs
 with those columns parsed back into lists.
+
+The rest of the package reads these results: table.py (the paper-style table, `report`),
+formats.py (what `report --publish` writes), significance.py (Wilson intervals, paired exact
+McNemar), by_hidden.py (`report --by-hidden`), compare.py (`a3d-bench compare`).
 """
 from __future__ import annotations
 
