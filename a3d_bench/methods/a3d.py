@@ -22,15 +22,13 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..seeds import method_episode_seed
-from ..digest import sha256_file
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
-from .base import Decision, SupportMethod, protocol_action, protocol_rotations
+from .base import Decision, protocol_action, protocol_rotations
+from .checkpointed import CHECKPOINT_DIR, CheckpointedMethod
 from .registry import register_method
 from .start_pose import start_pose_clear
 
-CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
 # the v0.3 checkpoints trained before the operation frame (world-frame inputs), kept measurable as
 # the `a3d-world-frame` row: what the frame is worth
 WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
@@ -41,42 +39,28 @@ def default_checkpoint(task: str, folder: Path = CHECKPOINT_DIR) -> Path:
 
 
 @register_method("a3d")
-class A3DSupport(SupportMethod):
+class A3DSupport(CheckpointedMethod):
     name = "a3d"
     arg_ranges = {"top_k": (1, None), "proposals": (1, None)}
     use_topk = True
     use_context = True
-    checkpoint_dir = CHECKPOINT_DIR  # where the shipped checkpoint of each task lies
+    checkpoint_prefix, label, train_command = "a3d", "A3D", "a3d-bench train"
     # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1])
     revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
                  proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True):
-        self.checkpoint = checkpoint
+        super().__init__(checkpoint, seed)
         self.start_check = bool(start_check)
         self.allow_other_benchmark = bool(allow_other_benchmark)
-        self.seed = int(seed)
         self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
-        self.model = None
-        self.meta: dict = {}
-        self.task = None
-        self.checkpoint_sha256: str | None = None
-        self.generator = torch.Generator().manual_seed(self.seed)
 
-    def bind(self, task: str) -> None:
-        from ..models.checkpoint import CheckpointError, load_model
+    def load(self, path: Path, task: str):
+        from ..models.checkpoint import load_model
 
-        path = Path(self.checkpoint) if self.checkpoint else default_checkpoint(task, self.checkpoint_dir)
-        if not path.is_file():
-            shipped = sorted(p.name for p in self.checkpoint_dir.glob("a3d-*.pt"))
-            raise CheckpointError(f"no A3D checkpoint for task {task!r} at {path}; shipped: "
-                                    f"{', '.join(shipped) or 'none'}; train one with `a3d-bench train` and pass "
-                                    f"--method-arg checkpoint=PATH")
-        self.model, self.meta = load_model(path, task=task, allow_other_benchmark=self.allow_other_benchmark)
-        fuse_batchnorm(self.model)  # exact in eval mode: each Linear -> BatchNorm pair becomes one Linear
-        self.task = task
-        self.path = path
-        self.checkpoint_sha256 = sha256_file(path)
+        model, meta = load_model(path, task=task, allow_other_benchmark=self.allow_other_benchmark)
+        fuse_batchnorm(model)  # exact in eval mode: each Linear -> BatchNorm pair becomes one Linear
+        return model, meta
 
     @classmethod
     def from_model(cls, model, meta: dict | None = None, **kwargs) -> "A3DSupport":
@@ -87,13 +71,8 @@ class A3DSupport(SupportMethod):
         m.model, m.task, m.meta = model, model.cfg.task, dict(meta or {})
         return m
 
-    def reset(self, episode_seed: int) -> None:
-        self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
-
     def act(self, obs, context, env=None) -> Decision:
-        if self.model is None or self.task != obs.task:
-            self.bind(obs.task)
-        cfg = self.model.cfg
+        cfg = self.bound_to(obs.task)
         x = observation_inputs(obs, context, cfg)
         out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
                                 use_context=self.use_context, generator=self.generator)
@@ -134,7 +113,7 @@ class A3DSupport(SupportMethod):
         return aff[base][nn_idx].clamp(0, 1).numpy()
 
     def config(self) -> dict:
-        c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
+        c = {**self.checkpoint_config(),
              "top_k": self.top_k or (self.model.cfg.top_k if self.model else None),
              "proposals": self.proposals or (self.model.cfg.proposals if self.model else None),
              "use_topk": self.use_topk, "use_context": self.use_context, "start_check": self.start_check}

@@ -14,48 +14,31 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import torch
 
-from ..seeds import method_episode_seed
-from ..digest import sha256_file
 from ..models.dp3 import action_to_world, policy_inputs
-from .a3d import CHECKPOINT_DIR
-from .base import Decision, SupportMethod, protocol_action
+from .base import Decision, protocol_action
+from .checkpointed import CheckpointedMethod
 from .registry import register_method
 
 
 @register_method("dp3")
-class DP3Support(SupportMethod):
+class DP3Support(CheckpointedMethod):
     name = "dp3"
+    checkpoint_prefix, label, train_command = "dp3", "DP3", "a3d-bench train --method dp3"
     arg_ranges = {"steps": (1, 1000)}
     revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, steps: int | None = None):
-        self.checkpoint, self.seed = checkpoint, int(seed)
+        super().__init__(checkpoint, seed)
         self.steps = int(steps) if steps else None
-        self.model, self.meta, self.task = None, {}, None
-        self.checkpoint_sha256: str | None = None
-        self.generator = torch.Generator().manual_seed(self.seed)
 
-    def bind(self, task: str) -> None:
-        from ..models.checkpoint import CheckpointError
+    def load(self, path: Path, task: str):
         from ..models.checkpoint import load_dp3
 
-        path = Path(self.checkpoint) if self.checkpoint else CHECKPOINT_DIR / f"dp3-{task}.pt"
-        if not path.is_file():
-            raise CheckpointError(f"no DP3 checkpoint for task {task!r} at {path}; train one with "
-                                  f"`a3d-bench train --method dp3` and pass --method-arg checkpoint=PATH")
-        self.model, self.meta = load_dp3(path, task)
-        self.task, self.path = task, path
-        self.checkpoint_sha256 = sha256_file(path)
-
-    def reset(self, episode_seed: int) -> None:
-        self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
+        return load_dp3(path, task)
 
     def act(self, obs, context, env=None) -> Decision:
-        if self.model is None or self.task != obs.task:
-            self.bind(obs.task)
-        cfg = self.model.cfg
+        cfg = self.bound_to(obs.task)
         base = obs.base_points[None, :cfg.n_points, :3].astype(np.float32)
         xyz, state, frame = policy_inputs(cfg, base, np.asarray(obs.p_op)[None], np.asarray(obs.tool_grasp)[None])
         a = self.model.sample(xyz, state, self.generator, self.steps).numpy().astype(np.float64)
@@ -70,7 +53,7 @@ class DP3Support(SupportMethod):
         return Decision(protocol_action(obs, cloud[i], d), candidates=np.asarray([cloud[i]], dtype=np.float64))
 
     def config(self) -> dict:
-        c = {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed,
+        c = {**self.checkpoint_config(),
              "steps": self.steps or (self.model.cfg.inference_steps if self.model else None)}
         if self.checkpoint_sha256:
             c["checkpoint_sha256"] = self.checkpoint_sha256

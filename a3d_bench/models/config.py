@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, fields, replace
 
-from ..errors import ConfigError  # noqa: F401  (raised here; imported from here by callers)
+from ..errors import ConfigError, reject_unknown_keys  # noqa: F401  (ConfigError: imported from here by callers)
 from ..tasks.registration import TASKS as TASK_ENV_IDS
 from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
 
@@ -115,10 +115,7 @@ class A3DConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> "A3DConfig":
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(d) - known)
-        if unknown:
-            raise ConfigError(f"unknown A3D config key(s) {unknown}; valid: {sorted(known)}")
+        reject_unknown_keys(d, {f.name for f in fields(cls)}, "A3D config key(s)")
         d = dict(d)
         if "sa" in d:
             d["sa"] = tuple(s if isinstance(s, SALevel) else SALevel(s["npoint"], s["radius"], s["nsample"],

@@ -31,7 +31,7 @@ from torch import nn
 import numpy as np
 
 from .. import torch_device as draws
-from ..errors import ConfigError
+from ..errors import ConfigError, reject_unknown_keys
 from ..operation_frame import from_frame, grasp_in_frame, operation_yaw, to_frame
 
 ACTION_DIM = 6
@@ -78,10 +78,7 @@ class DP3Config:
 
     @classmethod
     def from_dict(cls, d: dict) -> "DP3Config":
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(d) - names)
-        if unknown:
-            raise DP3ConfigError(f"unknown DP3Config key(s) {unknown}; valid: {sorted(names)}")
+        reject_unknown_keys(d, {f.name for f in fields(cls)}, "DP3Config key(s)", DP3ConfigError)
         return cls(**d)
 
     @property

@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
 
-from ..errors import ConfigError  # noqa: F401  (raised here; imported from here by callers)
+from ..errors import ConfigError, reject_unknown_keys  # noqa: F401  (ConfigError: imported from here by callers)
 
 TOOL_ARM_MODES = ("posed", "parked")
 
@@ -111,9 +111,7 @@ class TaskConfig:
                 raise ConfigError(f"TaskConfig.{f.name} must be {want}, got {v!r}")
 
     def with_(self, **changes) -> "TaskConfig":
-        unknown = sorted(set(changes) - set(asdict(self)))
-        if unknown:
-            raise ConfigError(f"unknown TaskConfig field(s) {unknown}; valid: {sorted(asdict(self))}")
+        reject_unknown_keys(changes, asdict(self), "TaskConfig field(s)")
         return replace(self, **changes)
 
     def to_dict(self) -> dict:

@@ -1,0 +1,69 @@
+"""What every checkpoint-backed support method (A3D and its ablations, DP3) shares: where its
+checkpoint of a task lies (`checkpoint_dir / PREFIX-TASK.pt`, or `--method-arg checkpoint=PATH`),
+loading it once in `bind` with an error naming what is shipped and how to train one, binding on
+first use or on another task, the episode's random generator seeded from (seed, episode seed),
+and the provenance its config reports (the file and its sha256)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+
+from ..digest import sha256_file
+from ..seeds import method_episode_seed
+from .base import SupportMethod
+
+CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+
+
+class CheckpointedMethod(SupportMethod):
+    """A method whose weights are one checkpoint per task; a subclass sets `checkpoint_prefix`,
+    `label` and `train_command` and implements `load(path, task) -> (model, meta)`."""
+
+    checkpoint_dir = CHECKPOINT_DIR  # where the shipped checkpoint of each task lies
+    checkpoint_prefix = ""  # the shipped file of task T is checkpoint_dir / f"{checkpoint_prefix}-{T}.pt"
+    label = ""  # the method's name in messages ("A3D", "DP3")
+    train_command = ""  # how to make a checkpoint, for the missing-checkpoint error
+
+    def __init__(self, checkpoint: str | None = None, seed: int = 0):
+        self.checkpoint = checkpoint
+        self.seed = int(seed)
+        self.model = None
+        self.meta: dict = {}
+        self.task = None
+        self.checkpoint_sha256: str | None = None
+        self.generator = torch.Generator().manual_seed(self.seed)
+
+    def load(self, path: Path, task: str):
+        """(model, checkpoint metadata) read from `path` for `task`; raises CheckpointError."""
+        raise NotImplementedError
+
+    def default_checkpoint(self, task: str) -> Path:
+        return self.checkpoint_dir / f"{self.checkpoint_prefix}-{task}.pt"
+
+    def bind(self, task: str) -> None:
+        from ..models.checkpoint import CheckpointError
+
+        path = Path(self.checkpoint) if self.checkpoint else self.default_checkpoint(task)
+        if not path.is_file():
+            shipped = sorted(p.name for p in self.checkpoint_dir.glob(f"{self.checkpoint_prefix}-*.pt"))
+            raise CheckpointError(f"no {self.label} checkpoint for task {task!r} at {path}; shipped: "
+                                  f"{', '.join(shipped) or 'none'}; train one with `{self.train_command}` and "
+                                  f"pass --method-arg checkpoint=PATH")
+        self.model, self.meta = self.load(path, task)
+        self.task = task
+        self.path = path
+        self.checkpoint_sha256 = sha256_file(path)
+
+    def reset(self, episode_seed: int) -> None:
+        self.generator = torch.Generator().manual_seed(method_episode_seed(self.seed, episode_seed))
+
+    def bound_to(self, task: str):
+        """The model's config, after binding to `task` if this method is not bound to it yet."""
+        if self.model is None or self.task != task:
+            self.bind(task)
+        return self.model.cfg
+
+    def checkpoint_config(self) -> dict:
+        """The file the weights came from and the seed (the first keys of the method's config)."""
+        return {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed}
