@@ -86,6 +86,19 @@ def world_motion(raw0, raw1) -> np.ndarray:
     return np.concatenate([raw1[:3] - raw0[:3], quat_difference_rotvec(raw1[3:7], raw0[3:7])])
 
 
+def tilt_direction(rotvec) -> np.ndarray:
+    """(2,) the horizontal direction the up-axis leans toward after rotating by `rotvec` (world
+    axis-angle, e.g. an attempt's motion[3:6]): the side of an object that went down; zero if none."""
+    rv = np.asarray(rotvec, dtype=np.float64)
+    th = float(np.linalg.norm(rv))
+    if th < 1e-9:
+        return np.zeros(2)
+    k = rv / th
+    z = np.array([0.0, 0.0, 1.0])
+    up = z * math.cos(th) + np.cross(k, z) * math.sin(th) + k * (k @ z) * (1.0 - math.cos(th))  # Rodrigues
+    return up[:2]
+
+
 def rotation_angle_deg(R) -> float:
     c = (np.trace(np.asarray(R)) - 1) / 2
     return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))

@@ -3,7 +3,8 @@
 # with the face sampler (docs/design.md "The face sampler"), seed 0, version 4.0.0:
 #   random 0.4, side 0.2, face 0.2, heuristic 0.2 (the rest); push and pull keep the random
 #   source's 75 deg tilt of their 3.1.0 data, screw its 30 deg.
-# pickup is generated after the hidden-load issue (#38) changes that task.
+# pickup (benchmark 0.4, after the hidden-load issue #38): the same weights; the face sampler's
+#   pick-up face is the rim band all around (near-side and far-side grasps), random tilt as 3.2.0's.
 # Rerunning resumes each dataset where it stopped (the chunks already written are kept) and ends
 # with the same sha256 whatever was interrupted.
 # Usage: bash scripts/generate_frame_datasets.sh [WORKERS] [TASK ...]
@@ -17,8 +18,8 @@ mkdir -p runs/logs
 for task in $TASKS; do
   case "$task" in
     push|pull) tilt=(--random-max-tilt 75.0) ;;
-    screw) tilt=() ;;
-    *) echo "no frame-issue recipe for task $task (valid: push pull screw)" >&2; exit 2 ;;
+    screw|pickup) tilt=() ;;
+    *) echo "no frame-issue recipe for task $task (valid: push pull screw pickup)" >&2; exit 2 ;;
   esac
   echo "== $(date -u +%FT%TZ) $task 4.0.0" >> runs/logs/generate-frame.log
   .venv/bin/a3d-bench generate --task "$task" --split train --samples 10000 --sampler hybrid \

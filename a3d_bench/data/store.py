@@ -15,7 +15,7 @@ import h5py
 import numpy as np
 
 from ..atomic import atomic_path, write_text
-from .. import BENCHMARK_VERSION, __version__, benchmark_of
+from .. import __version__, benchmark_of, benchmark_version
 from ..digest import sha256_file
 from ..environment import package_versions
 from ..parts.catalog import Catalog
@@ -56,7 +56,7 @@ def finalize(cfg, chunk_dir: Path) -> Path:
         f.attrs["schema_version"] = SCHEMA_VERSION
         f.attrs["config"] = json.dumps(cfg.identity(), sort_keys=True)
         f.attrs["code_version"] = __version__
-        f.attrs["benchmark_version"] = BENCHMARK_VERSION
+        f.attrs["benchmark_version"] = benchmark_version(cfg.task)
         catalog = Catalog.load()
         f.attrs["catalog_version"] = catalog.catalog_version
         f.attrs["catalog_digest"] = catalog.task_digest(cfg.task)

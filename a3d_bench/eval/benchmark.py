@@ -29,7 +29,7 @@ from pathlib import Path
 import pandas as pd
 from tqdm.auto import tqdm
 
-from .. import BENCHMARK_VERSION
+from .. import benchmark_version
 from ..methods import list_methods
 from ..methods.registry import PAPER_ROWS, method_revision
 from ..methods.base import stored_revision
@@ -146,7 +146,7 @@ def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
     method = make_method(cell.method, **cfg.method_kwargs.get(cell.method, {}))
     method.bind(cell.task)
     ident = {"task_config": TASK_DEFAULTS[cell.task].config.to_dict(), "method_config": method.identity(cell.task),
-             "benchmark_version": BENCHMARK_VERSION}
+             "benchmark_version": benchmark_version(cell.task)}
     return json.loads(json.dumps(ident, default=str))
 
 
@@ -160,6 +160,11 @@ def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = Non
         stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
     except (OSError, ValueError, KeyError):
         return None
+    if "benchmark_version" in keys and stored.get("benchmark_version") not in (None, benchmark_version(cell.task)):
+        # told without building the method: a cell of another version of its task is another
+        # experiment even where its method cannot run now (a checkpoint of the old version)
+        return (f"made with another config: benchmark_version: stored {stored['benchmark_version']}, "
+                f"now {benchmark_version(cell.task)}")
     identities = {} if identities is None else identities
     key = (cell.method, cell.task)
     if key not in identities:

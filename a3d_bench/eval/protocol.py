@@ -69,6 +69,14 @@ def episode_seed(base_seed: int, round_index: int, episode_index: int) -> int:
 def run_episode(env, method: SupportMethod, seed: int) -> EpisodeRecord:
     """Run one episode; a method that raises or returns garbage costs a failed attempt, never a crash."""
     u = env.unwrapped
+    observe_final, u.observe_final = u.observe_final, False  # the last observation is never read
+    try:
+        return _run_episode(env, u, method, seed)
+    finally:
+        u.observe_final = observe_final
+
+
+def _run_episode(env, u, method: SupportMethod, seed: int) -> EpisodeRecord:
     obs, info = env.reset(seed=seed)
     method.reset(seed)
     privileged = u.privileged()  # labels only: never in what the method sees (nor in `info`)

@@ -21,7 +21,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from ..tasks.make import make_env  # noqa: F401  (re-exported: callers import it from here too)
-from .. import BENCHMARK_VERSION, __version__
+from .. import __version__, benchmark_version
 from ..environment import package_versions
 from ..faults import unit_written
 from ..results import write_tables
@@ -180,7 +180,7 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.identity(cfg.task),
                     "catalog_version": u.catalog.catalog_version,
                     "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
-                    "benchmark_version": BENCHMARK_VERSION}
+                    "benchmark_version": benchmark_version(cfg.task)}
         source = method_source(cfg.method)
         if source:  # a method from outside the package: its import path, distribution and version
             identity["method_source"] = source

@@ -1,9 +1,11 @@
 """`oracle`: tries many candidate supports from the saved simulator state and executes the best.
 
 Candidates: `n_random` random supports, the heuristic's top points with jittered
-directions, and `n_spread` points spread over the base (the cloud's farthest-point prefix), each
+directions, `n_spread` points spread over the base (the cloud's farthest-point prefix), each
 approached along its normal raised to 45 deg: blocks from every side (rims, faces, both turning
-senses), which random draws reach only by luck. Each is simulated from a snapshot of the env and scored by its reward (ties:
+senses), which random draws reach only by luck; and, on pick-up, `n_rim` grasps from above spread
+around the rim (the top 10 % of the cloud in its farthest-point order): where the hidden load sits
+decides which rim point lifts level, and the other candidates cluster on the far side. Each is simulated from a snapshot of the env and scored by its reward (ties:
 smaller base motion). The headroom ceiling of the benchmark, and later a data source.
 """
 from __future__ import annotations
@@ -11,20 +13,37 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Decision, SupportMethod, protocol_action
-from .heuristic import heuristic_scores, tilt_up
+from .heuristic import UP, heuristic_scores, tilt_up
 from .random import perturb_direction
 from .registry import register_method
+
+
+def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.ndarray:
+    """(N,) bool: the top 10 % of the cloud (by height) that lies on its outline seen from above,
+    i.e. within `keep` of the farthest top point from the centroid in its angular sector: a rim
+    a hand can pinch, not the middle of a closed lid."""
+    z = xyz[:, 2]
+    top = z >= z.min() + 0.9 * (z.max() - z.min())
+    rel = xyz[:, :2] - xyz[top, :2].mean(axis=0)
+    r = np.linalg.norm(rel, axis=1)
+    sector = ((np.arctan2(rel[:, 1], rel[:, 0]) + np.pi) / (2 * np.pi) * sectors).astype(int) % sectors
+    far = np.zeros(sectors)
+    np.maximum.at(far, sector[top], r[top])
+    return top & (r >= keep * far[sector])
 
 
 @register_method("oracle", privileged=True)
 class OracleSupport(SupportMethod):
     name = "oracle"
-    arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None)}
+    arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None), "n_rim": (0, None)}
     needs_env = True
-    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
+    # pick-up 2: the fingers open across the wall (protocol_action); 3: the rim candidates
+    revisions = {"pickup": 3}
 
-    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16):
+    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16,
+                 n_rim: int = 24):
         self.seed, self.n_random, self.n_heuristic, self.n_spread = seed, n_random, n_heuristic, n_spread
+        self.n_rim = n_rim
         self.rng = np.random.default_rng(seed)
 
     def reset(self, episode_seed: int) -> None:
@@ -44,6 +63,9 @@ class OracleSupport(SupportMethod):
         spread = pts[: self.n_spread]  # the cloud is in farthest-point order: a prefix is spread out
         for p, d in zip(spread[:, :3], tilt_up(spread[:, 3:6], 45.0)):
             out.append(protocol_action(obs, p, d))
+        if obs.task == "pickup" and self.n_rim:
+            rim = pts[rim_outline(pts[:, :3])][: self.n_rim]  # still in farthest-point order: spread out
+            out.extend(protocol_action(obs, p, UP) for p in rim[:, :3])
         return out
 
     def act(self, obs, context, env=None) -> Decision:
@@ -71,4 +93,10 @@ class OracleSupport(SupportMethod):
 
     def config(self) -> dict:
         return {"seed": self.seed, "n_random": self.n_random, "n_heuristic": self.n_heuristic,
-                "n_spread": self.n_spread}
+                "n_spread": self.n_spread, "n_rim": self.n_rim}
+
+    def identity(self, task: str) -> dict:
+        ident = super().identity(task)
+        if task != "pickup":  # n_rim acts on pick-up only: the other tasks' stored cells stay current
+            ident.pop("n_rim")
+        return ident

@@ -20,8 +20,8 @@ class BlindOracleSupport(OracleSupport):
     needs_env = True
 
     def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16,
-                 n_draws: int = 4):
-        super().__init__(seed, n_random, n_heuristic, n_spread)
+                 n_rim: int = 24, n_draws: int = 4):
+        super().__init__(seed, n_random, n_heuristic, n_spread, n_rim)
         self.n_draws = n_draws
 
     def _prepare(self, env) -> None:

@@ -73,22 +73,29 @@ def checkpoint_benchmark(ck: dict) -> str | None:
     return ds.get("benchmark_version") or benchmark_of(ds.get("code_version"))
 
 
+def check_benchmark(path, trained_on: str | None, task: str, escape: str | None = None) -> None:
+    """Raise CheckpointError unless data of `task`'s current benchmark version trained it."""
+    from .. import benchmark_version
+
+    now = benchmark_version(task)
+    if trained_on != now:
+        raise CheckpointError(f"checkpoint {path} was trained on {task} data of benchmark version "
+                              f"{trained_on or 'unknown (before 0.3)'}, and {task} is benchmark {now} now (other "
+                              f"physics or hidden parameters): retrain it on a dataset generated with this version"
+                              + (f", or pass {escape}" if escape else ""))
+
+
 def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = None,
                allow_other_benchmark: bool = False) -> tuple[A3DModel, dict]:
     """The trained model (eval mode) and its checkpoint metadata; raises CheckpointError naming a
     task, architecture, catalog or benchmark-version mismatch. Inference-only keys (top_k,
     proposals) may differ. `allow_other_benchmark` runs a model trained on another benchmark
     version's data anyway (the result is then not a benchmark number; the method config says so)."""
-    from .. import BENCHMARK_VERSION
-
     ck = read_checkpoint(path)
-    trained_on = checkpoint_benchmark(ck)
-    if trained_on != BENCHMARK_VERSION and not allow_other_benchmark:
-        raise CheckpointError(f"checkpoint {path} was trained on data of benchmark version {trained_on or 'unknown (before 0.3)'}, "
-                              f"this is benchmark {BENCHMARK_VERSION} (other physics and hidden parameters): retrain "
-                              f"it on a dataset generated with this version, or pass "
-                              f"--method-arg allow_other_benchmark=true to run it anyway (not a benchmark result)")
     cfg = A3DConfig.from_dict(upgraded_model_config(ck["model_config"]))
+    if not allow_other_benchmark:
+        check_benchmark(path, checkpoint_benchmark(ck), cfg.task,
+                        "--method-arg allow_other_benchmark=true to run it anyway (not a benchmark result)")
     if task is not None and cfg.task != task:
         raise CheckpointError(f"checkpoint {path} was trained for task {cfg.task!r}, not {task!r}; "
                               f"train one with a {task} dataset (a3d-bench train --dataset ...)")
@@ -125,6 +132,11 @@ def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
     mcfg = DP3Config.from_dict({**DP3_PRE_OPERATION_FRAME, **ck["model_config"]})
     if task is not None and mcfg.task != task:
         raise CheckpointError(f"{path} was trained for task {mcfg.task!r}, not {task!r}")
+    ds = ck.get("dataset", {})
+    from .. import benchmark_of
+
+    check_benchmark(path, ck.get("benchmark_version") or ds.get("benchmark_version")
+                    or benchmark_of(ds.get("code_version")), mcfg.task)
     model = DP3Policy(mcfg)
     model.load_state_dict(ck["model"])
     return model.eval(), ck

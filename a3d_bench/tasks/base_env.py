@@ -75,6 +75,9 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
     task_category = ""
     default_config = TaskConfig()
     default_op_speed = 1.0
+    # render the observation after an episode's last attempt (Gymnasium's step always returns one;
+    # the protocol's runner, which never reads it, turns this off: eval/protocol.py)
+    observe_final = True
 
     def __init__(self, *args, split: str = "train", config: TaskConfig | None = None,
                  catalog: Catalog | None = None, assemblies: list[str] | None = None, **kwargs):
@@ -350,6 +353,9 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         self._grasp_with_tool()
         self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
         info = self._info(result)
+        if self.episode_done and not self.observe_final:
+            info["observation_skipped"] = True  # nothing reads it: 4 renders and a fusion saved
+            return None, result.reward, True, False, info
         try:
             obs = self.observe()
         except PartNotVisible as e:  # the attempt threw a part out of every camera: the episode ends
@@ -404,4 +410,8 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         return self._cached_obs[1]
 
     def _score(self, res: AttemptResult, start: np.ndarray) -> AttemptResult:
-        return score_attempt(res, start, self.base_pose(), self.progress / self.goal_amount(), self.cfg)
+        return score_attempt(res, start, self._scored_end_pose(), self.progress / self.goal_amount(), self.cfg)
+
+    def _scored_end_pose(self) -> np.ndarray:
+        """The base pose an attempt's motion m is measured to (pick-up: at the end of the lift)."""
+        return self.base_pose()

@@ -12,6 +12,8 @@ from .config import TaskConfig
 from .hidden import BASE_HIDDEN, HiddenParam
 
 PICKUP_FINGERS_OPEN = 0.04  # m: the support approaches a rim with open fingers and closes them on it
+LOAD_MASS = (2.0, 4.0)      # kg: pick-up's hidden load (benchmark 0.4)
+LOAD_OFFSET = (0.3, 0.9)    # where it sits, as a fraction of the object's half-extent
 
 
 @dataclass(frozen=True)
@@ -41,9 +43,13 @@ TASK_DEFAULTS: dict[str, TaskDefaults] = {
     "pull": TaskDefaults(RAIL_CONFIG, RAIL_PRIOR),
     "pickup": TaskDefaults(
         TaskConfig(support_preload=2.0, max_rotation=8.0, max_translation=0.03, yaw_range=180.0), (
-            HiddenParam("com_offset", 0.0, 0.0, 0.9, doc="horizontal centre-of-mass shift / half-extent"),
-            HiddenParam("com_angle", 0.0, 0.0, 360.0, doc="direction of the shift (deg, base frame)"),
-            HiddenParam("mass_scale", 1.0, 1.0, 2.5, doc="the object's mass and inertia / the catalog's (a load)"),
+            # benchmark 0.4: a load heavy enough that the lift turns about the line between the two
+            # grasps unless that line passes near it (calibration: docs/history/results-v0.4.md)
+            HiddenParam("load_mass", 0.0, LOAD_MASS[0], LOAD_MASS[1], nominal_off_prior=True,
+                        doc="the load's mass (kg; nominal: no load)"),
+            HiddenParam("load_offset", 0.0, LOAD_OFFSET[0], LOAD_OFFSET[1], nominal_off_prior=True,
+                        doc="how far from the centre the load sits / the half-extent"),
+            HiddenParam("load_angle", 0.0, 0.0, 360.0, doc="its direction (deg, base frame)"),
             BASE_HIDDEN[1],
         ), fingers_radial=True, finger_start=PICKUP_FINGERS_OPEN),
 }

@@ -28,7 +28,11 @@ class HiddenConfigError(ConfigError):
 
 @dataclass(frozen=True)
 class HiddenParam:
-    """One hidden quantity: uniform on [lo, hi], or one of `choices` with equal probability."""
+    """One hidden quantity: uniform on [lo, hi], or one of `choices` with equal probability.
+
+    `nominal` is its value when nothing is hidden (`hidden="none"`); it lies in the prior's range
+    unless `nominal_off_prior` says the prior never draws it (pick-up's load: hidden="none" is the
+    object with no load, while every benchmark episode carries one)."""
 
     name: str
     nominal: float
@@ -36,13 +40,16 @@ class HiddenParam:
     hi: float | None = None
     choices: tuple[float, ...] = ()
     doc: str = ""
+    nominal_off_prior: bool = False
 
     def __post_init__(self):
         if self.choices:
-            if self.nominal not in self.choices:
+            if self.nominal not in self.choices and not self.nominal_off_prior:
                 raise ValueError(f"hidden {self.name}: nominal {self.nominal} not in {self.choices}")
-        elif not (self.lo is not None and self.hi is not None and self.lo <= self.nominal <= self.hi):
-            raise ValueError(f"hidden {self.name}: needs lo <= nominal <= hi or choices")
+        elif self.lo is None or self.hi is None or self.lo > self.hi:
+            raise ValueError(f"hidden {self.name}: needs lo <= hi or choices")
+        elif not self.lo <= self.nominal <= self.hi and not self.nominal_off_prior:
+            raise ValueError(f"hidden {self.name}: needs lo <= nominal <= hi (or nominal_off_prior=True)")
 
     def draw(self, rng: np.random.Generator) -> float:
         if self.choices:

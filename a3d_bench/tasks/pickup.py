@@ -1,17 +1,25 @@
-"""`A3D-PickUp-v2`: the tool grasps one side of an object and lifts; the support gripper must grasp
+"""`A3D-PickUp-v3`: the tool grasps one side of an object and lifts; the support gripper must grasp
 another point and lift with it so the object rises level.
 
-Hidden (benchmark v0.3, per episode, never observed; docs/protocol.md): a load inside the object:
-  com_offset  its centre of mass moved horizontally by this fraction of the half-extent,
-  com_angle   in this direction (deg, base frame), so a two-point lift tilts toward a side the
-              cloud does not show unless the support is on the load's side of the tool's grasp;
-  mass_scale  the object's mass (and inertia); friction_scale  the object's and the table's friction.
+Hidden (benchmark 0.4, per episode, never observed; docs/protocol.md): a load inside the object,
+  load_mass    its mass (kg),
+  load_offset  how far from the centre it sits (fraction of the half-extent),
+  load_angle   in which direction (deg, base frame);
+  friction_scale  the object's and the table's friction.
+The pinch of the support's fingers holds little torsion about the finger axis, so the object, held
+at two points, turns about the line between them unless that line passes near the load: where the
+load sits decides where the support must grasp (the far side of the tool's grasp only when the
+load lies on that diameter), and a failed lift tilts toward the load's side of the grasp line.
+The attempt's motion m is measured at the end of the lift, net of the tool's rise (the back-off
+puts the object down level): the tilt is what a method's interaction context sees.
 
 The tool's grasp is idealised as a ball joint (translations locked, rotations free) at the
 coupling anchor, driven up at `op_speed` m/s by `amount` m. The support gripper approaches with
 open fingers, closes them on the object (real finger contact and friction) and follows the
 same lift. Alone, the object swings about the tool's grasp and tilts past the threshold.
 Motion is judged relative to the lift: horizontal drift of the object's centre and its tilt.
+
+Success: the object rises by the lift (12 cm at 0.1 m/s) within 3 cm of drift and 8 deg of tilt.
 """
 from __future__ import annotations
 
@@ -38,14 +46,22 @@ class PickUpEnv(A3DSupportEnv):
     support_finger_start = TASK_DEFAULTS["pickup"].finger_start  # open fingers, closed on the object
     support_fingers_radial = TASK_DEFAULTS["pickup"].fingers_radial  # a rim grasp: one finger inside the wall
     hidden_prior = TASK_DEFAULTS["pickup"].hidden_prior
-
     def _apply_task_hidden(self, hidden: dict) -> None:
+        """The load as a point mass at its place, at the empty object's centre-of-mass height: the
+        body's mass becomes m + L and its centre of mass the two's weighted mean; the inertia is the
+        empty object's scaled by (m + L) / m (an approximation: the lift's torque about the grasp
+        line, L g times the load's distance from it, is exact; only how fast it tilts is not)."""
         lo, hi = self.catalog.part(self.active.spec.base_part).bounds()
         half = (hi - lo)[:2] / 2
-        a = np.deg2rad(hidden["com_angle"])
-        shift = hidden["com_offset"] * np.array([half[0] * np.cos(a), half[1] * np.sin(a), 0.0])
-        nominal = self._nominal_mass[2]
-        rigid_component(self.active.base).cmass_local_pose = sapien.Pose(p=(nominal.p + shift).tolist(), q=nominal.q)
+        a = np.deg2rad(hidden["load_angle"])
+        place = hidden["load_offset"] * np.array([half[0] * np.cos(a), half[1] * np.sin(a), 0.0])
+        mass, inertia, nominal = self._nominal_mass
+        load = hidden["load_mass"]
+        body = rigid_component(self.active.base)
+        body.mass = mass + load
+        body.inertia = inertia * (mass + load) / mass
+        com = np.asarray(nominal.p) + place * load / (mass + load)
+        body.cmass_local_pose = sapien.Pose(p=com.tolist(), q=nominal.q)
 
     def _load_task_objects(self):
         b = self.scene.create_actor_builder()
@@ -54,6 +70,7 @@ class PickUpEnv(A3DSupportEnv):
         self.anchor = b.build_kinematic("tool_anchor")
         self._tool_joint = None
         self._lifting = False
+        self._lift_end_pose = None
 
     def operation_direction(self) -> np.ndarray:
         return np.array([0.0, 0.0, 1.0])
@@ -81,6 +98,7 @@ class PickUpEnv(A3DSupportEnv):
         return (lo + hi) / 2
 
     def _init_operation(self):
+        self._lift_end_pose = None
         self._release_tool()
         self.anchor.set_pose(sapien.Pose(p=[0, -3.0, 1.0]))
 
@@ -130,6 +148,15 @@ class PickUpEnv(A3DSupportEnv):
         set_kinematic_target(self.anchor, self._anchor_pose)
         if self._support_active:
             self._set_gripper_targets(self._support_targets(self._lift)[:6], CLOSED)
+
+    def _end_operation(self):
+        # the scored end pose: where the lift left the object, net of the tool's rise, so that a
+        # failed lift's tilt is in the attempt's motion (the back-off puts the object down level)
+        b = self.base_pose()
+        self._lift_end_pose = np.r_[b[:3] - np.array([0.0, 0.0, self._lift]), b[3:]]
+
+    def _scored_end_pose(self) -> np.ndarray:
+        return self._lift_end_pose if self._lift_end_pose is not None else self.base_pose()
 
     def _measure_progress(self) -> float:
         return max(0.0, self._centre_z() - self._start_centre_z)

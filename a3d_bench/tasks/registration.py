@@ -11,7 +11,7 @@ TASKS: dict[str, str] = {
     "screw": "A3D-Screw-v2",
     "push": "A3D-Push-v2",
     "pull": "A3D-Pull-v2",
-    "pickup": "A3D-PickUp-v2",
+    "pickup": "A3D-PickUp-v3",
 }
 
 

@@ -23,7 +23,7 @@ import torch
 from tqdm.auto import tqdm
 
 from ..seeds import dp3_batch_seed
-from .. import BENCHMARK_VERSION
+from .. import benchmark_version
 from ..data.schema import DatasetError
 from ..faults import unit_written
 from ..models.dp3 import DP3Config, DP3Policy, action_to_frame, policy_inputs
@@ -171,7 +171,7 @@ def _dataset_record(ident: dict) -> dict:
 def _record(mcfg, cfg, ident, n) -> dict:
     """What both the resumable last.pt and the final model.pt say about the run."""
     return {"kind": KIND, "model_config": mcfg.to_dict(), "train_config": asdict(cfg),
-            "dataset": _dataset_record(ident), "examples": n, "benchmark_version": BENCHMARK_VERSION}
+            "dataset": _dataset_record(ident), "examples": n, "benchmark_version": benchmark_version(mcfg.task)}
 
 
 def _save(path, model, ema, mcfg, cfg, ident, step, history, opt, sched, n) -> None:

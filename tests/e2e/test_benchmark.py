@@ -107,6 +107,29 @@ def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(be
     assert load_many(out)[0]["run"].unique().tolist() == ["screw-train-random"]
 
 
+def test_a_cell_of_another_version_of_its_task_is_stale_even_if_its_method_cannot_run(bench, tmp_path,
+                                                                                        no_llm_endpoint):
+    """The stored benchmark version is told without building the method: a cell of an older
+    version of its task (pick-up 0.3 under 0.4, its checkpoint refused) is stale, not left as
+    current because nothing could be compared with it."""
+    import shutil
+
+    out = tmp_path / "b"
+    shutil.copytree(bench[0] / "screw-train-random", out / "screw-train-random")
+    config = out / "screw-train-random" / "config.json"
+    stored = json.loads(config.read_text())
+    stored["identity"]["benchmark_version"] = "0.2"
+    config.write_text(json.dumps(stored))
+    cfg = BenchmarkConfig(str(out), ("random",), ("screw",), ("train",), 2, 2, workers=1)
+    df = run_benchmark(cfg, progress=False)
+    assert df["state"].tolist() == ["stale"] and "benchmark_version: stored 0.2, now 0.3" in df["reason"][0]
+    # a method that cannot be built here (no LLM endpoint): still judged by its version
+    shutil.copytree(out / "screw-train-random", out / "screw-train-llm")
+    stored["identity"]["eval"]["method"] = "llm"
+    (out / "screw-train-llm" / "config.json").write_text(json.dumps(stored))
+    assert "benchmark_version: stored 0.2" in stale_folders(out)[str(out / "screw-train-llm")]
+
+
 def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatch):
     """A method whose behaviour changed without a config key (a fixed bug) bumps its revision for
     the task: a cell stored before, including one stored before revisions existed, reads stale."""

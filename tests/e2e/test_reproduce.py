@@ -26,7 +26,7 @@ def test_a_cell_reproduces_and_a_changed_episode_is_found(tmp_path):
 
 
 # one committed cell per method row and per task (and both splits): the published table's guard
-PUBLISHED_SAMPLE = ("screw-train-random", "push-test-heuristic", "pull-train-dp3", "pickup-test-a3d",
+PUBLISHED_SAMPLE = ("screw-train-random", "push-test-heuristic", "pull-train-dp3", "pickup-test-heuristic",
                     "push-train-a3d-no-topk", "pull-test-a3d-no-adapt", "screw-test-a3d")
 
 

@@ -14,8 +14,8 @@ from a3d_bench.tasks.hidden import draw_hidden
 
 
 @pytest.mark.parametrize("task", sorted(TASKS))
-def test_v2_ids_pass_the_gymnasium_checker(task):
-    assert TASKS[task].endswith("-v2")
+def test_the_current_ids_pass_the_gymnasium_checker(task):
+    assert TASKS[task].endswith("-v3" if task == "pickup" else "-v2")  # pick-up: benchmark 0.4
     env = make_env(task, "train", {"max_attempts": 1})
     try:
         check_env(env.unwrapped, skip_render_check=True)

@@ -30,3 +30,13 @@ def test_rotation_error_is_the_rotation_vector_of_the_relative_rotation():
     same = (1.0, 0.0, 0.0, 0.0)
     assert np.allclose(quat_difference_rotvec(same, same), 0.0)
     assert np.allclose(quat_difference_rotvec(same, (-1.0, 0.0, 0.0, 0.0)), 0.0), "q and -q are one rotation"
+
+
+def test_tilt_direction_is_the_side_that_went_down():
+    from a3d_bench.geometry import tilt_direction
+
+    # turning about +x by a small positive angle lifts +y and lowers -y: the up-axis leans to -y
+    d = tilt_direction([0.1, 0.0, 0.0])
+    assert d[1] < 0 and abs(d[0]) < 1e-12 and np.isclose(np.linalg.norm(d), np.sin(0.1))
+    assert np.allclose(tilt_direction([0.0, 0.0, 0.5]), 0.0)  # a pure yaw tilts nothing
+    assert np.allclose(tilt_direction([0.0, 0.0, 0.0]), 0.0)
