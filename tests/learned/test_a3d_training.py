@@ -342,14 +342,19 @@ def test_shipped_checkpoint_matches_its_card(task):
     assert card["task"] == task and card["file"] == path.name
     assert path.stat().st_size < 50e6
     assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
-    model, ck = load_model(path, task=task)  # trained on benchmark 0.3 data: loads as is
+    from a3d_bench import benchmark_version
+
+    # pick-up is benchmark 0.4 since issue 38 and its A3D is not retrained yet: it loads only on request
+    other = card["benchmark_version"] != benchmark_version(task)
+    assert other == (task == "pickup")
+    model, ck = load_model(path, task=task, allow_other_benchmark=other)
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
     manifest = json.loads((Path(__file__).parents[2] / "datasets" / card["dataset"]["name"] /
                            card["dataset"]["version"] / "manifest.json").read_text())
     assert manifest["sha256"] == card["dataset"]["sha256"], "the card names the committed dataset manifest"
     assert manifest["config"]["task"] == task
     assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
-    m = make_method("a3d")
+    m = make_method("a3d", allow_other_benchmark=other)
     m.bind(task)
     assert m.config()["trained_on_benchmark"] == "0.3" == card["benchmark_version"]
     assert m.config()["checkpoint_sha256"] == card["sha256"], "a stored cell names the checkpoint's content"

@@ -145,6 +145,7 @@ def test_shipped_dp3_checkpoints_match_their_cards():
     import hashlib
     import json
 
+    from a3d_bench import benchmark_version
     from a3d_bench.methods.a3d import CHECKPOINT_DIR
 
     shipped = sorted(CHECKPOINT_DIR.glob("dp3-*.pt"))
@@ -153,7 +154,8 @@ def test_shipped_dp3_checkpoints_match_their_cards():
         card = json.loads(pt.with_suffix(".json").read_text())
         assert card["sha256"] == hashlib.sha256(pt.read_bytes()).hexdigest() and pt.stat().st_size < 20e6
         model, ck = load_dp3(pt, card["task"])
-        assert ck["dataset"]["sha256"] == card["dataset"]["sha256"] and ck["benchmark_version"] == "0.3"
+        assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
+        assert ck["benchmark_version"] == card["benchmark_version"] == benchmark_version(card["task"])
         assert ck["model_config"] == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
         # a card from before the operation frame names no frame: the checkpoint loads in the world's axes
         assert model.cfg == DP3Config.from_dict({**PRE_OPERATION_FRAME, **card["model_config"]})

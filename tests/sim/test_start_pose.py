@@ -93,7 +93,9 @@ def test_a3d_start_check_picks_only_startable_supports():
     for seed in range(1004, 1009):  # 1006 and 1007: the unchecked first choice collides (measured)
         obs, _ = env.reset(seed=seed)
         for check in (True, False):
-            m = make_method("a3d", start_check=check)
+            # the pick-up 0.3 checkpoint on pick-up 0.4 scenes: their first observations are the same
+            # (the hidden load acts after the parts settle), and this tests the check, not a result
+            m = make_method("a3d", start_check=check, allow_other_benchmark=True)
             m.reset(seed)
             refused[check] += bool(u.start_pose_refusal(m.act(obs, []).action))
     env.close()
