@@ -33,6 +33,11 @@ def tilt_up(n: np.ndarray, elevation_deg: float) -> np.ndarray:
     return out
 
 
+def top_of_cloud(z: np.ndarray) -> np.ndarray:
+    """(N,) bool: the points in the top 10 % of the cloud's height (pick-up's rim band)."""
+    return z >= z.min() + 0.9 * (z.max() - z.min())
+
+
 def tool_motion_axis(obs) -> np.ndarray:
     """The operation's axis as the tool knows it (operation_frame.tool_motion_axes): screw: the leg
     axis (sign unknown: the thread's hand is hidden); push / pull: the direction the tool moves the
@@ -59,8 +64,7 @@ def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
         score = np.where(facing > 0.8, xyz[:, 2] - 0.5 * lateral, -np.inf)
         dirs = tilt_up(nrm, 45.0)
     elif obs.task == "pickup":
-        z = xyz[:, 2]
-        top = z >= z.min() + 0.9 * (z.max() - z.min())
+        top = top_of_cloud(xyz[:, 2])
         far = np.linalg.norm(rel[:, :2], axis=1)
         score = np.where(top, far, -np.inf)
         dirs[:] = UP

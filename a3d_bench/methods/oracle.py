@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Decision, SupportMethod, protocol_action
-from .heuristic import UP, heuristic_scores, tilt_up
+from .heuristic import UP, heuristic_scores, tilt_up, top_of_cloud
 from .random import perturb_direction
 from .registry import register_method
 
@@ -22,8 +22,7 @@ def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.nda
     """(N,) bool: the top 10 % of the cloud (by height) that lies on its outline seen from above,
     i.e. within `keep` of the farthest top point from the centroid in its angular sector: a rim
     a hand can pinch, not the middle of a closed lid."""
-    z = xyz[:, 2]
-    top = z >= z.min() + 0.9 * (z.max() - z.min())
+    top = top_of_cloud(xyz[:, 2])
     rel = xyz[:, :2] - xyz[top, :2].mean(axis=0)
     r = np.linalg.norm(rel, axis=1)
     sector = ((np.arctan2(rel[:, 1], rel[:, 0]) + np.pi) / (2 * np.pi) * sectors).astype(int) % sectors

@@ -66,11 +66,12 @@ def upgraded_model_config(d: dict) -> dict:
 
 
 def checkpoint_benchmark(ck: dict) -> str | None:
-    """The benchmark version of the data a checkpoint was trained on (None: unknown)."""
+    """The benchmark version of the data a checkpoint was trained on (None: unknown): its own record
+    (DP3's), else its dataset's, else the one its dataset's code version implemented."""
     from .. import benchmark_of
 
     ds = ck.get("dataset", {})
-    return ds.get("benchmark_version") or benchmark_of(ds.get("code_version"))
+    return ck.get("benchmark_version") or ds.get("benchmark_version") or benchmark_of(ds.get("code_version"))
 
 
 def check_benchmark(path, trained_on: str | None, task: str, escape: str | None = None) -> None:
@@ -132,11 +133,7 @@ def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
     mcfg = DP3Config.from_dict({**DP3_PRE_OPERATION_FRAME, **ck["model_config"]})
     if task is not None and mcfg.task != task:
         raise CheckpointError(f"{path} was trained for task {mcfg.task!r}, not {task!r}")
-    ds = ck.get("dataset", {})
-    from .. import benchmark_of
-
-    check_benchmark(path, ck.get("benchmark_version") or ds.get("benchmark_version")
-                    or benchmark_of(ds.get("code_version")), mcfg.task)
+    check_benchmark(path, checkpoint_benchmark(ck), mcfg.task)
     model = DP3Policy(mcfg)
     model.load_state_dict(ck["model"])
     return model.eval(), ck

@@ -46,6 +46,7 @@ class PickUpEnv(A3DSupportEnv):
     support_finger_start = TASK_DEFAULTS["pickup"].finger_start  # open fingers, closed on the object
     support_fingers_radial = TASK_DEFAULTS["pickup"].fingers_radial  # a rim grasp: one finger inside the wall
     hidden_prior = TASK_DEFAULTS["pickup"].hidden_prior
+
     def _apply_task_hidden(self, hidden: dict) -> None:
         """The load as a point mass at its place, at the empty object's centre-of-mass height: the
         body's mass becomes m + L and its centre of mass the two's weighted mean; the inertia is the
