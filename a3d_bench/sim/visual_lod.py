@@ -32,11 +32,28 @@ def _decimated(vertices: np.ndarray, triangles: np.ndarray, keep: float) -> tupl
     return np.asarray(v, dtype=np.float32), np.asarray(f, dtype=np.uint32)
 
 
+def _decimated_pieces(shape, keep: float) -> list[tuple[int, int, object]]:
+    """(triangles before, after, decimated shape) for each part of a triangle-mesh render shape."""
+    pieces = []
+    for part in shape.parts:
+        tri = np.asarray(part.triangles)
+        v, f = _decimated(np.asarray(part.vertices), tri, keep)
+        normals = trimesh.Trimesh(v, f, process=False).vertex_normals.astype(np.float32)
+        piece = sapien.render.RenderShapeTriangleMesh(v, f, normals, np.zeros((len(v), 2), np.float32), part.material)
+        piece.local_pose = shape.local_pose
+        piece.set_scale(shape.scale)
+        pieces.append((len(tri), len(f), piece))
+    return pieces
+
+
 def simplify_visuals(links, keep: float = 0.1, cache: dict | None = None) -> tuple[int, int]:
     """Replace the render shapes of every link (ManiSkill Link wrappers) by decimated copies keeping
     about `keep` of their triangles. Returns the triangle counts (before, after). `cache` (a dict
-    owned by the caller) keeps the decimated arrays per (link, shape, part, keep), so a robot that
-    is rebuilt at every reset is decimated once (~0.2 s for the Panda)."""
+    owned by the caller) keeps the decimated shapes per (link, shape, keep), so a robot that is
+    rebuilt at every reset is decimated once (~0.2 s for the Panda) and later builds attach clones
+    of them (a clone shares the uploaded mesh, material, local pose and scale: microseconds).
+    A cached shape's parts are never read again: `shape.parts` copies the full-detail mesh
+    (~29 ms per reset for the two robots, measured)."""
     if not 0.0 < keep <= 1.0:
         raise ValueError(f"keep must be in (0, 1], got {keep}")
     before = after = 0
@@ -52,25 +69,16 @@ def simplify_visuals(links, keep: float = 0.1, cache: dict | None = None) -> tup
                 if not isinstance(shape, sapien.render.RenderShapeTriangleMesh):
                     new.attach(shape.clone())
                     continue
-                for pi, part in enumerate(shape.parts):
-                    key = (link.name, si, pi, keep)
-                    if cache is None or key not in cache:
-                        tri = np.asarray(part.triangles)
-                        v, f = _decimated(np.asarray(part.vertices), tri, keep)
-                        normals = trimesh.Trimesh(v, f, process=False).vertex_normals.astype(np.float32)
-                        entry = (len(tri), v, f, normals)
-                        if cache is not None:
-                            cache[key] = entry
-                    else:
-                        entry = cache[key]
-                    n_before, v, f, normals = entry
+                key = (link.name, si, keep)
+                pieces = cache.get(key) if cache is not None else None
+                if pieces is None:
+                    pieces = _decimated_pieces(shape, keep)
+                    if cache is not None:
+                        cache[key] = pieces
+                for n_before, n_after, piece in pieces:
                     before += n_before
-                    after += len(f)
-                    piece = sapien.render.RenderShapeTriangleMesh(v, f, normals, np.zeros((len(v), 2), np.float32),
-                                                                 part.material)
-                    piece.local_pose = shape.local_pose
-                    piece.set_scale(shape.scale)
-                    new.attach(piece)
+                    after += n_after
+                    new.attach(piece.clone())
             entity.remove_component(old)
             entity.add_component(new)
     return before, after

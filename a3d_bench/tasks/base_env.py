@@ -39,6 +39,7 @@ from ..geometry import pose_to_mat, quat_to_mat
 from ..parts.catalog import Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import actor_pose, build_part, build_table
+from ..sim.robot_builders import install_cached_urdf_loader
 from ..sim.unscored_env import UnscoredEnv
 from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
@@ -107,6 +108,7 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         # episodes before it (a reused PhysX scene carries solver state across episodes)
         kwargs.setdefault("reconfiguration_freq", 1)
         self._visual_cache: dict = {}  # decimated robot meshes and the arm's kinematic model, once per env
+        self._robot_builders: dict = {}  # the robots' parsed URDF builders, once per env (sim/robot_builders.py)
         kwargs.setdefault("obs_mode", "none")
         kwargs.setdefault("sim_backend", "physx_cpu")
         self.SUPPORTED_ROBOTS = [("panda", support)]  # this instance's support-gripper class
@@ -168,6 +170,8 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         super()._clear()  # the full clean-up, garbage collection included
 
     def _load_agent(self, options: dict):
+        # the robots' URDF/SRDF are parsed once per env; every rebuilt scene reuses the builders
+        install_cached_urdf_loader(self.scene, self._robot_builders)
         super()._load_agent(options, [TOOL_BASE, GRIPPER_PARK])
 
     def _load_scene(self, options: dict):

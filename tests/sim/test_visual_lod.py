@@ -48,6 +48,21 @@ def test_decimated_arm_keeps_its_shape_with_a_tenth_of_the_triangles():
         assert np.abs(stock[name][1] - light[name][1]).max() < 0.005, name  # the same extent within 5 mm
 
 
+def test_a_rebuilt_arm_gets_the_same_decimated_meshes_from_the_cache():
+    env = make_env("push", "train")
+    try:
+        env.reset(seed=0)
+        first = link_meshes(env.unwrapped.tool.robot)
+        env.reset(seed=1)  # a new scene: the robot is rebuilt and its visuals are cached clones
+        again = link_meshes(env.unwrapped.tool.robot)
+    finally:
+        env.close()
+    assert first.keys() == again.keys()
+    for name in first:
+        assert first[name][0] == again[name][0], name
+        assert np.array_equal(first[name][1], again[name][1]), name
+
+
 @pytest.mark.parametrize("bad", [0.0, -0.5, 1.5])
 def test_bad_mesh_detail_is_a_clear_error(bad):
     with pytest.raises(ConfigError, match="robot_mesh_detail"):

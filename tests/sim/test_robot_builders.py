@@ -1,0 +1,57 @@
+"""The robots' URDF builders are parsed once per env and reused by every rebuilt scene
+(sim/robot_builders.py): the parse happens once, and an episode built from reused builders is
+bit-identical to one whose robots were parsed afresh."""
+from __future__ import annotations
+
+import numpy as np
+
+import a3d_bench.tasks.base_env as base_env
+from a3d_bench.eval.protocol import run_episode
+from a3d_bench.eval.runner import make_env
+from a3d_bench.methods import make_method
+from mani_skill.utils.building.urdf_loader import URDFLoader
+
+
+def record(env, seed: int) -> dict:
+    rec = run_episode(env, make_method("random", seed=3), seed)
+    return {"rows": [{k: v for k, v in a.row().items() if k != "method_time"} for a in rec.attempts],
+            "clouds": [a.observation.points.copy() for a in rec.attempts]}
+
+
+def test_robots_are_parsed_once_per_env(monkeypatch):
+    parses = []
+    parse = URDFLoader.parse
+
+    def counted(self, *args, **kwargs):
+        parses.append(args[0])
+        return parse(self, *args, **kwargs)
+
+    monkeypatch.setattr(URDFLoader, "parse", counted)
+    env = make_env("screw", "train")
+    try:
+        built = len(parses)
+        assert built == 2, parses  # the tool arm and the support gripper
+        for seed in (1, 2, 3):
+            env.reset(seed=seed)
+        assert len(parses) == built, parses[built:]
+    finally:
+        env.close()
+
+
+def test_reused_builders_make_the_same_episode_as_a_fresh_parse(monkeypatch):
+    seeds = [4, 11]
+    env = make_env("push", "train")
+    try:
+        cached = [record(env, s) for s in seeds]
+    finally:
+        env.close()
+    monkeypatch.setattr(base_env, "install_cached_urdf_loader", lambda scene, cache: None)  # ManiSkill's loader
+    env = make_env("push", "train")
+    try:
+        assert not env.unwrapped._robot_builders
+        fresh = [record(env, s) for s in seeds]
+    finally:
+        env.close()
+    for a, b in zip(cached, fresh):
+        assert a["rows"] == b["rows"]
+        assert all(np.array_equal(x, y) for x, y in zip(a["clouds"], b["clouds"]))
