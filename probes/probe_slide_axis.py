@@ -1,0 +1,138 @@
+"""Does a method's first support block the slide? A probe of the operation-frame issue's sliding-door
+measure (docs/results.md, "the slide-axis measure"), read from stored benchmark cells.
+
+On a rail task the tool drags the operated part along its slide axis a (the operation's direction,
+`env.operation_direction()`, rebuilt here from each episode's seed: the cells store the support,
+not the axis), and the rail's friction drags the base the same way. A blocking hand stops that by
+pushing the base back: it must sit on the base's +a side and push along -a. An action's direction d
+points out of the base toward the gripper (the gripper starts off p_sp along d and approaches along
+-d), so the support blocks when d points along +a. The heuristic approaches 45 deg below the horizontal, so "d within 45 deg of
+the axis" in 3-D (the first definition) sits on its boundary and says little (41 of 116 heuristic
+first supports, 59-65 % of which succeed). This probe prints, per method, for the first attempts of
+the chosen furniture types:
+
+    axis_3d     share with d within 45 deg of +-a in 3-D (the first definition, unsigned)
+    blocking    share whose d, projected on the floor, is within 45 deg of +a (the hand pushes along -a)
+    success     first-attempt success overall, when blocking and when not
+    where       medians over the blocking supports, succeeded / failed: `depth` = how far p_sp lies
+                along a_h from the base cloud's centroid, as a fraction of the cloud's extent that
+                way (1 = on the +a face); `height` = p_sp's height over the base's top; `lateral` =
+                p_sp's horizontal distance across a from p_op, m
+
+Usage: python probes/probe_slide_axis.py [--cells leaderboard/v0.3/cells] [--task pull] [--split test]
+       [--methods heuristic,a3d,dp3] [--types cabinet,wardrobe]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import pandas as pd
+
+from a3d_bench.results import stored_files
+
+COS45 = float(np.cos(np.deg2rad(45.0)))
+
+
+def first_attempts(cells: str, task: str, split: str, method: str) -> pd.DataFrame:
+    cell = f"{cells}/{task}-{split}-{method}"
+    files = stored_files(cell, "attempts.parquet")
+    if not files:
+        raise SystemExit(f"no attempts.parquet under {cell}: run `a3d-bench benchmark --methods {method} "
+                         f"--tasks {task}` first, or pass --cells")
+    df = pd.concat([pd.read_parquet(p) for p in files])
+    return df[df.attempt == 0]
+
+
+def slide_axes(task: str, split: str, seeds: dict[int, str]) -> dict[int, dict]:
+    """Per episode seed, from a reset of that seed: the operation's world direction `axis`, the base
+    cloud's centroid, its extent along the horizontal axis, its top, and p_op."""
+    from tqdm import tqdm
+
+    from a3d_bench.eval.runner import make_env
+
+    env = make_env(task, split)
+    u = env.unwrapped
+    out = {}
+    try:
+        for seed, assembly in tqdm(sorted(seeds.items()), desc="episodes", leave=False):
+            obs, _ = env.reset(seed=int(seed))
+            if u.active.spec.id != assembly:
+                raise SystemExit(f"seed {seed} rebuilt {u.active.spec.id}, the cell recorded {assembly}: "
+                                 "the cells are of another catalog or code revision")
+            a = np.asarray(u.operation_direction(), dtype=np.float64)
+            a_h = np.array([a[0], a[1], 0.0]) / np.linalg.norm(a[:2])
+            xyz = obs.base_points[:, :3].astype(np.float64)
+            c = xyz.mean(0)
+            out[seed] = {"axis": a, "centroid": c, "extent": float(((xyz - c) @ a_h).max()),
+                         "top": float(xyz[:, 2].max()), "p_op": np.asarray(obs.p_op, dtype=np.float64)}
+    finally:
+        env.close()
+    return out
+
+
+def measures(df: pd.DataFrame, episodes: dict[int, dict]) -> dict:
+    ok = df.direction.notna()
+    df = df[ok]
+    d = np.stack(df.direction.values).astype(np.float64)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    ep = [episodes[s] for s in df.episode_seed]
+    a = np.stack([e["axis"] for e in ep])
+    axis_3d = np.abs((d * a).sum(1)) >= COS45
+    h = d.copy()
+    h[:, 2] = 0.0
+    a_h = a.copy()
+    a_h[:, 2] = 0.0
+    a_h /= np.linalg.norm(a_h, axis=1, keepdims=True)
+    norm = np.linalg.norm(h, axis=1)
+    blocking = (norm > 1e-6) & ((h * a_h).sum(1) >= COS45 * np.maximum(norm, 1e-12))
+    success = df.success.to_numpy(bool)
+
+    def rate(k):
+        return round(float(success[k].mean()), 3) if k.any() else None
+
+    p = np.stack(df.p_sp.values).astype(np.float64)
+    rel = p - np.stack([e["centroid"] for e in ep])
+    depth = (rel * a_h).sum(1) / np.array([e["extent"] for e in ep])
+    height = p[:, 2] / np.array([e["top"] for e in ep])
+    to_op = p - np.stack([e["p_op"] for e in ep])
+    to_op[:, 2] = 0.0
+    lateral = np.linalg.norm(to_op - (to_op * a_h).sum(1, keepdims=True) * a_h, axis=1)
+
+    def where(k):
+        if not k.any():
+            return None
+        return {"n": int(k.sum()), "depth": round(float(np.median(depth[k])), 2),
+                "height": round(float(np.median(height[k])), 2), "lateral_m": round(float(np.median(lateral[k])), 3)}
+
+    return {"episodes": int(len(df)), "invalid": int((~ok).sum()),
+            "axis_3d": round(float(axis_3d.mean()), 3), "blocking": round(float(blocking.mean()), 3),
+            "success": rate(np.ones_like(success)), "success_blocking": rate(blocking),
+            "success_not_blocking": rate(~blocking), "blocking_episodes": int(blocking.sum()),
+            "where_blocking_succeeded": where(blocking & success), "where_blocking_failed": where(blocking & ~success)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cells", default="leaderboard/v0.3/cells")
+    ap.add_argument("--task", default="pull", choices=["push", "pull"])
+    ap.add_argument("--split", default="test")
+    ap.add_argument("--methods", default="heuristic,a3d,dp3")
+    ap.add_argument("--types", default="cabinet,wardrobe", help="furniture types to keep (comma list)")
+    args = ap.parse_args()
+    types = set(args.types.split(","))
+    cells = {m: first_attempts(args.cells, args.task, args.split, m) for m in args.methods.split(",")}
+    cells = {m: df[df.furniture_type.isin(types)] for m, df in cells.items()}
+    seeds: dict[int, str] = {}
+    for df in cells.values():
+        seeds.update(dict(zip(df.episode_seed.astype(int), df.assembly)))
+    if not seeds:
+        raise SystemExit(f"no first attempts on {sorted(types)} in these cells")
+    episodes = slide_axes(args.task, args.split, seeds)
+    print(json.dumps({"task": args.task, "split": args.split, "types": sorted(types),
+                      "methods": {m: measures(df, episodes) for m, df in cells.items()}}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
