@@ -56,16 +56,19 @@ def _current_revision_as_default(method_config, method, task):
 
 
 def _shipped_checkpoint_as_default(method_config, task):
-    """A learned method on its task's shipped checkpoint (assets/checkpoints/NAME-TASK.pt) is one
+    """A learned method on its task's shipped checkpoint (assets/checkpoints/[SET/]NAME-TASK.pt) is one
     config across tasks: each task has its own file, which must not split the method into rows
     (nor its per-task record: the dataset and the benchmark version of the task it was trained on)."""
     if not isinstance(method_config, dict) or not method_config.get("checkpoint"):
         return method_config
     path = Path(str(method_config["checkpoint"]))
-    if path.parent.name == "checkpoints" and path.parent.parent.name == "assets" and path.stem.endswith(f"-{task}"):
+    # assets/checkpoints/NAME-TASK.pt, or a shipped set's own folder (assets/checkpoints/world-frame/)
+    shelf = path.parent if path.parent.name == "checkpoints" else path.parent.parent
+    if shelf.name == "checkpoints" and shelf.parent.name == "assets" and path.stem.endswith(f"-{task}"):
         mc = {k: v for k, v in method_config.items() if k not in ("checkpoint", "checkpoint_sha256", "dataset",
                                                                     "trained_on_benchmark")}
-        mc["checkpoint"] = f"shipped ({path.stem[: -len(task) - 1]}-TASK.pt)"
+        where = "" if path.parent == shelf else f"{path.parent.name}/"
+        mc["checkpoint"] = f"shipped ({where}{path.stem[: -len(task) - 1]}-TASK.pt)"
         return mc
     return method_config
 

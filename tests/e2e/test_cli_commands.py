@@ -111,3 +111,7 @@ def test_a_methods_shipped_checkpoint_per_task_is_one_config():
     assert screw == push  # each task's own shipped file: one row in the table
     own = config_key(cfg("push", "/runs/my/model.pt"))
     assert own != push and own["method_config"]["checkpoint"] == "/runs/my/model.pt"
+    # a shipped set of its own (assets/checkpoints/world-frame/): one row too, apart from the main set
+    world = [config_key(cfg(t, f"/x/assets/checkpoints/world-frame/a3d-{t}.pt")) for t in ("screw", "push")]
+    assert world[0] == world[1] and world[0] != push
+    assert world[0]["method_config"]["checkpoint"] == "shipped (world-frame/a3d-TASK.pt)"

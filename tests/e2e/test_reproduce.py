@@ -47,3 +47,41 @@ def test_the_published_cells_reproduce_bit_for_bit():
         tasks.add(task)
     assert tasks == {"screw", "push", "pull", "pickup"}
     assert methods == {"random", "heuristic", "dp3", "a3d", "a3d-no-topk", "a3d-no-adapt"}
+
+
+def test_a_cell_is_adopted_only_by_a_method_that_makes_its_episodes(tmp_path):
+    """`adopt_cell`: the A3D screw cell (the world-frame checkpoint) is filed as a3d-world-frame's
+    after a bit-for-bit re-run, and is then not stale; a method with other settings is refused
+    before anything runs; a stored support that the method does not make is refused."""
+    import json
+    import shutil
+    from pathlib import Path
+
+    from a3d_bench.eval.benchmark import stale_folders
+    from a3d_bench.eval.reproduce import adopt_cell
+
+    published = Path(__file__).resolve().parents[2] / "leaderboard" / "v0.3" / "cells" / "screw-train-a3d"
+    cell = tmp_path / "stored" / "screw-train-a3d"
+    shutil.copytree(published, cell)
+    out = tmp_path / "cells"
+    r = adopt_cell(cell, "a3d-world-frame", out, episodes=1)
+    assert r["reproduces"] and r["adopted"], r
+    folder = out / "screw-train-a3d-world-frame"
+    config = json.loads((folder / "config.json").read_text())
+    assert config["identity"]["eval"]["method"] == "a3d-world-frame" and config["adopted"]["from"] == cell.name
+    assert json.loads((folder / "summary.json").read_text())["success_mean"] == \
+        json.loads((cell / "summary.json").read_text())["success_mean"]
+    assert stale_folders(out) == {}
+
+    refused = adopt_cell(cell, "a3d-no-adapt", out, episodes=1)
+    assert not refused["adopted"] and refused["episodes"] == 0 and "use_context" in refused["why"]
+
+    attempts = pd.read_parquet(cell / "attempts.parquet")
+    first = attempts.index[(attempts["round"] == 0) & (attempts["episode"] == 0) & (attempts["attempt"] == 0)][0]
+    p = list(attempts.at[first, "p_sp"])
+    p[0] += 1e-4  # as a cell whose first support lay 0.1 mm elsewhere
+    attempts.at[first, "p_sp"] = p
+    attempts.to_parquet(cell / "attempts.parquet")
+    shutil.rmtree(folder)
+    changed = adopt_cell(cell, "a3d-world-frame", out, episodes=1)
+    assert not changed["reproduces"] and not changed["adopted"] and not folder.exists()
