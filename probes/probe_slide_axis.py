@@ -30,19 +30,9 @@ import json
 import numpy as np
 import pandas as pd
 
-from a3d_bench.results import stored_files
+from probe_paired_supports import first_attempts  # the probes' folder is on the path when run as a script
 
 COS45 = float(np.cos(np.deg2rad(45.0)))
-
-
-def first_attempts(cells: str, task: str, split: str, method: str) -> pd.DataFrame:
-    cell = f"{cells}/{task}-{split}-{method}"
-    files = stored_files(cell, "attempts.parquet")
-    if not files:
-        raise SystemExit(f"no attempts.parquet under {cell}: run `a3d-bench benchmark --methods {method} "
-                         f"--tasks {task}` first, or pass --cells")
-    df = pd.concat([pd.read_parquet(p) for p in files])
-    return df[df.attempt == 0]
 
 
 def slide_axes(task: str, split: str, seeds: dict[int, str]) -> dict[int, dict]:
@@ -122,7 +112,7 @@ def main() -> None:
     ap.add_argument("--types", default="cabinet,wardrobe", help="furniture types to keep (comma list)")
     args = ap.parse_args()
     types = set(args.types.split(","))
-    cells = {m: first_attempts(args.cells, args.task, args.split, m) for m in args.methods.split(",")}
+    cells = {m: first_attempts(args.cells, args.task, args.split, m).reset_index() for m in args.methods.split(",")}
     cells = {m: df[df.furniture_type.isin(types)] for m, df in cells.items()}
     seeds: dict[int, str] = {}
     for df in cells.values():

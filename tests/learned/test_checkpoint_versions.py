@@ -16,8 +16,8 @@ CKPT = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
 def test_a_pickup_checkpoint_of_benchmark_03_refuses_and_says_how_to_go_on(tmp_path):
     with pytest.raises(CheckpointError, match=r"trained on pickup data of benchmark version 0\.3, and pickup is "
                                               r"benchmark 0\.4 now.*retrain.*allow_other_benchmark=true"):
-        load_model(CKPT / "a3d-pickup.pt", "pickup")
-    model, meta = load_model(CKPT / "a3d-pickup.pt", "pickup", allow_other_benchmark=True)
+        load_model(CKPT / "world-frame" / "a3d-pickup.pt", "pickup")
+    model, meta = load_model(CKPT / "world-frame" / "a3d-pickup.pt", "pickup", allow_other_benchmark=True)
     assert meta["model_config"]["task"] == "pickup"
     # DP3 pick-up is retrained on pick-up 0.4 and loads; the same weights stamped 0.3 refuse
     _, ck = load_dp3(CKPT / "dp3-pickup.pt", "pickup")

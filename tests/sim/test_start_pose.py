@@ -85,7 +85,7 @@ def test_start_pose_check_agrees_with_the_executor(task):
 
 
 def test_a3d_start_check_picks_only_startable_supports():
-    """With the check the shipped pick-up A3D's choices are never refused for their start pose;
+    """With the check the pick-up A3D's choices are never refused for their start pose;
     without it some are (the unseen containers, where the learned pick collides most)."""
     env = make_env("pickup", "test")
     u = env.unwrapped
@@ -93,9 +93,9 @@ def test_a3d_start_check_picks_only_startable_supports():
     for seed in range(1004, 1009):  # 1006 and 1007: the unchecked first choice collides (measured)
         obs, _ = env.reset(seed=seed)
         for check in (True, False):
-            # the pick-up 0.3 checkpoint on pick-up 0.4 scenes: their first observations are the same
-            # (the hidden load acts after the parts settle), and this tests the check, not a result
-            m = make_method("a3d", start_check=check, allow_other_benchmark=True)
+            # the pick-up 0.3 checkpoint (world frame) on pick-up 0.4 scenes: their first observations
+            # are the same (the hidden load acts after the parts settle), and this tests the check, not a result
+            m = make_method("a3d-world-frame", start_check=check, allow_other_benchmark=True)
             m.reset(seed)
             refused[check] += bool(u.start_pose_refusal(m.act(obs, []).action))
     env.close()
