@@ -344,19 +344,18 @@ def test_shipped_checkpoint_matches_its_card(task):
     assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
     from a3d_bench import benchmark_version
 
-    # pick-up is benchmark 0.4 since issue 38 and its A3D is not retrained yet: it loads only on request
-    other = card["benchmark_version"] != benchmark_version(task)
-    assert other == (task == "pickup")
-    model, ck = load_model(path, task=task, allow_other_benchmark=other)
+    # every shipped A3D is of its task's benchmark version (pick-up: retrained on pick-up 0.4 data)
+    assert card["benchmark_version"] == benchmark_version(task)
+    model, ck = load_model(path, task=task)
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
     manifest = json.loads((Path(__file__).parents[2] / "datasets" / card["dataset"]["name"] /
                            card["dataset"]["version"] / "manifest.json").read_text())
     assert manifest["sha256"] == card["dataset"]["sha256"], "the card names the committed dataset manifest"
     assert manifest["config"]["task"] == task
     assert A3DConfig.from_dict(ck["model_config"]) == A3DConfig.from_dict(card["model_config"])
-    m = make_method("a3d", allow_other_benchmark=other)
+    m = make_method("a3d")
     m.bind(task)
-    assert m.config()["trained_on_benchmark"] == "0.3" == card["benchmark_version"]
+    assert m.config()["trained_on_benchmark"] == benchmark_version(task) == card["benchmark_version"]
     assert m.config()["checkpoint_sha256"] == card["sha256"], "a stored cell names the checkpoint's content"
     assert not any(isinstance(mod, torch.nn.BatchNorm1d) for mod in m.model.modules()), "folded at load"
     assert m.model.cfg == model.cfg
