@@ -22,7 +22,11 @@ HERE = Path(__file__).resolve()
 def run(task: str, samples: int, workers: int) -> dict:
     """In the process whose a3d_bench is under test."""
     import a3d_bench
-    from a3d_bench.workflows.generate import GenerateConfig, generate
+    try:  # a revision from before the workflows package (issue 39) has it in data/; the editable
+        # install's finder would otherwise hand a worktree child this checkout's workflows module
+        from a3d_bench.data.generate import GenerateConfig, generate
+    except ImportError:
+        from a3d_bench.workflows.generate import GenerateConfig, generate
 
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
