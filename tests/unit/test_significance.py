@@ -59,7 +59,6 @@ def test_the_committed_table_compares_a3d_paired_by_seed():
     # screw: A3D's +52 points over the heuristic is far beyond chance; every column is compared to both rivals
     screw = comp[(comp["column"] == "screw") & (comp["rival"] == "heuristic")].iloc[0]
     assert screw["significant"] and screw["p_value"] < 1e-10
-    # every column with an A3D cell is compared to both rivals; pick-up 0.4 has none yet (its
-    # checkpoints were trained on pick-up 0.3 and refuse: "not run")
-    assert set(comp["column"]) == {"screw", "push", "pull", "screw*", "push*", "pull*"}
-    assert len(comp) == 12
+    # every column with an A3D cell (all eight: pick-up 0.4's A3D is retrained) is compared to both rivals
+    assert set(comp["column"]) == {"screw", "push", "pull", "pickup", "screw*", "push*", "pull*", "pickup*"}
+    assert len(comp) == 16
