@@ -47,16 +47,6 @@ PHASES = [  # (label, depth, owner, attribute): owner "env" = the task env class
 ]
 
 
-def _timed(clock: collections.Counter, label: str, f):
-    def wrapper(*args, **kwargs):
-        t = time.perf_counter()
-        try:
-            return f(*args, **kwargs)
-        finally:
-            clock[label] += time.perf_counter() - t
-    return wrapper
-
-
 def profile_task(task: str, trials: int, cprofile: int = 0) -> tuple[dict, str]:
     """({phase: mean seconds per trial}, cProfile text or "")."""
     import cProfile
@@ -70,21 +60,15 @@ def profile_task(task: str, trials: int, cprofile: int = 0) -> tuple[dict, str]:
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
     from a3d_bench.sim.tool_arm import ToolArm
+    from timers import patch, restore
 
     clock: collections.Counter = collections.Counter()
     env = make_env(task, "train")
     u = env.unwrapped
     cls = type(u)
     owners = {"env": cls, "tool_arm": ToolArm, "camera": Camera, "observation": base_env}
-    saved = []
-    for label, _, owner, attr in PHASES:
-        if owner is None:
-            continue
-        target = owners[owner]
-        saved.append((target, attr, getattr(target, attr)))
-        setattr(target, attr, _timed(clock, label, getattr(target, attr)))
-    saved.append((ManiSkillScene, "step", ManiSkillScene.step))
-    ManiSkillScene.step = _timed(clock, "physics", ManiSkillScene.step)
+    saved = [patch(owners[owner], attr, clock, label) for label, _, owner, attr in PHASES if owner is not None]
+    saved.append(patch(ManiSkillScene, "step", clock, "physics"))
     prof = cProfile.Profile() if cprofile else None
     try:
         method = make_method("heuristic")
@@ -110,8 +94,7 @@ def profile_task(task: str, trials: int, cprofile: int = 0) -> tuple[dict, str]:
             clock["attempt"] += t3 - t2
             clock["trial"] += t3 - t0
     finally:
-        for target, attr, f in saved:
-            setattr(target, attr, f)
+        restore(saved)
         env.close()
     text = ""
     if prof:

@@ -41,29 +41,13 @@ def measure(task: str, trials: int, overrides: dict) -> dict:
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
 
+    from timers import patch
+
     clock = {"physics": 0.0, "observe": 0.0}
-    step = ManiSkillScene.step
-
-    def timed_step(self, *a, **k):
-        t = time.perf_counter()
-        try:
-            return step(self, *a, **k)
-        finally:
-            clock["physics"] += time.perf_counter() - t
-
-    ManiSkillScene.step = timed_step
+    patch(ManiSkillScene, "step", clock, "physics")
     env = make_env(task, "train", overrides)
     u = env.unwrapped
-    observe = type(u).observe
-
-    def timed_observe(self):
-        t = time.perf_counter()
-        try:
-            return observe(self)
-        finally:
-            clock["observe"] += time.perf_counter() - t
-
-    type(u).observe = timed_observe
+    patch(type(u), "observe", clock, "observe")
     method = make_method("heuristic")
     method.bind(task)
     env.reset(seed=0)  # warm-up: scene build and first render are per-process costs

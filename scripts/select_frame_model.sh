@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
 # Model selection for the operation-frame retrains (issue 37), the rule fixed before measuring (as for
 # every shipped A3D since issue 14): on base seed 1000 (disjoint from the table's base seed 0), 100
-# episodes per split, 1 round, the candidate (runs/frame/a3d-TASK/model.pt, method a3d) and the
-# shipped world-frame model (a3d-world-frame) on the same seeds; the candidate ships if the mean of
-# its train and test success is higher. Paired comparison: `a3d-bench compare --runs
-# runs/select/TASK/candidate --against runs/select/TASK/world`. Resumable (finished cells are kept).
-# Usage: bash scripts/select_frame_model.sh TASK [WORKERS]
+# episodes per split, 1 round, the candidate (runs/frame/METHOD-TASK/model.pt) and the shipped model
+# on the same seeds; the candidate ships if the mean of its train and test success is higher.
+# A3D's shipped model is the world-frame one (method a3d-world-frame); DP3's is the checkpoint
+# the `dp3` method loads by default (assets/checkpoints/dp3-TASK.pt), so select before shipping.
+# Paired comparison: runs/select/TASK[-dp3]/compare.md (`a3d-bench compare`). Resumable (finished
+# cells are kept).
+# Usage: bash scripts/select_frame_model.sh TASK [WORKERS] [METHOD]   (METHOD: a3d (default) | dp3)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TASK=${1:?task}
 WORKERS=${2:-2}
-CKPT=runs/frame/a3d-$TASK/model.pt
+METHOD=${3:-a3d}
+case "$METHOD" in
+  a3d) shipped=a3d-world-frame; sel=runs/select/$TASK ;;
+  dp3) shipped=dp3; sel=runs/select/$TASK-dp3 ;;
+  *) echo "METHOD must be a3d or dp3, got $METHOD" >&2; exit 2 ;;
+esac
+CKPT=runs/frame/$METHOD-$TASK/model.pt
 [ -f "$CKPT" ] || { echo "no finished candidate at $CKPT (scripts/train_frame_models.sh)" >&2; exit 2; }
 export OMP_NUM_THREADS=1
 run() {  # method out extra...
@@ -23,8 +31,7 @@ run() {  # method out extra...
     while [ "$(jobs -rp | wc -l)" -ge "$WORKERS" ]; do sleep 5; done
   done
 }
-run a3d runs/select/$TASK/candidate --method-arg "checkpoint=$CKPT"
-run a3d-world-frame runs/select/$TASK/world
+run "$METHOD" "$sel/candidate" --method-arg "checkpoint=$CKPT"
+run "$shipped" "$sel/world"
 wait
-.venv/bin/a3d-bench compare --runs "runs/select/$TASK/candidate" --against "runs/select/$TASK/world" \
-  --out "runs/select/$TASK/compare.md"
+.venv/bin/a3d-bench compare --runs "$sel/candidate" --against "$sel/world" --out "$sel/compare.md"

@@ -33,10 +33,12 @@ _SUPPORT = ("p_sp", "direction", "rotation_matrix")  # an attempt's action, comp
 _MOTION = ("max_translation", "max_rotation")  # the base's motion, compared to 1e-9 (m, deg)
 
 
-def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kwargs: dict | None = None):
+def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kwargs: dict | None = None,
+                 loaded: tuple | None = None):
     """(stored episodes, stored attempts, config, re-run episodes, re-run attempts, re-run identity)
-    of the first `episodes` episodes of round 0, re-run with the cell's method or `method`."""
-    stored, attempts, config = load(cell)
+    of the first `episodes` episodes of round 0, re-run with the cell's method or `method`.
+    `loaded`: the cell's `load(cell)` when the caller has read it already."""
+    stored, attempts, config = loaded if loaded is not None else load(cell)
     ev = config["identity"]["eval"]
     first = stored[stored["round"] == 0].sort_values("episode").head(episodes).reset_index(drop=True)
     kwargs = (ev.get("method_kwargs") or {}) if method is None else (method_kwargs or {})
@@ -94,7 +96,8 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
     Returns {cell, method, episodes, reproduces, adopted, folder, why}; nothing is
     written when it does not reproduce, and an existing folder is kept unless `overwrite`."""
     cell = Path(cell)
-    _, _, config = load(cell)
+    loaded = load(cell)
+    config = loaded[2]
     ev = dict(config["identity"]["eval"])
     target = Path(out_root) / f"{ev['task']}-{ev['split']}-{method}"
     result = {"cell": cell.name, "method": method, "episodes": 0, "reproduces": False, "adopted": False,
@@ -110,7 +113,7 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
     if differs:  # told before any episode runs
         result["why"] = f"{method} runs with another {', '.join(differs)} than the cell"
         return result
-    first, attempts, config, now, now_attempts, identity = _rerun_first(cell, episodes, method, method_kwargs)
+    first, attempts, config, now, now_attempts, identity = _rerun_first(cell, episodes, method, method_kwargs, loaded)
     result["episodes"] = len(first)
     differs = [k for k in ADOPT_SAME if identity.get(k) != config["identity"].get(k)]
     if differs:

@@ -20,26 +20,33 @@ class CachedURDFLoader(URDFLoader):
     """ManiSkill's URDF loader whose `parse` result is kept in `cache` (a dict its owner keeps
     across scenes), keyed by the files and every loader setting that shapes the builders."""
 
+    # Every setting of the loader, by attribute name (tests/sim/test_robot_builders.py checks that a
+    # fresh ManiSkill loader has no setting outside this list, so a later SAPIEN setting is not missed).
+    KEYED_SETTINGS = ("name", "fix_root_link", "scale", "load_multiple_collisions_from_file",
+                      "multiple_collisions_decomposition", "multiple_collisions_decomposition_params",
+                      "collision_is_visual", "revolute_unwrapped", "disable_self_collisions", "_material",
+                      "_patch_radius", "_min_patch_radius", "_density", "_link_material", "_link_patch_radius",
+                      "_link_min_patch_radius", "_link_density")
+
     def __init__(self, cache: dict):
         super().__init__()
         self._cache = cache
 
+    @staticmethod
+    def _setting_key(value):
+        if isinstance(value, sapien.physx.PhysxMaterial):
+            return (value.static_friction, value.dynamic_friction, value.restitution)
+        if isinstance(value, dict):  # per-link settings
+            return tuple(sorted((k, CachedURDFLoader._setting_key(v)) for k, v in value.items()))
+        if isinstance(value, list):
+            return tuple(CachedURDFLoader._setting_key(v) for v in value)
+        if value is None or isinstance(value, (bool, int, float, str, tuple)):
+            return value
+        return repr(value)
+
     def _key(self, urdf_file, srdf_file, package_dir) -> tuple:
-        def material(m):  # a PhysxMaterial, or the loader's (static, dynamic, restitution) values
-            if isinstance(m, sapien.physx.PhysxMaterial):
-                return (m.static_friction, m.dynamic_friction, m.restitution)
-            return tuple(m) if isinstance(m, (list, tuple)) else m
-
-        def per_link(d, value=lambda v: v):
-            return tuple(sorted((k, value(v)) for k, v in d.items()))
-
-        return (str(urdf_file), srdf_file, package_dir, self.name, self.fix_root_link, self.scale,
-                self.load_multiple_collisions_from_file, self.multiple_collisions_decomposition,
-                repr(self.multiple_collisions_decomposition_params), self.collision_is_visual,
-                self.revolute_unwrapped, self.disable_self_collisions, material(self._material),
-                self._patch_radius, self._min_patch_radius, self._density,
-                per_link(self._link_material, material), per_link(self._link_patch_radius),
-                per_link(self._link_min_patch_radius), per_link(self._link_density))
+        return (str(urdf_file), srdf_file, package_dir,
+                *(self._setting_key(getattr(self, name)) for name in self.KEYED_SETTINGS))
 
     def parse(self, urdf_file, srdf_file=None, package_dir=None):
         key = self._key(urdf_file, srdf_file, package_dir)

@@ -8,16 +8,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from a3d_bench.eval.protocol import run_episode
 from a3d_bench.eval.runner import make_env
-from a3d_bench.methods import make_method
+from episodes import record_episode
 
 
 def record(env, seed: int) -> dict:
-    rec = run_episode(env, make_method("random", seed=5), seed)
-    rows = [{k: v for k, v in a.row().items() if k not in ("method_time",)} for a in rec.attempts]
-    clouds = [a.observation.points.copy() for a in rec.attempts]
-    return {"assembly": rec.assembly, "rows": rows, "clouds": clouds}
+    return record_episode(env, seed, method_seed=5)
 
 
 def run_in_order(task: str, seeds: list[int]) -> list[tuple[int, dict]]:

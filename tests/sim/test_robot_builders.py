@@ -6,16 +6,13 @@ from __future__ import annotations
 import numpy as np
 
 import a3d_bench.tasks.base_env as base_env
-from a3d_bench.eval.protocol import run_episode
 from a3d_bench.eval.runner import make_env
-from a3d_bench.methods import make_method
+from episodes import record_episode
 from mani_skill.utils.building.urdf_loader import URDFLoader
 
 
 def record(env, seed: int) -> dict:
-    rec = run_episode(env, make_method("random", seed=3), seed)
-    return {"rows": [{k: v for k, v in a.row().items() if k != "method_time"} for a in rec.attempts],
-            "clouds": [a.observation.points.copy() for a in rec.attempts]}
+    return record_episode(env, seed, method_seed=3)
 
 
 def test_robots_are_parsed_once_per_env(monkeypatch):
@@ -55,3 +52,18 @@ def test_reused_builders_make_the_same_episode_as_a_fresh_parse(monkeypatch):
     for a, b in zip(cached, fresh):
         assert a["rows"] == b["rows"]
         assert all(np.array_equal(x, y) for x, y in zip(a["clouds"], b["clouds"]))
+
+
+def test_the_parse_key_covers_every_loader_setting():
+    from a3d_bench.sim.robot_builders import CachedURDFLoader
+
+    fresh = URDFLoader()
+    settings = set(vars(fresh)) | {k for k, v in vars(URDFLoader).items()
+                                   if not k.startswith("__") and not callable(v)
+                                   and not isinstance(v, (property, staticmethod, classmethod))}
+    assert settings, "a fresh loader should have settings"
+    assert settings <= set(CachedURDFLoader.KEYED_SETTINGS), settings - set(CachedURDFLoader.KEYED_SETTINGS)
+    loader = CachedURDFLoader({})
+    key = loader._key("a.urdf", None, None)
+    loader.fix_root_link = not loader.fix_root_link
+    assert loader._key("a.urdf", None, None) != key  # a changed setting is another parse
