@@ -18,9 +18,12 @@ the chosen furniture types:
                 along a_h from the base cloud's centroid, as a fraction of the cloud's extent that
                 way (1 = on the +a face); `height` = p_sp's height over the base's top; `lateral` =
                 p_sp's horizontal distance across a from p_op, m
+    by_lateral  the blocking first supports binned by `lateral` (edges `--lateral-bins`, m): episodes
+                and first-attempt success per bin (does the distance across the face from the
+                tool's grasp decide the outcome?)
 
 Usage: python probes/probe_slide_axis.py [--cells leaderboard/v0.3/cells] [--task pull] [--split test]
-       [--methods heuristic,a3d,dp3] [--types cabinet,wardrobe]
+       [--methods heuristic,a3d,dp3] [--types cabinet,wardrobe] [--lateral-bins 0,0.03,0.06,0.1,0.2,1]
 """
 from __future__ import annotations
 
@@ -62,7 +65,7 @@ def slide_axes(task: str, split: str, seeds: dict[int, str]) -> dict[int, dict]:
     return out
 
 
-def measures(df: pd.DataFrame, episodes: dict[int, dict]) -> dict:
+def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarray) -> dict:
     ok = df.direction.notna()
     df = df[ok]
     d = np.stack(df.direction.values).astype(np.float64)
@@ -96,11 +99,16 @@ def measures(df: pd.DataFrame, episodes: dict[int, dict]) -> dict:
         return {"n": int(k.sum()), "depth": round(float(np.median(depth[k])), 2),
                 "height": round(float(np.median(height[k])), 2), "lateral_m": round(float(np.median(lateral[k])), 3)}
 
+    by_lateral = []
+    for lo, hi in zip(lateral_bins[:-1], lateral_bins[1:]):
+        k = blocking & (lateral >= lo) & (lateral < hi)
+        by_lateral.append({"lateral_m": f"{lo:g}-{hi:g}", "n": int(k.sum()), "success": rate(k)})
     return {"episodes": int(len(df)), "invalid": int((~ok).sum()),
             "axis_3d": round(float(axis_3d.mean()), 3), "blocking": round(float(blocking.mean()), 3),
             "success": rate(np.ones_like(success)), "success_blocking": rate(blocking),
             "success_not_blocking": rate(~blocking), "blocking_episodes": int(blocking.sum()),
-            "where_blocking_succeeded": where(blocking & success), "where_blocking_failed": where(blocking & ~success)}
+            "where_blocking_succeeded": where(blocking & success), "where_blocking_failed": where(blocking & ~success),
+            "by_lateral": by_lateral}
 
 
 def main() -> None:
@@ -110,7 +118,12 @@ def main() -> None:
     ap.add_argument("--split", default="test")
     ap.add_argument("--methods", default="heuristic,a3d,dp3")
     ap.add_argument("--types", default="cabinet,wardrobe", help="furniture types to keep (comma list)")
+    ap.add_argument("--lateral-bins", default="0,0.03,0.06,0.1,0.2,1",
+                    help="edges of the bins of the distance across the axis from p_op, metres")
     args = ap.parse_args()
+    bins = np.array([float(x) for x in args.lateral_bins.split(",")])
+    if len(bins) < 2 or (np.diff(bins) <= 0).any():
+        raise SystemExit(f"--lateral-bins must be >= 2 increasing edges, got {args.lateral_bins!r}")
     types = set(args.types.split(","))
     cells = {m: first_attempts(args.cells, args.task, args.split, m).reset_index() for m in args.methods.split(",")}
     cells = {m: df[df.furniture_type.isin(types)] for m, df in cells.items()}
@@ -121,7 +134,7 @@ def main() -> None:
         raise SystemExit(f"no first attempts on {sorted(types)} in these cells")
     episodes = slide_axes(args.task, args.split, seeds)
     print(json.dumps({"task": args.task, "split": args.split, "types": sorted(types),
-                      "methods": {m: measures(df, episodes) for m, df in cells.items()}}, indent=1))
+                      "methods": {m: measures(df, episodes, bins) for m, df in cells.items()}}, indent=1))
 
 
 if __name__ == "__main__":
