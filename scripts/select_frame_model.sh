@@ -8,6 +8,8 @@
 # Paired comparison: runs/select/TASK[-dp3]/compare.md (`a3d-bench compare`). Resumable (finished
 # cells are kept).
 # Usage: bash scripts/select_frame_model.sh TASK [WORKERS] [METHOD]   (METHOD: a3d (default) | dp3)
+#        VERSION=4.1.0 ...: the candidate trained on that dataset version (train_frame_models.sh's
+#        runs/frame/METHOD-TASK-VERSION/), its cells under runs/select/TASK[-dp3]-VERSION/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TASK=${1:?task}
@@ -18,7 +20,9 @@ case "$METHOD" in
   dp3) shipped=dp3; sel=runs/select/$TASK-dp3 ;;
   *) echo "METHOD must be a3d or dp3, got $METHOD" >&2; exit 2 ;;
 esac
+VERSION=${VERSION:-4.0.0}
 CKPT=runs/frame/$METHOD-$TASK/model.pt
+if [ "$VERSION" != 4.0.0 ]; then CKPT=runs/frame/$METHOD-$TASK-$VERSION/model.pt; sel=$sel-$VERSION; fi
 [ -f "$CKPT" ] || { echo "no finished candidate at $CKPT (scripts/train_frame_models.sh)" >&2; exit 2; }
 export OMP_NUM_THREADS=1
 run() {  # method out extra...

@@ -5,6 +5,8 @@
 # ends with the same weights as an uninterrupted one) and a finished one is recognised and skipped.
 # Usage: bash scripts/train_frame_models.sh THREADS METHOD TASK [TASK ...]   (METHOD: a3d | dp3)
 #        (runs under runs/frame/METHOD-TASK/, log runs/logs/train-frame-METHOD.log)
+#        VERSION=4.1.0 bash scripts/train_frame_models.sh ...: another dataset version of
+#        runs/regen/ (runs under runs/frame/METHOD-TASK-VERSION/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 THREADS=${1:?threads}
@@ -17,11 +19,14 @@ case "$METHOD" in
   dp3) steps=3000 ;;
   *) echo "METHOD must be a3d or dp3, got $METHOD" >&2; exit 2 ;;
 esac
+VERSION=${VERSION:-4.0.0}
 for task in "$@"; do
-  data=runs/regen/a3d-$task-train/4.0.0
+  data=runs/regen/a3d-$task-train/$VERSION
+  run=runs/frame/$METHOD-$task
+  [ "$VERSION" = 4.0.0 ] || run=$run-$VERSION
   [ -f "$data/manifest.json" ] || { echo "no finished dataset at $data (run scripts/generate_frame_datasets.sh)" >&2; exit 2; }
-  echo "== $(date -u +%FT%TZ) $METHOD $task ($THREADS threads)" >> "$log"
-  .venv/bin/a3d-bench train --method "$METHOD" --dataset "$data" --out "runs/frame/$METHOD-$task" \
+  echo "== $(date -u +%FT%TZ) $METHOD $task $VERSION ($THREADS threads)" >> "$log"
+  .venv/bin/a3d-bench train --method "$METHOD" --dataset "$data" --out "$run" \
     --steps "$steps" --seed 0 --threads "$THREADS" --device cpu --quiet >> "$log" 2>&1
 done
 echo "== $(date -u +%FT%TZ) done" >> "$log"

@@ -23,6 +23,9 @@ def generate(
                                                     "(default: the random baseline's max_tilt)"),
     face_weight: float = typer.Option(0.0, help="hybrid: probability of the face sampler (anywhere on the face the "
                                                 "operation loads) per attempt; the heuristic gets the rest"),
+    face_top_band: float = typer.Option(0.0, help="hybrid, push / pull: the face sampler also covers the top's band "
+                                                  "behind the loaded edge, this fraction of the base's extent deep "
+                                                  "(0: the face alone, as datasets <= 4.0.0)"),
     workers: int = typer.Option(1, help="worker processes, each with its own env"),
     seed: int = typer.Option(0, help="dataset seed (episode i uses env seed 1e9+seed*1000003+i, disjoint from evaluation seeds)"),
     out: Path = typer.Option(Path("datasets"), help="datasets root: OUT/NAME/VERSION/"),
@@ -45,7 +48,7 @@ def generate(
         cfg = GenerateConfig(task, split, samples, sampler, random_weight, workers, seed, name, version, str(out),
                              parse_pairs(set_, "--set"), side_weight,
                              **({} if random_max_tilt is None else {"random_max_tilt": random_max_tilt}),
-                             face_weight=face_weight)
+                             face_weight=face_weight, face_top_band=face_top_band)
         d = run_generate(cfg, progress=not quiet, backend=backend, ray_options=opts)
         man = json.loads((d / "manifest.json").read_text())
     except (DatasetError, BackendError) as e:

@@ -109,6 +109,8 @@ def reproduce_command(config: dict, name: str, version: str) -> str:  # noqa: AR
             parts.append(f"--random-max-tilt {config['random_max_tilt']}")
         if config.get("face_weight"):
             parts.append(f"--face-weight {config['face_weight']}")
+        if config.get("face_top_band"):
+            parts.append(f"--face-top-band {config['face_top_band']}")
     parts.append(f"--seed {config['seed']}")
     if config.get("name"):  # the name is recorded in the file: passing a default name changes its bytes
         parts.append(f"--name {config['name']}")
@@ -131,6 +133,7 @@ def write_card(d: Path) -> None:
              + (f", side weight {c['side_weight']}" if c.get("side_weight") else "")
              + (f", random tilt <= {c['random_max_tilt']} deg" if c.get("random_max_tilt") is not None else "")
              + (f", face weight {c['face_weight']}" if c.get("face_weight") else "")
+             + (f", face top band {c['face_top_band']}" if c.get("face_top_band") else "")
              + f"); seed {c['seed']}",
              f"- samples by furniture type: {man['samples_by_furniture']}",
              f"- samples by sampler: {man['samples_by_sampler']}",

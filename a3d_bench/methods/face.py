@@ -9,6 +9,12 @@ The loaded face, from what the tool knows (operation_frame.tool_motion_axes, as 
     screw:       the top surface (n_z >= min_facing), which the press holds against the thread;
     pick-up:     the rim band (the top `rim_band` of the height), all around it: near-side and
                  far-side grasps alike.
+With `top_band` > 0 (push / pull only), the top surface's band behind the loaded face's edge joins
+it: the top points (n_z >= min_facing) whose depth along the motion axis from the base's centroid
+is at least 1 - top_band of the cloud's extent that way, approached as a block is (along the axis,
+raised by the elevation). Why: A3D pull's operation-frame candidate put 47 of 100 first supports on
+the top 0.1-0.3 of the extent behind a drawer's front edge (1 of 47 succeeded), a place and
+direction the 4.0.0 data holds 12 rows of (docs/results.md, "A3D pull ... second training").
 Why it exists (docs/design.md, "The face sampler"): the heuristic puts every support at one spot
 of the loaded face (high, on the line of force; far-side rim) and the random sampler lands there in
 proportion to area, so the data said little about *where on the face* a support holds (push: 286 of
@@ -27,15 +33,30 @@ from .random import perturb_direction
 from .registry import register_method
 
 
+def horizontal_motion_axis(obs) -> np.ndarray:
+    """The tool's motion axis on the floor, unit (push / pull)."""
+    f = tool_motion_axes(obs.task, np.asarray(obs.tool_grasp)[None])[0]
+    f[2] = 0.0
+    return f / max(np.linalg.norm(f), 1e-9)
+
+
+def top_band_behind_edge(obs, min_facing: float, top_band: float) -> np.ndarray:
+    """(N,) bool: the top points within `top_band` of the base's extent behind the loaded face's
+    edge (push / pull; module docstring); all False when top_band is 0."""
+    pts = obs.base_points.astype(np.float64)
+    xyz, nrm = pts[:, :3], pts[:, 3:6]
+    if top_band <= 0.0 or obs.task not in ("push", "pull"):
+        return np.zeros(len(pts), bool)
+    depth = (xyz - xyz.mean(0)) @ horizontal_motion_axis(obs)
+    return (nrm[:, 2] >= min_facing) & (depth >= (1.0 - top_band) * max(depth.max(), 1e-9))
+
+
 def loaded_face(obs, min_facing: float, rim_band: float) -> np.ndarray:
     """(N,) bool: the base points on the face the operation loads (module docstring)."""
     pts = obs.base_points.astype(np.float64)
     xyz, nrm = pts[:, :3], pts[:, 3:6]
     if obs.task in ("push", "pull"):
-        f = tool_motion_axes(obs.task, np.asarray(obs.tool_grasp)[None])[0]
-        f[2] = 0.0
-        f /= max(np.linalg.norm(f), 1e-9)
-        return nrm @ f >= min_facing
+        return nrm @ horizontal_motion_axis(obs) >= min_facing
     if obs.task == "screw":
         return nrm[:, 2] >= min_facing
     if obs.task == "pickup":
@@ -48,12 +69,13 @@ def loaded_face(obs, min_facing: float, rim_band: float) -> np.ndarray:
 class FaceSampler(SupportMethod):
     name = "face"
     arg_ranges = {"min_facing": (0.0, 1.0), "rim_band": (0.0, 1.0), "max_elevation": (0.0, 90.0),
-                  "max_tilt": (0.0, 90.0), "avoid_radius": (0.0, None)}
+                  "max_tilt": (0.0, 90.0), "avoid_radius": (0.0, None), "top_band": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, min_facing: float = 0.7, rim_band: float = 0.1, max_elevation: float = 60.0,
-                 max_tilt: float = 15.0, avoid_radius: float = 0.05):
+                 max_tilt: float = 15.0, avoid_radius: float = 0.05, top_band: float = 0.0):
         self.seed, self.min_facing, self.rim_band = seed, min_facing, rim_band
         self.max_elevation, self.max_tilt, self.avoid_radius = max_elevation, max_tilt, avoid_radius
+        self.top_band = float(top_band)
         self.rng = np.random.default_rng([seed, 7])
 
     def reset(self, episode_seed: int) -> None:
@@ -63,17 +85,23 @@ class FaceSampler(SupportMethod):
         pts = obs.base_points.astype(np.float64)
         xyz, nrm = pts[:, :3], pts[:, 3:6]
         face = loaded_face(obs, self.min_facing, self.rim_band)
+        band = top_band_behind_edge(obs, self.min_facing, self.top_band)
+        face = face | band
         allowed = face & clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # the whole face tried (or no such face seen): the face, then any point
             allowed = face if face.any() else np.ones(len(pts), bool)
         i = int(self.rng.choice(np.flatnonzero(allowed)))
         if obs.task in ("push", "pull"):  # a block on a side face: from straight on to steeply above
-            base_dir = tilt_up(nrm[i:i + 1], float(self.rng.uniform(0.0, self.max_elevation)))[0]
+            toward = horizontal_motion_axis(obs)[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
+            base_dir = tilt_up(toward, float(self.rng.uniform(0.0, self.max_elevation)))[0]
         else:  # a press on the top, a grasp of the rim: from above
             base_dir = np.array([0.0, 0.0, 1.0])
         d = perturb_direction(base_dir, self.max_tilt, self.rng)
         return Decision(protocol_action(obs, xyz[i], d), candidates=xyz[allowed][:10])
 
     def config(self) -> dict:
-        return {"seed": self.seed, "min_facing": self.min_facing, "rim_band": self.rim_band,
-                "max_elevation": self.max_elevation, "max_tilt": self.max_tilt, "avoid_radius": self.avoid_radius}
+        out = {"seed": self.seed, "min_facing": self.min_facing, "rim_band": self.rim_band,
+               "max_elevation": self.max_elevation, "max_tilt": self.max_tilt, "avoid_radius": self.avoid_radius}
+        if self.top_band:  # the configs before it stay as they were
+            out["top_band"] = self.top_band
+        return out

@@ -40,16 +40,17 @@ def check_weights(random_weight: float, side_weight: float, face_weight: float =
 class HybridSampler(SupportMethod):
     name = "hybrid"
     arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0), "face_weight": (0.0, 1.0),
-                  "random_max_tilt": (0.0, 90.0)}
+                  "random_max_tilt": (0.0, 90.0), "face_top_band": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0,
-                 random_max_tilt: float = DEFAULT_MAX_TILT, face_weight: float = 0.0):
+                 random_max_tilt: float = DEFAULT_MAX_TILT, face_weight: float = 0.0, face_top_band: float = 0.0):
         check_weights(random_weight, side_weight, face_weight)
         self.seed, self.random_weight, self.side_weight = seed, random_weight, side_weight
         self.face_weight = float(face_weight)
+        self.face_top_band = float(face_top_band)  # the face sampler's top band behind the edge (methods/face.py)
         self.random_max_tilt = float(random_max_tilt)
         self.random = RandomSupport(seed, max_tilt=self.random_max_tilt)
-        self.heuristic, self.side, self.face = HeuristicSupport(seed), SideSampler(seed), FaceSampler(seed)
+        self.heuristic, self.side, self.face = HeuristicSupport(seed), SideSampler(seed), FaceSampler(seed, top_band=self.face_top_band)
         self.rng = np.random.default_rng(seed)
         self.last_source = ""
 
@@ -78,6 +79,8 @@ class HybridSampler(SupportMethod):
             out["side_weight"] = self.side_weight
         if self.face_weight:
             out["face_weight"] = self.face_weight
+        if self.face_top_band:
+            out["face_top_band"] = self.face_top_band
         if self.random_max_tilt != DEFAULT_MAX_TILT:
             out["random_max_tilt"] = self.random_max_tilt
         return out

@@ -53,6 +53,7 @@ class GenerateConfig:
     side_weight: float = 0.0  # hybrid: probability of the side sampler per attempt (last: positional callers)
     random_max_tilt: float = DEFAULT_MAX_TILT  # hybrid: the random source's largest tilt from the normal (deg)
     face_weight: float = 0.0  # hybrid: probability of the face sampler (methods/face.py) per attempt
+    face_top_band: float = 0.0  # hybrid: the face sampler's top band behind the loaded edge (push / pull)
 
     def __post_init__(self):
         if self.task not in TASKS:
@@ -76,6 +77,14 @@ class GenerateConfig:
             raise DatasetError(f"side_weight {self.side_weight} applies to the hybrid sampler only, not {self.sampler!r}")
         if self.face_weight and self.method_name != "hybrid":
             raise DatasetError(f"face_weight {self.face_weight} applies to the hybrid sampler only, not {self.sampler!r}")
+        if not 0.0 <= self.face_top_band <= 1.0:
+            raise DatasetError(f"face_top_band must be in [0, 1] (a fraction of the base's extent), got "
+                               f"{self.face_top_band}")
+        if self.face_top_band and not self.face_weight:
+            raise DatasetError(f"face_top_band {self.face_top_band} shapes the face sampler: give it a face_weight > 0")
+        if self.face_top_band and self.task not in ("push", "pull"):
+            raise DatasetError(f"face_top_band applies to push and pull (a band behind the edge the tool drags "
+                               f"toward), not {self.task!r}")
         if not 0.0 <= self.random_max_tilt <= 90.0:
             raise DatasetError(f"random_max_tilt must be in [0, 90] deg, got {self.random_max_tilt}")
         if self.random_max_tilt != DEFAULT_MAX_TILT and self.method_name != "hybrid":
@@ -108,6 +117,8 @@ class GenerateConfig:
         if self.method_name == "hybrid":
             kwargs.update(random_weight=self.random_weight, side_weight=self.side_weight,
                           random_max_tilt=self.random_max_tilt, face_weight=self.face_weight)
+            if self.face_top_band:
+                kwargs["face_top_band"] = self.face_top_band
         return kwargs
 
     def episode_seed(self, i: int) -> int:
@@ -128,6 +139,8 @@ class GenerateConfig:
             d.pop("random_max_tilt")
         if not d["face_weight"]:  # datasets <= 3.2.0 predate it: the same
             d.pop("face_weight")
+        if not d["face_top_band"]:  # datasets <= 4.0.0 predate it: the same
+            d.pop("face_top_band")
         d["task_config"] = TASK_DEFAULTS[self.task].config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d

@@ -205,3 +205,57 @@ def test_hybrid_with_the_face_weight_draws_from_it_and_checks_the_weights():
     with pytest.raises(ValueError, match=r"face_weight must be in \[0, 1 - random_weight - side_weight\]"):
         make_method("hybrid", seed=0, random_weight=0.5, side_weight=0.25, face_weight=0.5)
     assert "face_weight" not in make_method("hybrid", seed=0).config()  # older datasets' identity unchanged
+
+
+def test_face_sampler_top_band_adds_blocks_on_the_top_behind_the_edge_and_zero_keeps_the_old_draws():
+    obs = _observe("pull", 11)
+    f = tool_motion_axes("pull", obs.tool_grasp[None])[0]
+    f[2] = 0.0
+    f /= np.linalg.norm(f)
+    pts, nrm = obs.base_points[:, :3].astype(np.float64), obs.base_points[:, 3:6]
+    depth = (pts - pts.mean(0)) @ f
+    depth /= depth.max()
+
+    def draws(sampler, n=60):
+        out = []
+        for ep in range(n):
+            sampler.reset(ep)
+            out.append(sampler.act(obs, []).action)
+        return out
+
+    old = draws(make_method("face", seed=0))
+    same = draws(make_method("face", seed=0, top_band=0.0))
+    assert all(np.array_equal(a.point, b.point) and np.array_equal(a.direction, b.direction) for a, b in zip(old, same))
+    banded = draws(make_method("face", seed=0, top_band=0.3))
+    on_top = []
+    for a in banded:
+        i = int(np.argmin(np.linalg.norm(pts - a.point, axis=1)))
+        if nrm[i, 2] >= 0.7:  # a top point: within the band, approached as a block (along +f, from above)
+            assert depth[i] >= 0.7 - 1e-9, depth[i]
+            assert a.direction @ f > 0.4 and a.direction[2] >= 0
+            on_top.append(depth[i])
+        else:
+            assert nrm[i] @ f >= 0.7  # else still the loaded face
+    assert len(on_top) >= 5 and min(on_top) < 0.9, on_top  # the band behind the edge is covered, not just the edge
+    assert make_method("face", seed=0, top_band=0.3).config()["top_band"] == 0.3
+    assert "top_band" not in make_method("face", seed=0).config()
+    with pytest.raises(ValueError, match=r"argument 'top_band' must be in \[0.0, 1.0\], got 1.5"):
+        make_method("face", seed=0, top_band=1.5)
+
+
+def test_generate_config_face_top_band_is_checked_recorded_and_absent_when_zero():
+    from a3d_bench.data.schema import DatasetError
+    from a3d_bench.data.store import reproduce_command
+    from a3d_bench.workflows.generate import GenerateConfig
+
+    assert "face_top_band" not in GenerateConfig("pull", samples=4, random_weight=0.4, face_weight=0.2).identity()
+    cfg = GenerateConfig("pull", samples=4, random_weight=0.4, face_weight=0.2, face_top_band=0.3)
+    assert cfg.identity()["face_top_band"] == 0.3 and cfg.sampler_kwargs["face_top_band"] == 0.3
+    assert make_method("hybrid", **cfg.sampler_kwargs).face.top_band == 0.3
+    assert "--face-weight 0.2 --face-top-band 0.3 --seed 0" in reproduce_command(cfg.identity(), "", "4.1.0")
+    with pytest.raises(DatasetError, match="give it a face_weight > 0"):
+        GenerateConfig("pull", samples=4, face_top_band=0.3)
+    with pytest.raises(DatasetError, match="applies to push and pull"):
+        GenerateConfig("screw", samples=4, random_weight=0.4, face_weight=0.2, face_top_band=0.3)
+    with pytest.raises(DatasetError, match=r"face_top_band must be in \[0, 1\]"):
+        GenerateConfig("pull", samples=4, random_weight=0.4, face_weight=0.2, face_top_band=-0.1)
