@@ -65,6 +65,20 @@ def slide_axes(task: str, split: str, seeds: dict[int, str]) -> dict[int, dict]:
     return out
 
 
+def horizontal_axes(ep: list[dict]) -> np.ndarray:
+    """(N, 3) the episodes' operation axes on the floor, unit."""
+    a_h = np.stack([e["axis"] for e in ep]).astype(np.float64)
+    a_h[:, 2] = 0.0
+    return a_h / np.linalg.norm(a_h, axis=1, keepdims=True)
+
+
+def support_depths(p: np.ndarray, ep: list[dict]) -> np.ndarray:
+    """(N,) how far each support point lies along its episode's floor axis from the base cloud's
+    centroid, as a fraction of the cloud's extent that way (1 = the edge the tool drags toward)."""
+    return (((p - np.stack([e["centroid"] for e in ep])) * horizontal_axes(ep)).sum(1)
+            / np.array([e["extent"] for e in ep]))
+
+
 def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarray) -> dict:
     ok = df.direction.notna()
     df = df[ok]
@@ -75,9 +89,7 @@ def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarr
     axis_3d = np.abs((d * a).sum(1)) >= COS45
     h = d.copy()
     h[:, 2] = 0.0
-    a_h = a.copy()
-    a_h[:, 2] = 0.0
-    a_h /= np.linalg.norm(a_h, axis=1, keepdims=True)
+    a_h = horizontal_axes(ep)
     norm = np.linalg.norm(h, axis=1)
     blocking = (norm > 1e-6) & ((h * a_h).sum(1) >= COS45 * np.maximum(norm, 1e-12))
     success = df.success.to_numpy(bool)
@@ -86,8 +98,7 @@ def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarr
         return round(float(success[k].mean()), 3) if k.any() else None
 
     p = np.stack(df.p_sp.values).astype(np.float64)
-    rel = p - np.stack([e["centroid"] for e in ep])
-    depth = (rel * a_h).sum(1) / np.array([e["extent"] for e in ep])
+    depth = support_depths(p, ep)
     height = p[:, 2] / np.array([e["top"] for e in ep])
     to_op = p - np.stack([e["p_op"] for e in ep])
     to_op[:, 2] = 0.0

@@ -52,7 +52,7 @@ def block_like(direction: np.ndarray, axis_h: np.ndarray) -> np.ndarray:
 
 def cells_mode(args, edges: np.ndarray) -> dict:
     from a3d_bench.results import stored_files
-    from probe_slide_axis import slide_axes  # the probes' folder is on the path when run as a script
+    from probe_slide_axis import slide_axes, support_depths  # the probes' folder is on the path as a script
 
     types = set(args.types.split(",")) if args.types else None
     frames = {}
@@ -71,11 +71,7 @@ def cells_mode(args, edges: np.ndarray) -> dict:
     out = {}
     for m, df in frames.items():
         ep = [episodes[int(s)] for s in df.episode_seed]
-        p = np.stack(df.p_sp.values).astype(np.float64)
-        a = np.stack([e["axis"] for e in ep])
-        a[:, 2] = 0.0
-        a /= np.linalg.norm(a, axis=1, keepdims=True)
-        depth = ((p - np.stack([e["centroid"] for e in ep])) * a).sum(1) / np.array([e["extent"] for e in ep])
+        depth = support_depths(np.stack(df.p_sp.values).astype(np.float64), ep)
         out[m] = {"attempts": int(len(df)), "bins": _bins(edges, depth, df.success.to_numpy(bool))}
     return {"task": args.task, "split": args.split, "attempts": args.attempts, "types": args.types, "methods": out}
 
