@@ -40,29 +40,29 @@ def horizontal_motion_axis(obs) -> np.ndarray:
     return f / max(np.linalg.norm(f), 1e-9)
 
 
-def top_band_behind_edge(obs, min_facing: float, top_band: float) -> np.ndarray:
+def top_band_behind_edge(xyz: np.ndarray, nrm: np.ndarray, axis: np.ndarray | None, min_facing: float,
+                         top_band: float) -> np.ndarray:
     """(N,) bool: the top points within `top_band` of the base's extent behind the loaded face's
-    edge (push / pull; module docstring); all False when top_band is 0."""
-    pts = obs.base_points.astype(np.float64)
-    xyz, nrm = pts[:, :3], pts[:, 3:6]
-    if top_band <= 0.0 or obs.task not in ("push", "pull"):
-        return np.zeros(len(pts), bool)
-    depth = (xyz - xyz.mean(0)) @ horizontal_motion_axis(obs)
+    edge along the floor motion `axis` (push / pull; module docstring); all False when top_band is
+    0 or there is no such axis."""
+    if top_band <= 0.0 or axis is None:
+        return np.zeros(len(xyz), bool)
+    depth = (xyz - xyz.mean(0)) @ axis
     return (nrm[:, 2] >= min_facing) & (depth >= (1.0 - top_band) * max(depth.max(), 1e-9))
 
 
-def loaded_face(obs, min_facing: float, rim_band: float) -> np.ndarray:
-    """(N,) bool: the base points on the face the operation loads (module docstring)."""
-    pts = obs.base_points.astype(np.float64)
-    xyz, nrm = pts[:, :3], pts[:, 3:6]
-    if obs.task in ("push", "pull"):
-        return nrm @ horizontal_motion_axis(obs) >= min_facing
-    if obs.task == "screw":
+def loaded_face(task: str, xyz: np.ndarray, nrm: np.ndarray, axis: np.ndarray | None, min_facing: float,
+                rim_band: float) -> np.ndarray:
+    """(N,) bool: the base points on the face the operation loads (module docstring); `axis` is
+    the tool's floor motion axis (push / pull)."""
+    if task in ("push", "pull"):
+        return nrm @ axis >= min_facing
+    if task == "screw":
         return nrm[:, 2] >= min_facing
-    if obs.task == "pickup":
+    if task == "pickup":
         z = xyz[:, 2]
         return z >= z.max() - rim_band * (z.max() - z.min())
-    raise ValueError(f"no loaded face for task {obs.task!r}; valid: screw, push, pull, pickup")
+    raise ValueError(f"no loaded face for task {task!r}; valid: screw, push, pull, pickup")
 
 
 @register_method("face")
@@ -84,15 +84,16 @@ class FaceSampler(SupportMethod):
     def act(self, obs, context, env=None) -> Decision:
         pts = obs.base_points.astype(np.float64)
         xyz, nrm = pts[:, :3], pts[:, 3:6]
-        face = loaded_face(obs, self.min_facing, self.rim_band)
-        band = top_band_behind_edge(obs, self.min_facing, self.top_band)
+        axis = horizontal_motion_axis(obs) if obs.task in ("push", "pull") else None
+        face = loaded_face(obs.task, xyz, nrm, axis, self.min_facing, self.rim_band)
+        band = top_band_behind_edge(xyz, nrm, axis, self.min_facing, self.top_band)
         face = face | band
         allowed = face & clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # the whole face tried (or no such face seen): the face, then any point
             allowed = face if face.any() else np.ones(len(pts), bool)
         i = int(self.rng.choice(np.flatnonzero(allowed)))
-        if obs.task in ("push", "pull"):  # a block on a side face: from straight on to steeply above
-            toward = horizontal_motion_axis(obs)[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
+        if axis is not None:  # push / pull, a block on a side face: from straight on to steeply above
+            toward = axis[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
             base_dir = tilt_up(toward, float(self.rng.uniform(0.0, self.max_elevation)))[0]
         else:  # a press on the top, a grasp of the rim: from above
             base_dir = np.array([0.0, 0.0, 1.0])
