@@ -5,8 +5,10 @@
 # on the same seeds; the candidate ships if the mean of its train and test success is higher.
 # A3D's shipped model is the world-frame one (method a3d-world-frame); DP3's is the checkpoint
 # the `dp3` method loads by default (assets/checkpoints/dp3-TASK.pt), so select before shipping.
-# Paired comparison: runs/select/TASK[-dp3]/compare.md (`a3d-bench compare`). Resumable (finished
-# cells are kept).
+# Cells: runs/select/TASK[-dp3][-VERSION]/candidate/ and .../shipped/ (the shipped model's, the same for
+# every VERSION for A3D, whose world-frame checkpoints never change: an earlier selection's cells are
+# reused when present; DP3's shipped checkpoint is the last one shipped, so its cells are re-run). Paired comparison:
+# .../compare.md (`a3d-bench compare`). Resumable (finished cells are kept).
 # Usage: bash scripts/select_frame_model.sh TASK [WORKERS] [METHOD]   (METHOD: a3d (default) | dp3)
 #        VERSION=4.1.0 ...: the candidate trained on that dataset version (train_frame_models.sh's
 #        runs/frame/METHOD-TASK-VERSION/), its cells under runs/select/TASK[-dp3]-VERSION/
@@ -36,6 +38,10 @@ run() {  # method out extra...
   done
 }
 run "$METHOD" "$sel/candidate" --method-arg "checkpoint=$CKPT"
-run "$shipped" "$sel/world"
+base_sel=${sel%-"$VERSION"}
+if [ "$METHOD" = a3d ] && [ "$base_sel" != "$sel" ] && [ -d "$base_sel/shipped" ] && [ ! -e "$sel/shipped" ]; then
+  mkdir -p "$sel" && ln -s "$(realpath "$base_sel/shipped")" "$sel/shipped"  # same model, same seeds
+fi
+run "$shipped" "$sel/shipped"
 wait
-.venv/bin/a3d-bench compare --runs "$sel/candidate" --against "$sel/world" --out "$sel/compare.md"
+.venv/bin/a3d-bench compare --runs "$sel/candidate" --against "$sel/shipped" --out "$sel/compare.md"
