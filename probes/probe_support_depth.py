@@ -78,6 +78,7 @@ def cells_mode(args, edges: np.ndarray) -> dict:
 
 def data_mode(args, edges: np.ndarray, chunk: int = 500) -> dict:
     import h5py
+    from dataset_rows import base_clouds
 
     with h5py.File(f"{args.dataset}/data.h5", "r") as f:
         n = len(f["success"])
@@ -89,12 +90,12 @@ def data_mode(args, edges: np.ndarray, chunk: int = 500) -> dict:
         a[:, 2] = 0.0
         a /= np.linalg.norm(a, axis=1, keepdims=True)
         depth, height = np.empty(n), np.empty(n)
-        for i in range(0, n, chunk):  # the base cloud of each row, a chunk at a time
-            b = f["points"][i:i + chunk, 0, :, :3].astype(np.float64)
+        for rows, b in base_clouds(f, chunk, slice(0, 3)):
+            b = b.astype(np.float64)
             c = b.mean(1)
-            extent = np.einsum("npk,nk->np", b - c[:, None], a[i:i + chunk]).max(1)
-            depth[i:i + chunk] = ((sp[i:i + chunk] - c) * a[i:i + chunk]).sum(1) / extent
-            height[i:i + chunk] = sp[i:i + chunk, 2] / b[:, :, 2].max(1)
+            extent = np.einsum("npk,nk->np", b - c[:, None], a[rows]).max(1)
+            depth[rows] = ((sp[rows] - c) * a[rows]).sum(1) / extent
+            height[rows] = sp[rows, 2] / b[:, :, 2].max(1)
     block, face, top = block_like(direction, a), sampler == "face", height >= 0.97
     v = valid
     return {"dataset": args.dataset, "valid_rows": int(v.sum()),

@@ -21,6 +21,8 @@ import h5py
 import numpy as np
 import torch
 
+from dataset_rows import base_clouds
+
 from a3d_bench.models.inputs import index_inputs
 from a3d_bench.models.checkpoint import load_model
 from a3d_bench.training.prepared import prepare
@@ -38,10 +40,9 @@ def data_table(h5: h5py.File, chunk: int = 500) -> list[dict]:
     success, op_dir = h5["success"][:], h5["op_direction"][:]
     sp, sd = h5["support_point"][:], h5["support_direction"][:]
     normal = np.empty_like(sp)
-    for i in range(0, len(sp), chunk):  # the normal of the base point nearest each support point
-        base = h5["points"][i:i + chunk, 0]
-        nearest = np.linalg.norm(base[:, :, :3] - sp[i:i + chunk, None], axis=-1).argmin(-1)
-        normal[i:i + chunk] = base[np.arange(len(base)), nearest, 3:6]
+    for rows, base in base_clouds(h5, chunk):  # the normal of the base point nearest each support point
+        nearest = np.linalg.norm(base[:, :, :3] - sp[rows, None], axis=-1).argmin(-1)
+        normal[rows] = base[np.arange(len(base)), nearest, 3:6]
     face = faces(normal, op_dir)
     toward = (sd * op_dir).sum(-1) > 0.5
     out = []
