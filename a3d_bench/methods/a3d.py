@@ -34,10 +34,6 @@ from .start_pose import start_pose_clear
 WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
 
 
-def default_checkpoint(task: str, folder: Path = CHECKPOINT_DIR) -> Path:
-    return folder / f"a3d-{task}.pt"
-
-
 @register_method("a3d")
 class A3DSupport(CheckpointedMethod):
     name = "a3d"

@@ -70,7 +70,6 @@ class PickUpEnv(A3DSupportEnv):
         b.initial_pose = sapien.Pose(p=[0, -3.0, 1.0])
         self.anchor = b.build_kinematic("tool_anchor")
         self._tool_joint = None
-        self._lifting = False
         self._lift_end_pose = None
 
     def operation_direction(self) -> np.ndarray:

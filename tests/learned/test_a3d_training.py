@@ -333,11 +333,10 @@ def test_screw_checkpoint_is_shipped():
 @pytest.mark.parametrize("task", SHIPPED_TASKS)
 def test_shipped_checkpoint_matches_its_card(task):
     from a3d_bench.methods import make_method
-    from a3d_bench.methods.a3d import default_checkpoint
 
     import hashlib
 
-    path = default_checkpoint(task)
+    path = make_method("a3d").default_checkpoint(task)
     card = json.loads(path.with_suffix(".json").read_text())
     assert card["task"] == task and card["file"] == path.name
     assert path.stat().st_size < 50e6
@@ -453,12 +452,12 @@ def _shipped_screw_decisions(n_episodes: int = 6):
     import numpy as np
 
     from a3d_bench.eval.runner import make_env
-    from a3d_bench.methods.a3d import default_checkpoint
+    from a3d_bench.methods import make_method
     from a3d_bench.methods.base import ContextEntry
     from a3d_bench.models.inputs import observation_inputs
     from a3d_bench.tasks.support import make_action
 
-    model, _ = load_model(default_checkpoint("screw"), task="screw")
+    model, _ = load_model(make_method("a3d").default_checkpoint("screw"), task="screw")
     env = make_env("screw", "train")
     out = []
     try:
