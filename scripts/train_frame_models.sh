@@ -9,6 +9,7 @@
 #        runs/regen/ (runs under runs/frame/METHOD-TASK-VERSION/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/frame_runs.sh
 THREADS=${1:?threads}
 METHOD=${2:?a3d or dp3}
 shift 2
@@ -19,11 +20,9 @@ case "$METHOD" in
   dp3) steps=3000 ;;
   *) echo "METHOD must be a3d or dp3, got $METHOD" >&2; exit 2 ;;
 esac
-VERSION=${VERSION:-4.0.0}
 for task in "$@"; do
   data=runs/regen/a3d-$task-train/$VERSION
-  run=runs/frame/$METHOD-$task
-  [ "$VERSION" = 4.0.0 ] || run=$run-$VERSION
+  run=$(frame_run "$METHOD" "$task")
   [ -f "$data/manifest.json" ] || { echo "no finished dataset at $data (run scripts/generate_frame_datasets.sh)" >&2; exit 2; }
   echo "== $(date -u +%FT%TZ) $METHOD $task $VERSION ($THREADS threads)" >> "$log"
   .venv/bin/a3d-bench train --method "$METHOD" --dataset "$data" --out "$run" \
