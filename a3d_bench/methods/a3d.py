@@ -32,21 +32,34 @@ from .start_pose import start_pose_clear
 # the v0.3 checkpoints trained before the operation frame (world-frame inputs), kept measurable as
 # the `a3d-world-frame` row: what the frame is worth
 WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
+# The height (m) every base is shown at where the task's training bases are of one size class:
+# push and pull train on drawers alone (0.12-0.30 m tall, median 0.20 m, catalog 1.1; checked by
+# tests/learned/test_operation_frame.py) and are tested on furniture up to 0.6 m tall, which the
+# absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry. Measured on
+# the selection seeds (docs/results.md, "Bases shown at the training bases' height"); screw and pick-up
+# are shown as observed.
+TRAINING_BASE_HEIGHT = {"push": 0.2, "pull": 0.2}
 
 
 @register_method("a3d")
 class A3DSupport(CheckpointedMethod):
     name = "a3d"
-    arg_ranges = {"top_k": (1, None), "proposals": (1, None)}
+    arg_ranges = {"top_k": (1, None), "proposals": (1, None), "scale_to": (0.0, None)}
     use_topk = True
     use_context = True
     checkpoint_prefix, label, train_command = "a3d", "A3D", "a3d-bench train"
-    # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1])
-    revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
+    # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1]);
+    # 3 (push, pull): every base shown at the training bases' height (TRAINING_BASE_HEIGHT)
+    revisions = {"screw": 2, "push": 3, "pull": 3, "pickup": 2}
+    training_base_height = TRAINING_BASE_HEIGHT
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
-                 proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True):
+                 proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True,
+                 scale_to: float | None = None):
         super().__init__(checkpoint, seed)
+        # the height (m) the base is shown at (models/inputs.py scale_about_height); None: the task's
+        # training_base_height (none: as observed); 0: as observed
+        self.scale_to = None if scale_to is None else float(scale_to)
         self.start_check = bool(start_check)
         self.allow_other_benchmark = bool(allow_other_benchmark)
         self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
@@ -69,7 +82,7 @@ class A3DSupport(CheckpointedMethod):
 
     def act(self, obs, context, env=None) -> Decision:
         cfg = self.bound_to(obs.task)
-        x = observation_inputs(obs, context, cfg)
+        x = observation_inputs(obs, context, cfg, scale_to=self.shown_height(obs.task))
         out = self.model.decide(x, self.top_k, self.proposals, use_topk=self.use_topk,
                                 use_context=self.use_context, generator=self.generator)
         cloud = to_world_points(x, x["points"][0, :, :3])  # the model works in its input frame
@@ -82,6 +95,10 @@ class A3DSupport(CheckpointedMethod):
         return Decision(protocol_action(obs, p[best], d[best]),
                         scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
                         candidates=cloud[out["top_points"][0]].numpy())
+
+    def shown_height(self, task: str) -> float:
+        """The height (m) the base is shown to the model at on `task`; 0: as observed."""
+        return self.training_base_height.get(task, 0.0) if self.scale_to is None else self.scale_to
 
     def candidate_scores(self, x: dict, out: dict) -> torch.Tensor:
         """(C,) what the candidates are ranked by: the scoring module's value (a copy, so masking it
@@ -122,6 +139,9 @@ class A3DSupport(CheckpointedMethod):
             c["trained_on_benchmark"] = checkpoint_benchmark(self.meta)
         if self.allow_other_benchmark:
             c["allow_other_benchmark"] = True
+        shown = self.shown_height(self.task) if getattr(self, "task", None) else (self.scale_to or 0.0)
+        if shown:  # the configs before it stay as they were
+            c["scale_to"] = shown
         return c
 
 
@@ -143,3 +163,5 @@ class A3DWorldFrame(A3DSupport):
     row that says what the frame is worth. Its checkpoints lie in assets/checkpoints/world-frame/."""
     name = "a3d-world-frame"
     checkpoint_dir = WORLD_FRAME_DIR
+    revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
+    training_base_height = {}  # as it was shipped: every base as observed

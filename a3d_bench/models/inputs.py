@@ -70,11 +70,14 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
                  ctx_point: np.ndarray | None = None, ctx_direction: np.ndarray | None = None,
                  ctx_m: np.ndarray | None = None, ctx_mask: np.ndarray | None = None,
                  ctx_motion: np.ndarray | None = None, fps_ordered: bool = True,
-                 tool_grasp: np.ndarray | None = None) -> dict[str, torch.Tensor]:
+                 tool_grasp: np.ndarray | None = None, scale: np.ndarray | None = None) -> dict[str, torch.Tensor]:
     """Batched conversion. points (B, 2, M, 6) [part 0 base, part 1 operated or zeros], n_parts (B,),
     p_op (B, 3); optional support (B, 3) x2; context (B, H, 3) x2, m (B, H, 12), mask (B, H),
     motion (B, H, 6) (needed when cfg.displacement is "motion"); tool_grasp (B, 7) (needed for the
-    operation frame of push and pull, whose x axis is the tool's motion axis). All world frame."""
+    operation frame of push and pull, whose x axis is the tool's motion axis). All world frame.
+    `scale` (B,), if given, multiplies every position about the base centroid (the cloud, p_op, the
+    supports, the context's translations; not normals or directions): the test-time scale probe of
+    `scale_about_height` (out["scale"]; to_world_points divides it out)."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
     b = pts.shape[0]
     n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
@@ -102,14 +105,19 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         v = torch.as_tensor(np.asarray(v), dtype=torch.float32)
         return torch.einsum("bji,bnj->bni", frame, v.reshape(b, -1, 3)).reshape(v.shape) if cfg.frame != "world" else v
 
+    k = torch.ones(b) if scale is None else torch.as_tensor(np.asarray(scale), dtype=torch.float32).reshape(b)
+    cloud[..., :3] *= k[:, None, None]
     cloud[..., :3], cloud[..., 3:6] = in_frame(cloud[..., :3]), in_frame(cloud[..., 3:6])
     out = {"points": cloud, "center": center, "is_base": is_base, "frame_yaw": torch.as_tensor(yaw, dtype=torch.float32)}
-    p_op_c = in_frame(torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3) - center.unsqueeze(1))
+    if scale is not None:
+        out["scale"] = k
+    p_op_c = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3)
+                                          - center.unsqueeze(1)))
     out["p_op"] = p_op_c[:, 0]
     out["op_idx"] = _nearest(cloud[..., :3], p_op_c)[:, 0]
     if support_point is not None:
-        sp = in_frame(torch.as_tensor(np.asarray(support_point), dtype=torch.float32).reshape(b, 1, 3)
-                      - center.unsqueeze(1))
+        sp = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(support_point), dtype=torch.float32)
+                                          .reshape(b, 1, 3) - center.unsqueeze(1)))
         out["sp_idx"] = _nearest(cloud[..., :3], sp, is_base)[:, 0]
         out["direction"] = in_frame(np.asarray(support_direction, dtype=np.float32).reshape(b, 3))
     h = cfg.horizon - 1
@@ -119,7 +127,8 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         out["ctx_m"] = torch.zeros(b, h, DISPLACEMENTS[cfg.displacement])
         out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
     else:
-        cp = in_frame(torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3) - center.unsqueeze(1))
+        cp = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3)
+                                          - center.unsqueeze(1)))
         out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
         out["ctx_direction"] = in_frame(np.asarray(ctx_direction, dtype=np.float32).reshape(b, h, 3))
         if cfg.displacement == "motion" and ctx_motion is None:
@@ -127,7 +136,8 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
                              "ctx_motion was given")
         motion = None
         if ctx_motion is not None:  # translation and rotation vector: both turn as vectors
-            motion = np.asarray(ctx_motion, dtype=np.float32).reshape(b, h, 2, 3)
+            motion = np.asarray(ctx_motion, dtype=np.float32).reshape(b, h, 2, 3).copy()
+            motion[:, :, 0] *= k.numpy()[:, None, None]  # a translation scales, a rotation does not
             motion = in_frame(motion).reshape(b, h, 6).numpy()
         out["ctx_m"] = displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12), motion)
         out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
@@ -161,7 +171,8 @@ def frame_yaw(cfg: A3DConfig, p_op, tool_grasp, center: np.ndarray) -> np.ndarra
 
 def to_world_points(x: dict[str, torch.Tensor], pts: torch.Tensor, row: int = 0) -> torch.Tensor:
     """Points (..., 3) of row `row` of a model input, in its frame -> world coordinates."""
-    return to_world_directions(x, pts, row) + x["center"][row]
+    k = x["scale"][row] if "scale" in x else 1.0
+    return to_world_directions(x, pts, row) / k + x["center"][row]
 
 
 def to_world_directions(x: dict[str, torch.Tensor], d: torch.Tensor, row: int = 0) -> torch.Tensor:
@@ -175,9 +186,18 @@ def index_inputs(inputs: dict[str, torch.Tensor], idx) -> dict[str, torch.Tensor
     return {k: v[idx] for k, v in inputs.items()}
 
 
-def observation_inputs(obs, context, cfg: A3DConfig) -> dict[str, torch.Tensor]:
+def scale_about_height(base_points: np.ndarray, height: float) -> float:
+    """The factor that makes the base cloud `height` m tall (its z extent): the test-time scale probe
+    of item 4 of the operation-frame issue (docs/results.md): do the learned models transfer to the
+    taller test bases when those are shown at the training bases' size?"""
+    z = np.asarray(base_points)[:, 2]
+    return float(height / max(float(z.max() - z.min()), 1e-3))
+
+
+def observation_inputs(obs, context, cfg: A3DConfig, scale_to: float = 0.0) -> dict[str, torch.Tensor]:
     """A batch of one from a live Observation and its interaction context (ContextEntry list,
-    oldest first): the last horizon - 1 entries, masked where the attempt had no support action."""
+    oldest first): the last horizon - 1 entries, masked where the attempt had no support action.
+    `scale_to` > 0: positions scaled so the base is that tall (scale_about_height); 0: as observed."""
     m_parts = obs.points.shape[1]
     pts = np.zeros((1, 2, m_parts, 6), np.float32)
     pts[0, : len(obs.points)] = obs.points[:2]
@@ -197,4 +217,5 @@ def observation_inputs(obs, context, cfg: A3DConfig) -> dict[str, torch.Tensor]:
             mask[0, j] = True
     return build_inputs(pts, np.array([len(obs.points)]), np.asarray(obs.p_op)[None], cfg,
                         ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask, ctx_motion=cmo,
-                        tool_grasp=np.asarray(obs.tool_grasp)[None])
+                        tool_grasp=np.asarray(obs.tool_grasp)[None],
+                        scale=np.array([scale_about_height(obs.base_points, scale_to)]) if scale_to > 0 else None)

@@ -101,6 +101,59 @@ def test_turning_the_scene_about_gravity_turns_the_decision(push_obs, angle):
     np.testing.assert_allclose(d1.direction, _rz(angle) @ d0.direction, atol=1e-4)
 
 
+def _scaled(obs: Observation, k: float) -> Observation:
+    """The whole scene scaled by `k` about the base cloud's centroid (clouds, p_op, the tool's positions)."""
+    c = obs.base_points[:, :3].astype(np.float64).mean(0)
+    pts = obs.points.astype(np.float64).copy()
+    pts[..., :3] = c + k * (pts[..., :3] - c)
+
+    def pose(p):
+        return np.concatenate([c + k * (p[:3] - c), p[3:]])
+    return Observation(pts, c + k * (obs.p_op - c), pose(obs.tool_state), pose(obs.tool_grasp), obs.part_names, obs.task)
+
+
+def test_the_scale_probe_shows_every_base_at_one_height(push_obs):
+    """scale_to: a scene twice as large gives the same model inputs and the same decision, scaled;
+    off (0), the inputs are as observed and the method's config is as before."""
+    big = _scaled(push_obs, 2.0)
+    cfg = _method("push").model.cfg
+    x0, x1 = observation_inputs(push_obs, [], cfg, scale_to=0.2), observation_inputs(big, [], cfg, scale_to=0.2)
+    assert torch.allclose(x0["points"], x1["points"], atol=1e-5) and torch.allclose(x0["p_op"], x1["p_op"], atol=1e-5)
+    z = x0["points"][0, x0["is_base"][0], 2]
+    assert abs(float(z.max() - z.min()) - 0.2) < 0.02  # the model's base (a subsample) is ~0.2 m tall
+    assert not torch.allclose(observation_inputs(big, [], cfg)["points"], x1["points"], atol=1e-3)  # off: as seen
+
+    def method(**kw):
+        m = _method("push")
+        m.scale_to = kw.get("scale_to", 0.0)
+        return m
+    c = push_obs.base_points[:, :3].astype(np.float64).mean(0)
+    a0, a1 = method(scale_to=0.2).act(push_obs, []).action, method(scale_to=0.2).act(big, []).action
+    np.testing.assert_allclose(a1.point, c + 2.0 * (a0.point - c), atol=1e-4)
+    np.testing.assert_allclose(a1.direction, a0.direction, atol=1e-4)
+    assert "scale_to" not in method().config() and method(scale_to=0.2).config()["scale_to"] == 0.2
+
+
+def test_push_and_pull_bases_are_shown_at_the_training_drawers_median_height():
+    """TRAINING_BASE_HEIGHT is the median height of the train split's base meshes (catalog), the
+    shipped A3D rows use it on push / pull only, and the world-frame row shows bases as observed."""
+    import trimesh
+
+    from a3d_bench.methods.a3d import TRAINING_BASE_HEIGHT
+    from a3d_bench.parts.catalog import Catalog
+
+    cat = Catalog.load()
+    for task, height in TRAINING_BASE_HEIGHT.items():
+        z = [np.ptp(trimesh.load(cat.mesh_path(a.base_part), force="mesh").bounds[:, 2])
+             for a in cat.split_assemblies(task, "train")]
+        assert abs(float(np.median(z)) - height) < 0.005, (task, np.median(z))
+    for name in ("a3d", "a3d-no-adapt", "a3d-no-topk"):
+        m = make_method(name)
+        assert m.shown_height("pull") == 0.2 and m.shown_height("screw") == 0.0
+        assert make_method(name, scale_to=0).shown_height("pull") == 0.0  # off when asked
+    assert make_method("a3d-world-frame").shown_height("pull") == 0.0
+
+
 def test_the_world_frame_model_does_not_turn_with_the_scene(push_obs):
     cfg = A3DConfig.from_dict({**SMALL_A3D, "task": "push", "frame": "world"})
     x0, x1 = observation_inputs(push_obs, [], cfg), observation_inputs(_turned(push_obs, 1.0), [], cfg)
