@@ -56,10 +56,7 @@ class A3DSupport(CheckpointedMethod):
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,
                  proposals: int | None = None, allow_other_benchmark: bool = False, start_check: bool = True,
                  scale_to: float | None = None):
-        super().__init__(checkpoint, seed)
-        # the height (m) the base is shown at (models/inputs.py scale_about_height); None: the task's
-        # training_base_height (none: as observed); 0: as observed
-        self.scale_to = None if scale_to is None else float(scale_to)
+        super().__init__(checkpoint, seed, scale_to)
         self.start_check = bool(start_check)
         self.allow_other_benchmark = bool(allow_other_benchmark)
         self.top_k, self.proposals = (int(top_k) if top_k else None), (int(proposals) if proposals else None)
@@ -95,10 +92,6 @@ class A3DSupport(CheckpointedMethod):
         return Decision(protocol_action(obs, p[best], d[best]),
                         scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
                         candidates=cloud[out["top_points"][0]].numpy())
-
-    def shown_height(self, task: str) -> float:
-        """The height (m) the base is shown to the model at on `task`; 0: as observed."""
-        return self.training_base_height.get(task, 0.0) if self.scale_to is None else self.scale_to
 
     def candidate_scores(self, x: dict, out: dict) -> torch.Tensor:
         """(C,) what the candidates are ranked by: the scoring module's value (a copy, so masking it
@@ -139,10 +132,7 @@ class A3DSupport(CheckpointedMethod):
             c["trained_on_benchmark"] = checkpoint_benchmark(self.meta)
         if self.allow_other_benchmark:
             c["allow_other_benchmark"] = True
-        shown = self.shown_height(self.task) if getattr(self, "task", None) else (self.scale_to or 0.0)
-        if shown:  # the configs before it stay as they were
-            c["scale_to"] = shown
-        return c
+        return {**c, **self.scale_config()}
 
 
 @register_method("a3d-no-topk")

@@ -2,7 +2,9 @@
 checkpoint of a task lies (`checkpoint_dir / PREFIX-TASK.pt`, or `--method-arg checkpoint=PATH`),
 loading it once in `bind` with an error naming what is shipped and how to train one, binding on
 first use or on another task, the episode's random generator seeded from (seed, episode seed),
-and the provenance its config reports (the file and its sha256)."""
+the provenance its config reports (the file and its sha256), and the height the base is shown to
+the model at (`scale_to`; docs/design.md, "Push and pull bases are shown at the training drawers'
+height")."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -24,9 +26,13 @@ class CheckpointedMethod(SupportMethod):
     checkpoint_prefix = ""  # the shipped file of task T is checkpoint_dir / f"{checkpoint_prefix}-{T}.pt"
     label = ""  # the method's name in messages ("A3D", "DP3")
     train_command = ""  # how to make a checkpoint, for the missing-checkpoint error
+    training_base_height: dict[str, float] = {}  # task -> the height (m) bases are shown at by default
 
-    def __init__(self, checkpoint: str | None = None, seed: int = 0):
+    def __init__(self, checkpoint: str | None = None, seed: int = 0, scale_to: float | None = None):
         self.checkpoint = checkpoint
+        # the height (m) the base is shown at (models/inputs.py scale_about_height); None: the task's
+        # training_base_height (none: as observed); 0: as observed
+        self.scale_to = None if scale_to is None else float(scale_to)
         self.seed = int(seed)
         self.model = None
         self.meta: dict = {}
@@ -63,6 +69,16 @@ class CheckpointedMethod(SupportMethod):
         if self.model is None or self.task != task:
             self.bind(task)
         return self.model.cfg
+
+    def shown_height(self, task: str) -> float:
+        """The height (m) the base is shown to the model at on `task`; 0: as observed."""
+        return self.training_base_height.get(task, 0.0) if self.scale_to is None else self.scale_to
+
+    def scale_config(self) -> dict:
+        """{"scale_to": H} where bases are shown at a height; {} where as observed (the configs
+        before it stay as they were)."""
+        shown = self.shown_height(self.task) if self.task else (self.scale_to or 0.0)
+        return {"scale_to": shown} if shown else {}
 
     def checkpoint_config(self) -> dict:
         """The file the weights came from and the seed (the first keys of the method's config)."""

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..models.dp3 import action_to_world, policy_inputs
+from ..models.inputs import scale_about_height
 from .base import Decision, protocol_action
 from .checkpointed import CheckpointedMethod
 from .registry import register_method
@@ -25,11 +26,12 @@ from .registry import register_method
 class DP3Support(CheckpointedMethod):
     name = "dp3"
     checkpoint_prefix, label, train_command = "dp3", "DP3", "a3d-bench train --method dp3"
-    arg_ranges = {"steps": (1, 1000)}
+    arg_ranges = {"steps": (1, 1000), "scale_to": (0.0, None)}
     revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
 
-    def __init__(self, checkpoint: str | None = None, seed: int = 0, steps: int | None = None):
-        super().__init__(checkpoint, seed)
+    def __init__(self, checkpoint: str | None = None, seed: int = 0, steps: int | None = None,
+                 scale_to: float | None = None):
+        super().__init__(checkpoint, seed, scale_to)
         self.steps = int(steps) if steps else None
 
     def load(self, path: Path, task: str):
@@ -40,7 +42,10 @@ class DP3Support(CheckpointedMethod):
     def act(self, obs, context, env=None) -> Decision:
         cfg = self.bound_to(obs.task)
         base = obs.base_points[None, :cfg.n_points, :3].astype(np.float32)
-        xyz, state, frame = policy_inputs(cfg, base, np.asarray(obs.p_op)[None], np.asarray(obs.tool_grasp)[None])
+        shown = self.shown_height(obs.task)
+        scale = np.array([scale_about_height(obs.base_points, shown)]) if shown else None
+        xyz, state, frame = policy_inputs(cfg, base, np.asarray(obs.p_op)[None], np.asarray(obs.tool_grasp)[None],
+                                          scale)
         a = self.model.sample(xyz, state, self.generator, self.steps).numpy().astype(np.float64)
         point, d = (v[0] for v in action_to_world(cfg, a, frame))
         cloud = obs.base_points[:, :3]
@@ -60,4 +65,4 @@ class DP3Support(CheckpointedMethod):
         if self.meta:
             c["dataset"] = self.meta.get("dataset")
             c["trained_on_benchmark"] = self.meta.get("benchmark_version")
-        return c
+        return {**c, **self.scale_config()}

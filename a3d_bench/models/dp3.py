@@ -90,13 +90,18 @@ class DP3Config:
 PRE_OPERATION_FRAME = {"frame": "world", "grasp_state": False}
 
 
-def policy_inputs(cfg: DP3Config, base_xyz: np.ndarray, p_op: np.ndarray, tool_grasp: np.ndarray | None):
+def policy_inputs(cfg: DP3Config, base_xyz: np.ndarray, p_op: np.ndarray, tool_grasp: np.ndarray | None,
+                  scale: np.ndarray | None = None):
     """The policy's inputs for a batch: base_xyz (B, n, 3) world, p_op (B, 3), tool_grasp (B, 7) ->
     (xyz (B, n, 3), state (B, state_inputs)) float32 tensors in the model's frame, and the frame
-    (centre (B, 3), yaw (B,)) that `action_to_frame` / `action_to_world` use. In the world frame the
+    (centre (B, 3), yaw (B,), scale (B,) or None) that `action_to_frame` / `action_to_world` use.
+    `scale`, if given, multiplies every position about the centre (the cloud, p_op, the grasp's
+    position): the shown height of models/inputs.py scale_about_height. In the world frame the
     arithmetic keeps the inputs' dtypes (float32 clouds), as the checkpoints before the frame ran."""
     centre = base_xyz.mean(axis=1)
     xyz, op = base_xyz - centre[:, None], p_op - centre
+    if scale is not None:
+        xyz, op = xyz * scale[:, None, None], op * scale[:, None]
     yaw = np.zeros(len(centre))
     if cfg.frame != "world":
         if tool_grasp is None:
@@ -107,16 +112,21 @@ def policy_inputs(cfg: DP3Config, base_xyz: np.ndarray, p_op: np.ndarray, tool_g
     if cfg.grasp_state:
         if tool_grasp is None:
             raise ValueError("DP3 with grasp_state needs the tool grasp pose (tool_grasp)")
-        state.append(grasp_in_frame(tool_grasp, centre, yaw))
+        g = grasp_in_frame(tool_grasp, centre, yaw)
+        if scale is not None:
+            g = np.concatenate([g[:, :3] * scale[:, None], g[:, 3:]], axis=1)
+        state.append(g)
     state = state[0] if len(state) == 1 else np.concatenate(state, axis=1)
     as_t = lambda a: torch.as_tensor(np.asarray(a, dtype=np.float32))  # noqa: E731
-    return as_t(xyz), as_t(state), (centre, yaw)
+    return as_t(xyz), as_t(state), (centre, yaw, scale)
 
 
 def action_to_frame(cfg: DP3Config, point: np.ndarray, direction: np.ndarray, frame) -> np.ndarray:
     """World support points / directions (B, 3) -> the (B, 6) action in the model's frame."""
-    centre, yaw = frame
+    centre, yaw, scale = frame
     p, d = point - centre, direction
+    if scale is not None:
+        p = p * scale[:, None]
     if cfg.frame != "world":
         p, d = to_frame(p, yaw), to_frame(d, yaw)
     return np.concatenate([p, d], axis=1)
@@ -124,10 +134,12 @@ def action_to_frame(cfg: DP3Config, point: np.ndarray, direction: np.ndarray, fr
 
 def action_to_world(cfg: DP3Config, action: np.ndarray, frame) -> tuple[np.ndarray, np.ndarray]:
     """(B, 6) actions in the model's frame (float64) -> world (points (B, 3), directions (B, 3))."""
-    centre, yaw = frame
+    centre, yaw, scale = frame
     p, d = action[:, :3], action[:, 3:]
     if cfg.frame != "world":
         p, d = from_frame(p, yaw), from_frame(d, yaw)
+    if scale is not None:
+        p = p / scale[:, None]
     return p + centre, d
 
 

@@ -32,12 +32,31 @@ def config_key(config: dict) -> dict:
     if task in TASK_DEFAULTS:
         default = json.loads(json.dumps(TASK_DEFAULTS[task].config.to_dict(), default=str))
         cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
-    method_config = _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task),
-                                                 (ident.get("eval") or {}).get("method"), task)
+    method = (ident.get("eval") or {}).get("method")
+    method_config = _task_default_scale_as_default(
+        _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task), method, task),
+        method, task)
     ev = ident.get("eval") or {}
     return {"task_overrides": cfg, "method_config": method_config,
             "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version"),
             "protocol": {k: ev.get(k) for k in ("episodes", "rounds", "seed")}}
+
+
+def _task_default_scale_as_default(method_config, method, task):
+    """A learned method shows bases at its task's default height on some tasks only (A3D: push and
+    pull, methods.checkpointed.training_base_height): a cell at that default drops the entry, so the
+    per-task default does not split the method into rows; another `scale_to` stays, another experiment."""
+    from ..methods import registry
+
+    if not isinstance(method_config, dict) or "scale_to" not in method_config:
+        return method_config
+    try:
+        default = getattr(registry.resolve(str(method)), "training_base_height", {}).get(str(task))
+    except registry.UnknownMethod:
+        return method_config
+    if default is not None and method_config["scale_to"] == default:
+        return {k: v for k, v in method_config.items() if k != "scale_to"}
+    return method_config
 
 
 def _current_revision_as_default(method_config, method, task):

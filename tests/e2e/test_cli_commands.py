@@ -115,3 +115,18 @@ def test_a_methods_shipped_checkpoint_per_task_is_one_config():
     world = [config_key(cfg(t, f"/x/assets/checkpoints/world-frame/a3d-{t}.pt")) for t in ("screw", "push")]
     assert world[0] == world[1] and world[0] != push
     assert world[0]["method_config"]["checkpoint"] == "shipped (world-frame/a3d-TASK.pt)"
+
+
+def test_a_methods_per_task_shown_height_is_one_config():
+    """A3D shows push / pull bases at the training height by default and screw's as observed: one
+    row; a cell at another scale_to is another row."""
+    from a3d_bench.results.table import config_key
+
+    def cfg(task, **extra):
+        return {"identity": {"eval": {"task": task, "method": "a3d"}, "task_config": {},
+                             "method_config": {"checkpoint": f"/x/assets/checkpoints/a3d-{task}.pt", "seed": 0,
+                                               **extra}}}
+    screw, pull = config_key(cfg("screw")), config_key(cfg("pull", scale_to=0.2))
+    assert screw["method_config"] == pull["method_config"]
+    other = config_key(cfg("pull", scale_to=0.3))
+    assert other["method_config"]["scale_to"] == 0.3 and other != pull

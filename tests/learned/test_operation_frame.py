@@ -216,6 +216,29 @@ def test_dp3_inputs_turn_with_the_scene(push_obs):
     np.testing.assert_allclose(d_t[0], _rz(1.3) @ d[0], atol=1e-6)
 
 
+def test_dp3_inputs_at_a_shown_height_do_not_see_the_scenes_size(push_obs):
+    """DP3's policy inputs with the shown height: a scene twice as large gives the same inputs, and
+    one action maps back to the support scaled with the scene."""
+    from a3d_bench.models.inputs import scale_about_height
+
+    cfg = DP3Config("push", n_points=128)
+    outs = []
+    for o in (push_obs, _scaled(push_obs, 2.0)):
+        k = np.array([scale_about_height(o.base_points, 0.2)])
+        outs.append(policy_inputs(cfg, o.base_points[None, :128, :3].astype(np.float64), o.p_op[None],
+                                  o.tool_grasp[None], k))
+    assert torch.allclose(outs[0][0], outs[1][0], atol=1e-5) and torch.allclose(outs[0][1], outs[1][1], atol=1e-5)
+    c = push_obs.base_points[:, :3].astype(np.float64).mean(0)  # the centre _scaled scales about
+    p, d = push_obs.base_points[None, 7, :3].astype(np.float64), np.array([[0.0, 0.6, 0.8]])
+    a = action_to_frame(cfg, p, d, outs[0][2])
+    np.testing.assert_allclose(action_to_world(cfg, a, outs[0][2])[0], p, atol=1e-6)
+    p2, d2 = action_to_world(cfg, a, outs[1][2])
+    np.testing.assert_allclose(p2[0], c + 2.0 * (p[0] - c), atol=1e-5)
+    np.testing.assert_allclose(d2, d, atol=1e-9)
+    assert make_method("dp3").shown_height("push") == 0.0  # DP3 shows bases as observed by default
+    assert make_method("dp3", scale_to=0.2).shown_height("push") == 0.2
+
+
 @pytest.mark.parametrize("task", ["push", "pull"])
 def test_face_sampler_spreads_over_the_face_the_tool_drags_toward(task):
     obs = _observe(task, 11)
