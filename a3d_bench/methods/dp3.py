@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..models.dp3 import action_to_world, policy_inputs
-from ..models.inputs import scale_about_height
+from ..models.inputs import observation_scale
 from .base import Decision, protocol_action
 from .checkpointed import CheckpointedMethod
 from .registry import register_method
@@ -42,10 +42,8 @@ class DP3Support(CheckpointedMethod):
     def act(self, obs, context, env=None) -> Decision:
         cfg = self.bound_to(obs.task)
         base = obs.base_points[None, :cfg.n_points, :3].astype(np.float32)
-        shown = self.shown_height(obs.task)
-        scale = np.array([scale_about_height(obs.base_points, shown)]) if shown else None
         xyz, state, frame = policy_inputs(cfg, base, np.asarray(obs.p_op)[None], np.asarray(obs.tool_grasp)[None],
-                                          scale)
+                                          observation_scale(obs.base_points, self.shown_height(obs.task)))
         a = self.model.sample(xyz, state, self.generator, self.steps).numpy().astype(np.float64)
         point, d = (v[0] for v in action_to_world(cfg, a, frame))
         cloud = obs.base_points[:, :3]

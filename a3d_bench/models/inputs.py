@@ -76,8 +76,8 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     motion (B, H, 6) (needed when cfg.displacement is "motion"); tool_grasp (B, 7) (needed for the
     operation frame of push and pull, whose x axis is the tool's motion axis). All world frame.
     `scale` (B,), if given, multiplies every position about the base centroid (the cloud, p_op, the
-    supports, the context's translations; not normals or directions): the test-time scale probe of
-    `scale_about_height` (out["scale"]; to_world_points divides it out)."""
+    supports, the context's translations; not normals or directions): the shown height of
+    `observation_scale` (out["scale"]; to_world_points divides it out)."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
     b = pts.shape[0]
     n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
@@ -106,18 +106,21 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         return torch.einsum("bji,bnj->bni", frame, v.reshape(b, -1, 3)).reshape(v.shape) if cfg.frame != "world" else v
 
     k = torch.ones(b) if scale is None else torch.as_tensor(np.asarray(scale), dtype=torch.float32).reshape(b)
+
+    def position(v, n: int) -> torch.Tensor:  # world points (B, n, 3) -> the model's: centred, scaled, turned
+        v = torch.as_tensor(np.asarray(v), dtype=torch.float32).reshape(b, n, 3)
+        return in_frame(k[:, None, None] * (v - center.unsqueeze(1)))
+
     cloud[..., :3] *= k[:, None, None]
     cloud[..., :3], cloud[..., 3:6] = in_frame(cloud[..., :3]), in_frame(cloud[..., 3:6])
     out = {"points": cloud, "center": center, "is_base": is_base, "frame_yaw": torch.as_tensor(yaw, dtype=torch.float32)}
     if scale is not None:
         out["scale"] = k
-    p_op_c = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(p_op), dtype=torch.float32).reshape(b, 1, 3)
-                                          - center.unsqueeze(1)))
+    p_op_c = position(p_op, 1)
     out["p_op"] = p_op_c[:, 0]
     out["op_idx"] = _nearest(cloud[..., :3], p_op_c)[:, 0]
     if support_point is not None:
-        sp = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(support_point), dtype=torch.float32)
-                                          .reshape(b, 1, 3) - center.unsqueeze(1)))
+        sp = position(support_point, 1)
         out["sp_idx"] = _nearest(cloud[..., :3], sp, is_base)[:, 0]
         out["direction"] = in_frame(np.asarray(support_direction, dtype=np.float32).reshape(b, 3))
     h = cfg.horizon - 1
@@ -127,8 +130,7 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         out["ctx_m"] = torch.zeros(b, h, DISPLACEMENTS[cfg.displacement])
         out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
     else:
-        cp = in_frame(k[:, None, None] * (torch.as_tensor(np.asarray(ctx_point), dtype=torch.float32).reshape(b, h, 3)
-                                          - center.unsqueeze(1)))
+        cp = position(ctx_point, h)
         out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
         out["ctx_direction"] = in_frame(np.asarray(ctx_direction, dtype=np.float32).reshape(b, h, 3))
         if cfg.displacement == "motion" and ctx_motion is None:
@@ -187,11 +189,17 @@ def index_inputs(inputs: dict[str, torch.Tensor], idx) -> dict[str, torch.Tensor
 
 
 def scale_about_height(base_points: np.ndarray, height: float) -> float:
-    """The factor that makes the base cloud `height` m tall (its z extent): the test-time scale probe
-    of item 4 of the operation-frame issue (docs/results.md): do the learned models transfer to the
-    taller test bases when those are shown at the training bases' size?"""
+    """The factor that makes the base cloud `height` m tall (its z extent): the shown height of item 4
+    of the operation-frame issue (docs/design.md, "Push and pull bases are shown at the training
+    drawers' height")."""
     z = np.asarray(base_points)[:, 2]
     return float(height / max(float(z.max() - z.min()), 1e-3))
+
+
+def observation_scale(base_points: np.ndarray, height: float) -> np.ndarray | None:
+    """The (1,) scale that shows an observation's base `height` m tall, or None where height is 0 (as
+    observed): the `scale` argument of build_inputs and models/dp3.policy_inputs."""
+    return np.array([scale_about_height(base_points, height)]) if height > 0 else None
 
 
 def observation_inputs(obs, context, cfg: A3DConfig, scale_to: float = 0.0) -> dict[str, torch.Tensor]:
@@ -218,4 +226,4 @@ def observation_inputs(obs, context, cfg: A3DConfig, scale_to: float = 0.0) -> d
     return build_inputs(pts, np.array([len(obs.points)]), np.asarray(obs.p_op)[None], cfg,
                         ctx_point=cp, ctx_direction=cd, ctx_m=cm, ctx_mask=mask, ctx_motion=cmo,
                         tool_grasp=np.asarray(obs.tool_grasp)[None],
-                        scale=np.array([scale_about_height(obs.base_points, scale_to)]) if scale_to > 0 else None)
+                        scale=observation_scale(obs.base_points, scale_to))
