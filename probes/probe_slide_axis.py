@@ -21,6 +21,10 @@ the chosen furniture types:
     by_lateral  the blocking first supports binned by `lateral` (edges `--lateral-bins`, m): episodes
                 and first-attempt success per bin (does the distance across the face from the
                 tool's grasp decide the outcome?)
+    by_face     per furniture type, which face the first support is on: `plus_a` (depth >= 0.95: the
+                face the base is dragged toward, where a hand can push back on it), `top` (height
+                >= 0.97 of the top, not on that face: the hand can only hold the base by friction)
+                or `other`; episodes, success, median height and lateral per face
 
 Usage: python probes/probe_slide_axis.py [--cells leaderboard/v0.3/cells] [--task pull] [--split test]
        [--methods heuristic,a3d,dp3] [--types cabinet,wardrobe] [--lateral-bins 0,0.03,0.06,0.1,0.2,1]
@@ -36,6 +40,8 @@ import pandas as pd
 from probe_paired_supports import first_attempts  # the probes' folder is on the path when run as a script
 
 COS45 = float(np.cos(np.deg2rad(45.0)))
+PLUS_A_DEPTH = 0.95  # depth from which a support counts as on the face the base is dragged toward
+TOP_HEIGHT = 0.97  # height (fraction of the top) from which a support off that face counts as on top
 
 
 def slide_axes(task: str, split: str, seeds: dict[int, str]) -> dict[int, dict]:
@@ -110,6 +116,12 @@ def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarr
         return {"n": int(k.sum()), "depth": round(float(np.median(depth[k])), 2),
                 "height": round(float(np.median(height[k])), 2), "lateral_m": round(float(np.median(lateral[k])), 3)}
 
+    face = np.where(depth >= PLUS_A_DEPTH, "plus_a", np.where(height >= TOP_HEIGHT, "top", "other"))
+    faces = pd.DataFrame({"type": df.furniture_type.to_numpy(), "face": face, "success": success,
+                          "height": height, "lateral_m": lateral})
+    by_face = [{"type": t, "face": f, "n": int(len(g)), "success": round(float(g.success.mean()), 3),
+                "height": round(float(g.height.median()), 2), "lateral_m": round(float(g.lateral_m.median()), 3)}
+               for (t, f), g in faces.groupby(["type", "face"])]
     by_lateral = []
     for lo, hi in zip(lateral_bins[:-1], lateral_bins[1:]):
         k = blocking & (lateral >= lo) & (lateral < hi)
@@ -119,7 +131,7 @@ def measures(df: pd.DataFrame, episodes: dict[int, dict], lateral_bins: np.ndarr
             "success": rate(np.ones_like(success)), "success_blocking": rate(blocking),
             "success_not_blocking": rate(~blocking), "blocking_episodes": int(blocking.sum()),
             "where_blocking_succeeded": where(blocking & success), "where_blocking_failed": where(blocking & ~success),
-            "by_lateral": by_lateral}
+            "by_lateral": by_lateral, "by_face": by_face}
 
 
 def main() -> None:

@@ -25,7 +25,7 @@ import torch
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
 from .base import Decision, protocol_action, protocol_rotations
-from .checkpointed import CHECKPOINT_DIR, CheckpointedMethod
+from .checkpointed import CHECKPOINT_DIR, SCALE_TO_RANGE, CheckpointedMethod
 from .registry import register_method
 from .start_pose import start_pose_clear
 
@@ -44,7 +44,7 @@ TRAINING_BASE_HEIGHT = {"push": 0.2, "pull": 0.2}
 @register_method("a3d")
 class A3DSupport(CheckpointedMethod):
     name = "a3d"
-    arg_ranges = {"top_k": (1, None), "proposals": (1, None), "scale_to": (0.0, None)}
+    arg_ranges = {"top_k": (1, None), "proposals": (1, None), "scale_to": SCALE_TO_RANGE}
     use_topk = True
     use_context = True
     checkpoint_prefix, label, train_command = "a3d", "A3D", "a3d-bench train"

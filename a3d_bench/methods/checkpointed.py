@@ -16,6 +16,9 @@ from ..seeds import method_episode_seed
 from .base import SupportMethod
 
 CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+# `scale_to`'s accepted heights, m (0: as observed). The catalog's bases are 0.12-0.60 m tall; a
+# shown height beyond 2 m is a typo (centimetres for metres), not an experiment.
+SCALE_TO_RANGE = (0.0, 2.0)
 
 
 class CheckpointedMethod(SupportMethod):

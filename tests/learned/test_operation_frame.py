@@ -154,6 +154,15 @@ def test_push_and_pull_bases_are_shown_at_the_training_drawers_median_height():
     assert make_method("a3d-world-frame").shown_height("pull") == 0.0
 
 
+@pytest.mark.parametrize("name", ["a3d", "dp3"])
+def test_a_shown_height_beyond_two_metres_is_refused_naming_the_range(name):
+    from a3d_bench.methods.registry import MethodArgumentError, check_method_args
+
+    check_method_args(name, {"scale_to": 0.35})
+    with pytest.raises(MethodArgumentError, match=r"argument 'scale_to' must be in \[0.0, 2.0\], got 20"):
+        check_method_args(name, {"scale_to": 20})
+
+
 def test_the_world_frame_model_does_not_turn_with_the_scene(push_obs):
     cfg = A3DConfig.from_dict({**SMALL_A3D, "task": "push", "frame": "world"})
     x0, x1 = observation_inputs(push_obs, [], cfg), observation_inputs(_turned(push_obs, 1.0), [], cfg)
