@@ -39,12 +39,12 @@ from ..tasks.registration import TASKS
 from ..scale.parent_watch import die_with_parent
 from ..scale.worker_setup import init_worker
 from ..tasks.config import ConfigError
-from .results_store import write_atomic
+from .results_store import LOCATION_ENTRIES, write_atomic
 
 NOT_RUN_FILE = "not_run.json"
 STALE_KEYS = ("task_config", "method_config", "benchmark_version")  # what makes a stored cell another experiment
 # where a file lives is not what it holds (a clone elsewhere); its content is in checkpoint_sha256 / dataset.sha256
-STALE_IGNORED = {"method_config.checkpoint", "method_config.dataset.path"}
+STALE_IGNORED = {".".join(path) for path in LOCATION_ENTRIES if path[0] in STALE_KEYS}
 METHOD_SETS = {"paper": tuple(PAPER_ROWS)}  # --methods paper (default) | all | a comma list
 
 

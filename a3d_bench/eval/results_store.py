@@ -8,7 +8,8 @@ Layout (eval/runner.py writes the tables at the end):
     episodes.csv, attempts.csv, summary.json   the tables, rebuilt from the episode files
 
 An existing folder is refused unless the run is resumed with the same identity (`resume=True`)
-or replaced (`overwrite=True`). A resumed run keeps config.json as the first run wrote it; where
+or replaced (`overwrite=True`). Where a file lies is not part of that identity where its content
+is named beside it (a checkpoint's sha256): a run started in one clone resumes in another. A resumed run keeps config.json as the first run wrote it; where
 its other fields differ (another install: `environment`), it appends them to `resumed`, with the
 number of episodes stored before it, so that every episode's software stays traceable.
 """
@@ -25,6 +26,34 @@ from ..atomic import write_text
 # what an evaluation (and the table runner) writes into its folder: all that --overwrite removes
 RESULT_ENTRIES = ("config.json", "episodes", "episodes.csv", "attempts.csv", "episodes.parquet", "attempts.parquet",
                   "summary.json", "recording.json", "not_run.json")
+
+
+# identity entries that say where a file lies, each beside the digest of what it holds: a cell goes on
+# in a clone elsewhere or after its checkpoint moved, never after the file's content changed
+LOCATION_ENTRIES = (("method_config", "checkpoint"), ("method_config", "dataset", "path"),
+                    ("eval", "method_kwargs", "checkpoint"))
+_CONTENT_OF = {("method_config", "checkpoint"): ("method_config", "checkpoint_sha256"),
+               ("method_config", "dataset", "path"): ("method_config", "dataset", "sha256"),
+               ("eval", "method_kwargs", "checkpoint"): ("method_config", "checkpoint_sha256")}
+
+
+def _get(d, path):
+    for k in path:
+        if not isinstance(d, dict) or k not in d:
+            return None
+        d = d[k]
+    return d
+
+
+def without_locations(identity: dict) -> dict:
+    """`identity` less its LOCATION_ENTRIES whose file content it names (a location without a digest
+    beside it is all that tells two files apart, so it stays)."""
+    out = json.loads(json.dumps(identity, default=str))
+    for path in LOCATION_ENTRIES:
+        parent = _get(out, path[:-1])
+        if isinstance(parent, dict) and path[-1] in parent and _get(identity, _CONTENT_OF[path]):
+            del parent[path[-1]]
+    return out
 
 
 class ResultsError(ValueError):
@@ -70,9 +99,10 @@ class ResultsStore:
                 raise ResultsError(f"{self.out} already holds results{self._describe(existing)}: pass --resume to "
                                    f"continue that run, --overwrite to replace it, or choose another --out")
             else:
-                old = self._read_identity(existing)
-                if old != identity:
-                    diff = sorted(k for k in set(old) | set(identity) if old.get(k) != identity.get(k))
+                old = without_locations(self._read_identity(existing))
+                now = without_locations(identity)
+                if old != now:
+                    diff = sorted(k for k in set(old) | set(now) if old.get(k) != now.get(k))
                     raise ResultsError(f"cannot resume {self.out}: it holds a run with another config (differs in "
                                        f"{', '.join(diff)}); use --overwrite to replace it or another --out")
                 config = self._resumed_config(json.loads(existing.read_text()), config)

@@ -132,6 +132,32 @@ def test_resume_names_every_differing_identity_key_and_keeps_the_folder(tmp_path
     assert (out / "config.json").read_text() == before and len(list((out / "episodes").iterdir())) == 1
 
 
+def _learned(checkpoint, sha="a" * 64, dataset="/old/clone/runs/regen/d"):
+    return {**IDENT, "eval": {**IDENT["eval"], "method_kwargs": {"checkpoint": checkpoint}},
+            "method_config": {"checkpoint": checkpoint, "checkpoint_sha256": sha, "seed": 0,
+                              "dataset": {"path": dataset, "sha256": "d" * 64}}}
+
+
+def test_a_run_resumes_where_its_checkpoint_moved_but_not_where_it_changed(tmp_path):
+    """Rule: where a checkpoint or its dataset lies is not the experiment where their sha256 is
+    recorded beside it (a clone elsewhere, a moved file); another sha256 is another experiment."""
+    out = tmp_path / "run"
+    ResultsStore(out, _config(), _learned("/old/clone/a3d-push.pt")).write_episode(0, 0, {"success": True}, [])
+    moved = _learned("/new/clone/a3d-push.pt", dataset="/new/clone/runs/regen/d")
+    store = ResultsStore(out, _config(), moved, resume=True)
+    assert list(store.done()) == [(0, 0)] and _stored(out)["identity"] == moved  # the new place is recorded
+    before = (out / "config.json").read_text()
+    with pytest.raises(ResultsError, match=r"differs in method_config\)"):
+        ResultsStore(out, _config(), _learned("/new/clone/a3d-push.pt", sha="b" * 64), resume=True)
+    assert (out / "config.json").read_text() == before
+    # a location with no digest beside it is all that names the file: it stays part of the identity
+    bare = tmp_path / "bare"
+    ident = {**IDENT, "method_config": {"checkpoint": "/old/x.pt"}}
+    ResultsStore(bare, _config(), ident).write_episode(0, 0, {"success": True}, [])
+    with pytest.raises(ResultsError, match="differs in method_config"):
+        ResultsStore(bare, _config(), {**IDENT, "method_config": {"checkpoint": "/new/x.pt"}}, resume=True)
+
+
 @pytest.mark.parametrize("damage", ["not json", json.dumps({"eval": {}}), json.dumps(["identity"])])
 def test_a_damaged_config_is_not_resumed(tmp_path, damage):
     out = tmp_path / "run"
