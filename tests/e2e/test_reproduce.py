@@ -50,9 +50,10 @@ def test_the_published_cells_reproduce_bit_for_bit():
 
 
 def test_a_cell_is_adopted_only_by_a_method_that_makes_its_episodes(tmp_path):
-    """`adopt_cell`: the A3D screw cell (the world-frame checkpoint) is filed as a3d-world-frame's
-    after a bit-for-bit re-run, and is then not stale; a method with other settings is refused
-    before anything runs; a stored support that the method does not make is refused."""
+    """`adopt_cell`: the a3d-world-frame screw cell is filed as the cell of `a3d` on the same
+    (world-frame) checkpoint, passed by path, after a bit-for-bit re-run, and is then not stale; a
+    method with other settings is refused before anything runs; a stored support that the method
+    does not make is refused."""
     import json
     import shutil
     from pathlib import Path
@@ -60,15 +61,19 @@ def test_a_cell_is_adopted_only_by_a_method_that_makes_its_episodes(tmp_path):
     from a3d_bench.eval.benchmark import stale_folders
     from a3d_bench.eval.reproduce import adopt_cell
 
-    published = Path(__file__).resolve().parents[2] / "leaderboard" / "v0.3" / "cells" / "screw-train-a3d"
-    cell = tmp_path / "stored" / "screw-train-a3d"
+    root = Path(__file__).resolve().parents[2]
+    published = root / "leaderboard" / "v0.3" / "cells" / "screw-train-a3d-world-frame"
+    cell = tmp_path / "stored" / "screw-train-a3d-world-frame"
     shutil.copytree(published, cell)
     out = tmp_path / "cells"
-    r = adopt_cell(cell, "a3d-world-frame", out, episodes=1)
+    world = {"checkpoint": str(root / "assets" / "checkpoints" / "world-frame" / "a3d-screw.pt")}
+    refused_shipped = adopt_cell(cell, "a3d", out, episodes=1)  # a3d's own screw checkpoint is another model
+    assert not refused_shipped["adopted"] and "checkpoint_sha256" in refused_shipped["why"]
+    r = adopt_cell(cell, "a3d", out, episodes=1, method_kwargs=world)
     assert r["reproduces"] and r["adopted"], r
-    folder = out / "screw-train-a3d-world-frame"
+    folder = out / "screw-train-a3d"
     config = json.loads((folder / "config.json").read_text())
-    assert config["identity"]["eval"]["method"] == "a3d-world-frame" and config["adopted"]["from"] == cell.name
+    assert config["identity"]["eval"]["method"] == "a3d" and config["adopted"]["from"] == cell.name
     assert json.loads((folder / "summary.json").read_text())["success_mean"] == \
         json.loads((cell / "summary.json").read_text())["success_mean"]
     assert stale_folders(out) == {}
@@ -83,5 +88,5 @@ def test_a_cell_is_adopted_only_by_a_method_that_makes_its_episodes(tmp_path):
     attempts.at[first, "p_sp"] = p
     attempts.to_parquet(cell / "attempts.parquet")
     shutil.rmtree(folder)
-    changed = adopt_cell(cell, "a3d-world-frame", out, episodes=1)
+    changed = adopt_cell(cell, "a3d", out, episodes=1, method_kwargs=world)
     assert not changed["reproduces"] and not changed["adopted"] and not folder.exists()
