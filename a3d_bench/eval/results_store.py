@@ -9,9 +9,10 @@ Layout (eval/runner.py writes the tables at the end):
 
 An existing folder is refused unless the run is resumed with the same identity (`resume=True`)
 or replaced (`overwrite=True`). Where a file lies is not part of that identity where its content
-is named beside it (a checkpoint's sha256): a run started in one clone resumes in another. A resumed run keeps config.json as the first run wrote it; where
-its other fields differ (another install: `environment`), it appends them to `resumed`, with the
-number of episodes stored before it, so that every episode's software stays traceable.
+is named beside it (a checkpoint's sha256): a run started in one clone resumes in another. A
+resumed run keeps config.json as the first run wrote it; where its other fields differ (another
+install: `environment`), it appends them to `resumed`, with the number of episodes stored before
+it, so that every episode's software stays traceable.
 """
 from __future__ import annotations
 
@@ -28,13 +29,11 @@ RESULT_ENTRIES = ("config.json", "episodes", "episodes.csv", "attempts.csv", "ep
                   "summary.json", "recording.json", "not_run.json")
 
 
-# identity entries that say where a file lies, each beside the digest of what it holds: a cell goes on
-# in a clone elsewhere or after its checkpoint moved, never after the file's content changed
-LOCATION_ENTRIES = (("method_config", "checkpoint"), ("method_config", "dataset", "path"),
-                    ("eval", "method_kwargs", "checkpoint"))
-_CONTENT_OF = {("method_config", "checkpoint"): ("method_config", "checkpoint_sha256"),
-               ("method_config", "dataset", "path"): ("method_config", "dataset", "sha256"),
-               ("eval", "method_kwargs", "checkpoint"): ("method_config", "checkpoint_sha256")}
+# identity entries that say where a file lies -> the entry with the digest of what it holds: a cell
+# goes on in a clone elsewhere or after its checkpoint moved, never after the file's content changed
+LOCATION_ENTRIES = {("method_config", "checkpoint"): ("method_config", "checkpoint_sha256"),
+                    ("method_config", "dataset", "path"): ("method_config", "dataset", "sha256"),
+                    ("eval", "method_kwargs", "checkpoint"): ("method_config", "checkpoint_sha256")}
 
 
 def _get(d, path):
@@ -49,9 +48,9 @@ def without_locations(identity: dict) -> dict:
     """`identity` less its LOCATION_ENTRIES whose file content it names (a location without a digest
     beside it is all that tells two files apart, so it stays)."""
     out = json.loads(json.dumps(identity, default=str))
-    for path in LOCATION_ENTRIES:
+    for path, digest in LOCATION_ENTRIES.items():
         parent = _get(out, path[:-1])
-        if isinstance(parent, dict) and path[-1] in parent and _get(identity, _CONTENT_OF[path]):
+        if isinstance(parent, dict) and path[-1] in parent and _get(identity, digest):
             del parent[path[-1]]
     return out
 
