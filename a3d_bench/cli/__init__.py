@@ -6,6 +6,7 @@ them, with the module that holds it.
     evaluate, view, benchmark     evaluation.py  the protocol: one cell, its recording, the table
     train, adapt                  training.py    A3D and DP3 training, online adaptation
     compare, report               results.py     the table, intervals, by-hidden, your cells vs ours
+    cells verify / seal           results.py     a cell's files against its manifest
     generate, dataset ...         data.py        the HDF5 interaction dataset
     assets ...                    assets.py      the procedural part catalog
 Each command imports what it runs on first use, so `a3d-bench --help` stays fast (no ManiSkill)."""
@@ -20,8 +21,11 @@ app = typer.Typer(help="a3d-bench: dual-arm assembly with adaptive support (A3D)
 assets_app = typer.Typer(help="Build, verify, list, show and render the procedural part catalog.",
                          no_args_is_help=True)
 dataset_app = typer.Typer(help="List, inspect and validate generated HDF5 datasets.", no_args_is_help=True)
+cells_app = typer.Typer(help="Check result cells against their manifests, or seal cells made before manifests.",
+                        no_args_is_help=True)
 app.add_typer(assets_app, name="assets")
 app.add_typer(dataset_app, name="dataset")
+app.add_typer(cells_app, name="cells")
 
 for command in (info.doctor, evaluation.evaluate, evaluation.view, evaluation.benchmark, training.train,
                 training.adapt, results.compare, info.methods, info.tasks, results.report, data.generate):
@@ -29,6 +33,8 @@ for command in (info.doctor, evaluation.evaluate, evaluation.view, evaluation.be
 for name, command in (("build", assets.assets_build), ("verify", assets.assets_verify), ("list", assets.assets_list),
                       ("show", assets.assets_show), ("render", assets.assets_render)):
     assets_app.command(name)(command)
+for name, command in (("verify", results.cells_verify), ("seal", results.cells_seal)):
+    cells_app.command(name)(command)
 for name, command in (("list", data.dataset_list), ("info", data.dataset_info), ("validate", data.dataset_validate)):
     dataset_app.command(name)(command)
 

@@ -1,4 +1,4 @@
-"""`a3d-bench report` (the paper-style table, its intervals, the by-hidden breakdown) and `compare` (your cells beside the published ones)."""
+"""`a3d-bench report` (the paper-style table, its intervals, the by-hidden breakdown), `compare` (your cells beside the published ones) and `cells verify / seal` (a cell's files against its manifest)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -18,23 +18,25 @@ def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your e
             ) -> None:
     """Your cells beside the published ones of the same task and split, each difference paired by
     episode seed (exact McNemar); refuses cells run under another protocol, naming the fields."""
+    from ..results.cell import CellIntegrityError
     from ..results.compare import CompareError, compare as run_compare, to_markdown as compare_markdown
     from ..results.significance import PairingError
 
     try:
         table = run_compare(runs, against, tuple(m.strip() for m in methods.split(",")) if methods else None)
-    except (CompareError, PairingError) as e:
+    except (CompareError, PairingError, CellIntegrityError) as e:
         fail(str(e))
     md = compare_markdown(table)
     _echo_and_write(md, out, md + "\n")
 
 
 def _paper_values_or_fail(runs: Path, warnings: list[str], stale: dict | None = None):
+    from ..results.cell import CellIntegrityError
     from ..results.table import ReportError, paper_values
 
     try:
         return paper_values(runs, warnings, stale)
-    except ReportError as e:
+    except (ReportError, CellIntegrityError) as e:
         fail(str(e))
 
 
@@ -53,9 +55,17 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
            bins: int = typer.Option(3, help="--by-hidden: equal-width bins per range parameter"),
            significance: bool = typer.Option(False, "--significance", help="instead of the table: every cell's "
                                              "95 % Wilson interval and A3D against the heuristic and DP3 per "
-                                             "column, paired by episode seed (exact McNemar)"),
+                                             "column: over assemblies (cluster bootstrap) and over "
+                                             "episodes (Wilson, exact McNemar)"),
+           by_type: bool = typer.Option(False, "--by-type", help="instead of the table: success per furniture "
+                                        "type of every column and method, with the mean over types"),
+           thresholds: bool = typer.Option(False, "--thresholds", help="instead of the table: success recomputed "
+                                           "from the stored attempts at 0.5x-2x the motion thresholds (bounds "
+                                           "where it cannot be exact) and the rankings that change; with --out "
+                                           "also a figure beside it (.png)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
+    from ..results.cell import CellIntegrityError
     from ..results.table import ReportError, results_table, to_markdown
 
     if by_hidden:
@@ -64,10 +74,34 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
 
         try:
             md = breakdown_report(runs, bins)
-        except (ResultsFolderError, BreakdownError) as e:
+        except (ResultsFolderError, BreakdownError, CellIntegrityError) as e:
             fail(str(e))
         return _echo_and_write(md, out, md + "\n")
     warnings: list[str] = []
+    if by_type or thresholds:
+        values = _paper_values_or_fail(runs, warnings)
+        if values.success.isna().all().all():
+            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+        if by_type:
+            from ..results.formats import per_type_markdown
+
+            md = per_type_markdown(values)
+        else:
+            from ..results.threshold_report import curves, thresholds_figure, thresholds_markdown
+            from ..results.thresholds import ThresholdError
+
+            try:
+                found = curves(values)
+            except (ThresholdError, CellIntegrityError) as e:
+                fail(str(e))
+            figure = None
+            if out is not None:
+                figure = thresholds_figure(found, out.with_suffix(".png"))
+                typer.echo(f"wrote {figure}")
+            md = thresholds_markdown(found, figure.name if figure else None)
+        for w in warnings:
+            typer.secho(f"warning: {w}", fg="yellow", err=True)
+        return _echo_and_write(md, out, md)
     if significance:
         from ..results.formats import significance_markdown
 
@@ -93,7 +127,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
             typer.echo(f"wrote {p}")
     try:
         table = results_table(runs, metric, warnings, paper=paper, stale=stale)
-    except ReportError as e:
+    except (ReportError, CellIntegrityError) as e:
         fail(str(e))
     for w in warnings:
         typer.secho(f"warning: {w}", fg="yellow", err=True)
@@ -110,3 +144,52 @@ def _echo_and_write(md: str, out: Optional[Path], text: str) -> None:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(text)
         typer.echo(f"wrote {out}")
+
+
+def _cell_folders(paths: list[Path]) -> list[Path]:
+    """The cells named: each path a cell, or a folder of cells (every summary.json below it)."""
+    from ..results import stored_files
+
+    out = []
+    for p in paths:
+        if not p.exists():
+            fail(f"{p} does not exist")
+        out += [p] if (p / "summary.json").exists() else [s.parent for s in stored_files(p, "summary.json")]
+    if not out:
+        fail(f"no cell (a folder with summary.json) in {', '.join(map(str, paths))}")
+    return out
+
+
+def cells_verify(paths: list[Path] = typer.Argument(..., help="cells, or folders of cells")) -> None:
+    """Check every cell's files against its manifest and its summary against its rows (exit 2 on the
+    first that fails, naming the file)."""
+    from ..results.cell import CellIntegrityError, read_cell
+
+    cells = _cell_folders(paths)
+    for d in cells:
+        try:
+            read_cell(d)
+        except CellIntegrityError as e:
+            fail(str(e))
+    typer.echo(f"{len(cells)} cell(s) verified: files as their manifests name them, summaries as their rows give")
+
+
+def cells_seal(paths: list[Path] = typer.Argument(..., help="cells, or folders of cells"),
+               force: bool = typer.Option(False, "--force", help="re-seal cells that already have a manifest "
+                                          "(their files as they are now)")) -> None:
+    """Write the manifest of cells made before cells were sealed: refused where summary.json says
+    anything the episode rows do not, and (without --force) where a manifest exists already."""
+    from ..results import load
+    from ..results.cell import MANIFEST, CellIntegrityError, cell_summary, check_summary, seal
+
+    cells = _cell_folders(paths)
+    for d in cells:
+        if (d / MANIFEST).exists() and not force:
+            fail(f"{d} is sealed already ({MANIFEST}); `a3d-bench cells verify {d}` checks it, --force re-seals it")
+        try:
+            episodes, attempts, config = load(d, verify=False)
+            check_summary(d, cell_summary(episodes, attempts, config))
+        except (CellIntegrityError, ValueError) as e:
+            fail(f"not sealed: {e}")
+    for d in cells:
+        typer.echo(f"sealed {seal(d)}")

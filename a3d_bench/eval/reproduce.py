@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..results import load
+from ..results.cell import seal
 from .results_store import write_atomic
 from .runner import EvalConfig, evaluate
 
@@ -146,6 +147,7 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
             shutil.copy2(cell / name, tmp / name)
     write_atomic(tmp / "config.json", json.dumps(new_config, indent=1, default=str))
     write_atomic(tmp / "summary.json", json.dumps({**summary, "method": method}, indent=1))
+    seal(tmp)
     if target.exists():
         shutil.rmtree(target)
     tmp.rename(target)

@@ -26,7 +26,7 @@ from ..atomic import write_text
 
 # what an evaluation (and the table runner) writes into its folder: all that --overwrite removes
 RESULT_ENTRIES = ("config.json", "episodes", "episodes.csv", "attempts.csv", "episodes.parquet", "attempts.parquet",
-                  "summary.json", "recording.json", "not_run.json")
+                  "summary.json", "recording.json", "not_run.json", "cell-manifest.json")
 
 
 # identity entries that say where a file lies -> the entry with the digest of what it holds: a cell

@@ -7,6 +7,7 @@ Output folder (crash-safe and resumable: eval/results_store.py):
     attempts.csv    one row per attempt (outcome, m (12), reward, p_sp, direction, ...)
     *.parquet       the same two tables with real list columns (a3d_bench.results.load)
     summary.json    success mean +- std over rounds, first-attempt success, attempts, displacement
+    cell-manifest.json  the sha256 of each file above, written last (results/cell.py)
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from .. import __version__, benchmark_version
 from ..environment import package_versions
 from ..faults import unit_written
 from ..results import write_tables
+from ..results.cell import MANIFEST, cell_summary, seal
 from ..methods import make_method
 from ..methods.registry import UnknownMethod, check_method_args, method_source, resolve
 from ..parts.catalog import SPLIT_NAMES, Catalog
@@ -85,20 +87,6 @@ class EvalConfig:
             raise ConfigError(f"episodes and rounds must be >= 1, got {self.episodes} and {self.rounds}")
         if self.seed < 0:  # the env's and the methods' generators take non-negative seeds only
             raise ConfigError(f"seed must be >= 0, got {self.seed}")
-
-
-def summarize(episodes: pd.DataFrame, attempts: pd.DataFrame) -> dict:
-    per_round = episodes.groupby("round")["success"].mean()
-    return {
-        "episodes": int(len(episodes)), "rounds": int(episodes["round"].nunique()),
-        "success_mean": float(per_round.mean()), "success_std": float(per_round.std(ddof=0)),
-        "first_attempt_success": float(episodes["first_attempt_success"].mean()),
-        "mean_attempts": float(episodes["attempts"].mean()),
-        "invalid_attempt_rate": float((~attempts["valid"]).mean()) if len(attempts) else 0.0,
-        "median_max_translation_cm": float(attempts["max_translation"].median() * 100) if len(attempts) else 0.0,
-        "median_max_rotation_deg": float(attempts["max_rotation"].median()) if len(attempts) else 0.0,
-        "success_by_furniture": {k: float(v) for k, v in episodes.groupby("furniture_type")["success"].mean().items()},
-    }
 
 
 class EvaluationInterrupted(RuntimeError):
@@ -255,11 +243,12 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 raise ResultsError(str(e)) from None
     _check_reached(method, cfg, at_rows, store)
     episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
-    summary = summarize(episodes, attempts)
-    summary.update(task=cfg.task, method=cfg.method, split=cfg.split)
-    if store is not None:
+    summary = cell_summary(episodes, attempts, identity)
+    if store is not None:  # the manifest goes first and comes back last: a cell is sealed only when whole
+        (store.out / MANIFEST).unlink(missing_ok=True)
         write_tables(store.out, episodes, attempts)
         write_atomic(store.out / "summary.json", json.dumps(summary, indent=1))
+        seal(store.out)
     return {"summary": summary, "episodes": episodes, "attempts": attempts}
 
 

@@ -48,9 +48,20 @@ def _parse_vector(v):
     return None if pd.isna(v) else v
 
 
-def load(folder: str | Path) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
-    """(episodes, attempts, config) of one results folder."""
+def load(folder: str | Path, verify: bool = True) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """(episodes, attempts, config) of one results folder. `verify` (the default): its files are
+    first checked against its manifest (results/cell.py; CellIntegrityError naming the file);
+    verify=False reads an unsealed folder (one from before cells were sealed) as it is."""
     d = Path(folder)
+    if verify:
+        from .cell import verify_files
+
+        if not (d / "config.json").exists():
+            raise ResultsFolderError(f"{d} holds no evaluation results (no config.json)")
+        if not (d / "episodes.parquet").exists() and not (d / "episodes.csv").exists():
+            raise ResultsFolderError(f"{d} holds an unfinished evaluation (no tables yet): finish it with "
+                                     f"`a3d-bench evaluate ... --out {d} --resume`")
+        verify_files(d)
     cfg_path = d / "config.json"
     if not cfg_path.exists():
         raise ResultsFolderError(f"{d} holds no evaluation results (no config.json)")
@@ -82,15 +93,20 @@ def stored_files(root: str | Path, name: str) -> list[Path]:
             if not any(part.startswith(".") for part in p.relative_to(root).parts[:-1])]
 
 
-def load_many(root: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+def load_many(root: str | Path, verify: bool = True) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every finished results folder below `root`, concatenated, with `run` (the folder relative to
-    root), `method`, `task` and `split` columns."""
+    root), `method`, `task` and `split` columns. Unfinished folders are left out; a finished one
+    whose files fail their manifest stops the read (CellIntegrityError, naming the file)."""
+    from .cell import CellIntegrityError
+
     root = Path(root)
     eps, ats = [], []
     for cfg in stored_files(root, "config.json"):
         d = cfg.parent
         try:
-            e, a, config = load(d)
+            e, a, config = load(d, verify=verify)
+        except CellIntegrityError:
+            raise
         except (ResultsFolderError, ValueError, OSError):
             continue
         ev = config.get("eval", {})

@@ -13,7 +13,7 @@ import pandas as pd
 from .table import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
 
 TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md",
-               "significance.md")
+               "significance.md", "per_type.md")
 NOT_SIGNIFICANT = " ⁿˢ"  # a rival's cell whose difference from A3D's is not significant at 5 % (paired)
 
 
@@ -103,8 +103,9 @@ def success_markdown(values: PaperValues) -> str:
         if cells.loc[r, c] != NOT_RUN:
             cells.loc[r, c] += NOT_SIGNIFICANT
     if ns:
-        legend += (f"{NOT_SIGNIFICANT} = the heuristic's or DP3's cell does not differ from A3D's significantly at 5 % "
-                   f"(paired by episode seed, exact McNemar; significance.md).")
+        legend += (f"{NOT_SIGNIFICANT} = the heuristic's or DP3's cell does not differ from A3D's significantly: the "
+                   f"95 % interval of the paired difference over the column's assemblies holds 0 (cluster bootstrap; "
+                   f"significance.md).")
     return _md(cells, values, legend)
 
 
@@ -197,33 +198,69 @@ def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
                                      if not sig}
 
 
+def _p(p: float) -> str:
+    from .clusters import RESAMPLES
+
+    return f"< {1 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"
+
+
+def _iv(v) -> str:
+    return "" if not isinstance(v, tuple) else f"[{v[0]:.1f}, {v[1]:.1f}]"
+
+
 def significance_markdown(values: PaperValues) -> str:
-    """Every cell's 95 % Wilson interval, then A3D against the heuristic and DP3 per column, paired
-    by episode seed (exact McNemar)."""
+    """Every cell's 95 % interval over assemblies (cluster bootstrap) and over episodes (Wilson), then
+    A3D against the heuristic and DP3 per column: the paired difference with its interval over the
+    shared assemblies, and the episode-level exact McNemar beside it."""
+    from .clusters import CONFIDENCE, RESAMPLES, SEED
     from .table import cell_intervals, comparisons
     from .significance import ALPHA
 
-    iv = cell_intervals(values)
+    by_assembly, by_episode = cell_intervals(values, "assemblies"), cell_intervals(values, "episodes")
     lines = ["# How sure the table is", "",
-             "Success % with its 95 % Wilson interval over the cell's pooled episodes (all rounds):", "",
+             f"Success % with its {100 * CONFIDENCE:g} % interval over assemblies (a cluster bootstrap: the column's "
+             f"assemblies resampled with all their episodes, {RESAMPLES:,} resamples, seed {SEED}, percentile), "
+             f"then over episodes (Wilson, as if the episodes were independent):", "",
              "| method | " + " | ".join(COLUMNS) + " |", "|---|" + "---:|" * len(COLUMNS)]
-    for r in iv.index:
-        if iv.loc[r].isna().all():
+    for r in by_assembly.index:
+        if by_assembly.loc[r].isna().all():
             continue
         cells = []
         for c in COLUMNS:
-            v = iv.loc[r, c]
-            cells.append("" if not isinstance(v, tuple) else f"{values.success.loc[r, c]:.1f} [{v[0]:.1f}, {v[1]:.1f}]")
+            a, e = by_assembly.loc[r, c], by_episode.loc[r, c]
+            cells.append("" if not isinstance(a, tuple) else
+                         f"{values.success.loc[r, c]:.1f} {_iv(a)} ({_iv(e).strip('[]')})")
         lines.append(f"| {r} | " + " | ".join(cells) + " |")
     comp = comparisons(values)
-    lines += ["", f"A3D against each rival, paired by episode seed: the discordant episodes (solved by one of the "
-                  f"two only) and the exact McNemar p-value; significant at {ALPHA:g} marked yes.", "",
-              "| column | rival | pairs | a3d % | rival % | difference | a3d only | rival only | p | significant |",
-              "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    lines += ["", "(a cell: success [interval over assemblies] (Wilson interval over episodes))", "",
+              f"A3D against each rival on the same episodes: the difference with its {100 * CONFIDENCE:g} % interval "
+              f"and two-sided bootstrap p over the shared assemblies (the benchmark's test: significant where the "
+              f"interval leaves out 0), and beside it the episode-level exact McNemar (significant at {ALPHA:g}), "
+              f"which treats episodes of one assembly as independent.", "",
+              "| column | rival | assemblies | pairs | a3d % | rival % | difference [interval over assemblies] | p "
+              "(assemblies) | significant | a3d only | rival only | p (McNemar) | significant (McNemar) |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
     for _, x in comp.iterrows():
-        lines.append(f"| {x['column']} | {x['rival']} | {x['pairs']} | {x['method_success']:.1f} | "
-                     f"{x['rival_success']:.1f} | {x['difference']:+.1f} | {x['method_only']} | {x['rival_only']} | "
-                     f"{x['p_value']:.3g} | {'yes' if x['significant'] else 'no'} |")
+        lines.append(f"| {x['column']} | {x['rival']} | {x['assemblies']} | {x['pairs']} | {x['method_success']:.1f} | "
+                     f"{x['rival_success']:.1f} | {x['difference']:+.1f} {_iv(x['difference_ci'])} | {_p(x['p_value'])} | "
+                     f"{'yes' if x['significant'] else 'no'} | {x['method_only']} | {x['rival_only']} | "
+                     f"{x['mcnemar_p']:.3g} | {'yes' if x['mcnemar_significant'] else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
+def per_type_markdown(values: PaperValues) -> str:
+    """Success % per furniture type, one table per column, every method; with the mean over types
+    (each type weighted alike) beside the table's pooled number (each episode alike)."""
+    from .table import per_type_table
+
+    lines = ["# Success per furniture type", "",
+             "Success % per furniture type of each column. `mean over types` weighs every type alike; `pooled` is "
+             "the results table's number, which weighs every episode alike (a type with many assemblies counts "
+             "more there)."]
+    for col, t in per_type_table(values).items():
+        lines += ["", f"## {col}", "", "| method | " + " | ".join(t.columns) + " |", "|---|" + "---:|" * len(t.columns)]
+        for r, row in t.iterrows():
+            lines.append(f"| {r} | " + " | ".join("" if pd.isna(v) else f"{v:.1f}" for v in row.values) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -233,7 +270,8 @@ def publish(values: PaperValues, out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     texts = {"table1.md": success_markdown(values), "table1.csv": success_csv(values),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
-             "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values)}
+             "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values),
+             "per_type.md": per_type_markdown(values)}
     paths = []
     for name, text in texts.items():
         (out_dir / name).write_text(text)

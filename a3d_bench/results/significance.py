@@ -71,6 +71,7 @@ def paired_comparison(a: pd.DataFrame, b: pd.DataFrame, key: str = "seed", outco
 
 
 def episodes_of(folder: str | Path) -> pd.DataFrame:
-    from . import load
+    """A cell's episode rows, its files and summary checked first (results/cell.read_cell)."""
+    from .cell import read_cell
 
-    return load(folder)[0]
+    return read_cell(folder).episodes

@@ -16,8 +16,6 @@ TASK_ORDER = list(TASKS)  # the table's columns: the registry's order
 NOT_RUN = "not run"
 
 
-SUMMARY_KEYS = ("method", "task", "split", "episodes", "rounds", "success_mean")
-
 
 def config_key(config: dict) -> dict:
     """What makes two cells one row of the table: the task config's departures from its task's
@@ -93,22 +91,24 @@ def _shipped_checkpoint_as_default(method_config, task):
 
 
 def load_summaries(root: Path, warnings: list[str] | None = None) -> pd.DataFrame:
-    """One row per results folder below `root` with its summary and `config_id` (a short hash of
-    its config_key). Malformed or foreign summary.json files are skipped, each with a warning
-    naming the file (appended to `warnings`)."""
+    """One row per results folder below `root` with its figures and `config_id` (a short hash of
+    its config_key). The figures are computed from the cell's episode and attempt rows, its files
+    checked against its manifest and its summary.json against the rows (results/cell.py): a cell
+    that fails is refused (CellIntegrityError naming the file), never shown. A summary.json with no
+    config.json beside it (not a cell) is skipped with a warning naming the file."""
+    from .cell import read_cell
+
     warnings = warnings if warnings is not None else []
     rows = []
     for p in stored_files(root, "summary.json"):
-        try:
-            row = json.loads(p.read_text())
-            if not isinstance(row, dict) or any(k not in row for k in SUMMARY_KEYS):
-                raise ValueError("not an a3d-bench evaluation summary")
-        except (OSError, ValueError) as e:
-            warnings.append(f"skipped {p}: {e}")
+        if not (p.parent / "config.json").is_file():
+            warnings.append(f"skipped {p}: not an a3d-bench evaluation summary (no config.json beside it)")
             continue
+        cell = read_cell(p.parent)
+        row = dict(cell.summary)
         try:
-            key = config_key(json.loads((p.parent / "config.json").read_text()))
-        except (OSError, ValueError, AttributeError):
+            key = config_key(cell.config)
+        except (ValueError, AttributeError):
             warnings.append(f"{p.parent}: no readable config.json; its cell cannot be checked against others")
             key = {}
         row["folder"] = str(p.parent)
@@ -277,11 +277,14 @@ def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | No
 
 def comparisons(values: PaperValues, method: str = "a3d", rivals: tuple[str, ...] = ("heuristic", "dp3"),
                 warnings: list[str] | None = None) -> pd.DataFrame:
-    """Per column with results for `method` and a rival: the two success rates over the episodes
-    both ran, each one's 95 % Wilson interval, the discordant pairs and the exact McNemar p-value
-    (significance.py), paired by episode seed. One row per (column, rival); a pair whose episode
-    tables cannot be read or share no seed is left out with a warning."""
-    from .significance import PairingError, episodes_of, paired_comparison, wilson_interval
+    """Per column with results for `method` and a rival, on the episodes both ran (paired by seed):
+    the two success rates, the difference with its cluster-bootstrap interval and p over the shared
+    assemblies (clusters.py: the benchmark's test, `significant`), and the episode-level exact
+    McNemar beside it (significance.py: `mcnemar_p`, `mcnemar_significant`; too sure where episodes
+    of one assembly move together). One row per (column, rival); a pair whose episode tables cannot
+    be read or share no seed is left out with a warning."""
+    from .clusters import ClusterError, paired_cluster_comparison
+    from .significance import PairingError, episodes_of, paired_comparison
 
     warnings = warnings if warnings is not None else []
     rows = []
@@ -291,33 +294,60 @@ def comparisons(values: PaperValues, method: str = "a3d", rivals: tuple[str, ...
                 continue
             a, b = values.folders[(method, col)], values.folders[(rival, col)]
             try:
-                c = paired_comparison(episodes_of(a), episodes_of(b))
-            except (OSError, ValueError, KeyError) as e:  # PairingError is a ValueError
-                kind = "no shared seed" if isinstance(e, PairingError) else "unreadable episodes"
+                ea, eb = episodes_of(a), episodes_of(b)
+                c = paired_comparison(ea, eb)
+                k = paired_cluster_comparison(ea, eb)
+            except (OSError, ValueError, KeyError) as e:  # PairingError, ClusterError are ValueErrors
+                kind = "no shared seed" if isinstance(e, (PairingError, ClusterError)) else "unreadable episodes"
                 warnings.append(f"{method} vs {rival} on {col}: not compared ({kind}: {e})")
                 continue
-            lo_a, hi_a = wilson_interval(round(c.a_success * c.pairs), c.pairs)
-            lo_b, hi_b = wilson_interval(round(c.b_success * c.pairs), c.pairs)
-            rows.append({"column": col, "method": method, "rival": rival, "pairs": c.pairs,
-                         "method_success": 100 * c.a_success, "method_ci": (100 * lo_a, 100 * hi_a),
-                         "rival_success": 100 * c.b_success, "rival_ci": (100 * lo_b, 100 * hi_b),
-                         "difference": 100 * c.difference, "method_only": c.a_only, "rival_only": c.b_only,
-                         "p_value": c.p_value, "significant": c.significant})
+            rows.append({"column": col, "method": method, "rival": rival, "pairs": c.pairs, "assemblies": k.assemblies,
+                         "method_success": 100 * c.a_success, "rival_success": 100 * c.b_success,
+                         "difference": 100 * c.difference, "difference_ci": (100 * k.low, 100 * k.high),
+                         "p_value": k.p_value, "significant": k.significant,
+                         "method_only": c.a_only, "rival_only": c.b_only,
+                         "mcnemar_p": c.p_value, "mcnemar_significant": c.significant})
     return pd.DataFrame(rows)
 
 
-def cell_intervals(values: PaperValues) -> pd.DataFrame:
-    """(lo, hi) % of every stored cell's success: the 95 % Wilson interval over its pooled episodes."""
+def cell_intervals(values: PaperValues, over: str = "assemblies") -> pd.DataFrame:
+    """(lo, hi) % of every stored cell's success: `over` "assemblies" (the cluster bootstrap,
+    clusters.py) or "episodes" (the 95 % Wilson interval over its pooled episodes)."""
+    from .clusters import cell_interval
     from .significance import episodes_of, wilson_interval
 
+    if over not in ("assemblies", "episodes"):
+        raise ReportError(f"unknown interval {over!r}; valid: assemblies, episodes")
     out = pd.DataFrame(index=values.success.index, columns=COLUMNS, dtype=object)
     for (row, col), folder in values.folders.items():
-        try:
-            e = episodes_of(folder)
-        except (OSError, ValueError, KeyError):
-            continue  # a summary without its episode table: no interval
-        lo, hi = wilson_interval(int(e["success"].sum()), len(e))
+        e = episodes_of(folder)
+        if over == "episodes":
+            lo, hi = wilson_interval(int(e["success"].sum()), len(e))
+        else:
+            k = cell_interval(e)
+            lo, hi = k.low, k.high
         out.loc[row, col] = (100 * lo, 100 * hi)
+    return out
+
+
+def per_type_table(values: PaperValues) -> dict[str, pd.DataFrame]:
+    """Per column: success % per furniture type (rows: methods), with the mean over types (every type
+    weighted alike) and the table's pooled number (every episode alike) beside it."""
+    from .clusters import per_type
+    from .significance import episodes_of
+
+    out = {}
+    for col in COLUMNS:
+        rows = {}
+        for row in values.success.index:
+            if (row, col) not in values.folders:
+                continue
+            e = episodes_of(values.folders[(row, col)])
+            rows[row] = {**(100 * per_type(e)).to_dict(), "pooled": 100 * float(e["success"].astype(bool).mean())}
+        if rows:
+            t = pd.DataFrame.from_dict(rows, orient="index")
+            types = sorted(c for c in t.columns if c not in ("mean over types", "pooled"))
+            out[col] = t[types + ["mean over types", "pooled"]]
     return out
 
 

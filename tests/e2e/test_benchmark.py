@@ -21,6 +21,7 @@ from a3d_bench.faults import KILL_AFTER_ENV
 from a3d_bench.results.table import COLUMNS, paper_values
 from a3d_bench.results.formats import TABLE_FILES, publish, success_markdown
 from a3d_bench.tasks.config import ConfigError
+from a3d_bench.results.cell import seal
 
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
 
@@ -146,6 +147,7 @@ def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatc
     del stored["identity"]["method_config"]["revision"]  # as cells stored before revisions read
     stored["environment"]["numpy"] = "0.0"  # run on other packages: recorded, not another experiment
     config.write_text(json.dumps(stored))
+    seal(out / "screw-train-random")  # as such a cell was sealed when it was made
     assert run_benchmark(cfg, progress=False)["state"].tolist() == ["done"]
     monkeypatch.setattr(RandomSupport, "revisions", {"screw": 2})
     df = run_benchmark(cfg, progress=False)

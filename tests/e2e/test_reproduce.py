@@ -6,6 +6,7 @@ import pandas as pd
 
 from a3d_bench.eval.reproduce import reproduce_cell
 from a3d_bench.eval.runner import EvalConfig, evaluate
+from a3d_bench.results.cell import seal
 
 
 def test_a_cell_reproduces_and_a_changed_episode_is_found(tmp_path):
@@ -21,6 +22,7 @@ def test_a_cell_reproduces_and_a_changed_episode_is_found(tmp_path):
             first = (df["round"] == 0) & (df["episode"] == 1)
             df.loc[first, "max_translation"] += 1e-6
             df.to_parquet(path) if name.endswith(".parquet") else df.to_csv(path, index=False)
+    seal(out)  # as that install would have sealed it
     r = reproduce_cell(out, episodes=2)
     assert not r["reproduces"] and r["max_translation_equal"] == 1 and r["success_equal"] == 2
 
@@ -87,6 +89,7 @@ def test_a_cell_is_adopted_only_by_a_method_that_makes_its_episodes(tmp_path):
     p[0] += 1e-4  # as a cell whose first support lay 0.1 mm elsewhere
     attempts.at[first, "p_sp"] = p
     attempts.to_parquet(cell / "attempts.parquet")
+    seal(cell)
     shutil.rmtree(folder)
     changed = adopt_cell(cell, "a3d", out, episodes=1, method_kwargs=world)
     assert not changed["reproduces"] and not changed["adopted"] and not folder.exists()

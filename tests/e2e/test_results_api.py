@@ -32,7 +32,9 @@ def test_load_gives_list_columns_and_matches_the_csv(two_runs):
     for name in ("episodes.parquet", "attempts.parquet"):
         (two_runs / "random" / name).rename(two_runs / "random" / (name + ".bak"))
     try:
-        e2, a2, _ = results.load(two_runs / "random")  # the CSV path
+        with pytest.raises(results.ResultsFolderError):  # sealed: the manifest's Parquet files are missing
+            results.load(two_runs / "random")
+        e2, a2, _ = results.load(two_runs / "random", verify=False)  # the CSV path of an unsealed folder
     finally:
         for name in ("episodes.parquet", "attempts.parquet"):
             (two_runs / "random" / (name + ".bak")).rename(two_runs / "random" / name)

@@ -181,7 +181,8 @@ def test_overwrite_removes_exactly_the_result_entries(tmp_path):
     """Rule: --overwrite removes what a run writes (RESULT_ENTRIES, files or folders, links not
     followed) and nothing else in the folder."""
     assert set(RESULT_ENTRIES) == {"config.json", "episodes", "episodes.csv", "attempts.csv", "episodes.parquet",
-                                   "attempts.parquet", "summary.json", "recording.json", "not_run.json"}
+                                   "attempts.parquet", "summary.json", "recording.json", "not_run.json",
+                                   "cell-manifest.json"}
     out = tmp_path / "run"
     ResultsStore(out, _config(), IDENT).write_episode(0, 0, {"success": True}, [])
     for name in RESULT_ENTRIES:

@@ -58,7 +58,7 @@ def test_the_committed_table_compares_a3d_paired_by_seed():
     assert push["method_success"] == pytest.approx(values.success.loc["a3d", "push"], abs=1e-6)
     # screw: A3D's +52 points over the heuristic is far beyond chance; every column is compared to both rivals
     screw = comp[(comp["column"] == "screw") & (comp["rival"] == "heuristic")].iloc[0]
-    assert screw["significant"] and screw["p_value"] < 1e-10
+    assert screw["significant"] and screw["mcnemar_p"] < 1e-10 and screw["difference_ci"][0] > 40
     # every column with an A3D cell (all eight: pick-up 0.4's A3D is retrained) is compared to both rivals
     assert set(comp["column"]) == {"screw", "push", "pull", "pickup", "screw*", "push*", "pull*", "pickup*"}
     assert len(comp) == 16
