@@ -28,6 +28,7 @@ import torch
 from a3d_bench.eval.protocol import episode_seed, run_episode
 from a3d_bench.eval.runner import make_env
 from a3d_bench.methods.a3d import A3DSupport
+from a3d_bench.eval.locked_tier import refuse_test_tier
 
 
 class RuleA3D(A3DSupport):
@@ -62,12 +63,14 @@ class RuleA3D(A3DSupport):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tasks", default="push,pull")
-    ap.add_argument("--splits", default="train,test")
+    ap.add_argument("--splits", default="train")
     ap.add_argument("--rules", default="argmax,smooth,point")
     ap.add_argument("--episodes", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--neighbours", type=int, default=8)
     a = ap.parse_args()
+    for split in a.splits.split(","):
+        refuse_test_tier(split, "a probe")
     for task in a.tasks.split(","):
         for split in a.splits.split(","):
             env = make_env(task, split, {"max_attempts": 1})

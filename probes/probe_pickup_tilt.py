@@ -28,6 +28,7 @@ from a3d_bench.geometry import quat_to_mat, tilt_direction
 from a3d_bench.methods import make_method
 from a3d_bench.sim.builders import rigid_component
 from a3d_bench.tasks.make import make_env
+from a3d_bench.eval.locked_tier import refuse_test_tier
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
@@ -106,6 +107,7 @@ def main() -> None:
     ap.add_argument("--method", default="heuristic")
     ap.add_argument("--out", default="runs/probes/pickup-tilt")
     args = ap.parse_args()
+    refuse_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
     df = probe(args.split, range(lo, hi), args.method)
     out = Path(args.out)

@@ -37,6 +37,8 @@ import json
 import numpy as np
 import pandas as pd
 
+from a3d_bench.eval.locked_tier import refuse_test_tier
+
 from probe_paired_supports import first_attempts  # the probes' folder is on the path when run as a script
 
 COS45 = float(np.cos(np.deg2rad(45.0)))
@@ -138,12 +140,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cells", default="leaderboard/v0.3/cells")
     ap.add_argument("--task", default="pull", choices=["push", "pull"])
-    ap.add_argument("--split", default="test")
+    ap.add_argument("--split", default="train")
     ap.add_argument("--methods", default="heuristic,a3d,dp3")
     ap.add_argument("--types", default="cabinet,wardrobe", help="furniture types to keep (comma list)")
     ap.add_argument("--lateral-bins", default="0,0.03,0.06,0.1,0.2,1",
                     help="edges of the bins of the distance across the axis from p_op, metres")
     args = ap.parse_args()
+    refuse_test_tier(args.split, "a probe")
     bins = np.array([float(x) for x in args.lateral_bins.split(",")])
     if len(bins) < 2 or (np.diff(bins) <= 0).any():
         raise SystemExit(f"--lateral-bins must be >= 2 increasing edges, got {args.lateral_bins!r}")

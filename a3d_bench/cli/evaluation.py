@@ -13,7 +13,8 @@ from .common import address_opt, backend_opt, cpus_opt, fail, parse_pairs, ray_o
 def evaluate(
     method: str = typer.Option(..., "--method", "-m", help="registered method (see `a3d-bench methods`)"),
     task: str = typer.Option("screw", "--task", "-t", help="screw | push | pull | pickup"),
-    split: str = typer.Option("train", "--split", "-s", help="train | test (unseen furniture types)"),
+    split: str = typer.Option("train", "--split", "-s", help="train | test (unseen furniture types; locked: only "
+                              "`benchmark --final` runs it)"),
     episodes: int = typer.Option(100, help="episodes per round"),
     rounds: int = typer.Option(3, help="rounds (success is reported as mean +- std over rounds)"),
     seed: int = typer.Option(0, help="base seed; episode seeds are derived from it and stored"),
@@ -100,7 +101,7 @@ def benchmark(
     methods: str = typer.Option("paper", help="paper (the paper's seven rows) | all (every registered method) | "
                                 "a comma list"),
     tasks: str = typer.Option("screw,push,pull,pickup", help="comma list of tasks"),
-    splits: str = typer.Option("train,test", help="comma list of splits"),
+    splits: str = typer.Option("train", help="comma list of splits (the test tier only with --final)"),
     episodes: int = typer.Option(100, help="episodes per round and cell"),
     rounds: int = typer.Option(3, help="rounds per cell"),
     seed: int = typer.Option(0, help="base seed (the episode seeds of every cell derive from it)"),
@@ -115,12 +116,23 @@ def benchmark(
                                 "cell's episodes on --workers Ray actors; the extra a3d-bench[ray])"),
     address: Optional[str] = address_opt(),
     quiet: bool = typer.Option(False, help="no progress bars"),
+    final: bool = typer.Option(False, "--final", help="the final run: the methods' cells on the locked test tier, "
+                               "recorded in the ledger first (docs/protocol.md); needs --requested-by and --reason"),
+    requested_by: str = typer.Option("", "--requested-by", help="--final: who asks for it (kept in the ledger)"),
+    reason: str = typer.Option("", "--reason", help="--final: why now (kept in the ledger)"),
+    again_because: Optional[str] = typer.Option(None, "--again-because", help="--final: the reason for a second "
+                                                "final run of a method on the same checkpoints"),
+    ledger: Optional[Path] = typer.Option(None, "--ledger", help="--final: the test-tier ledger (default: the "
+                                          "repository's leaderboard/v1.0/test-ledger.jsonl)"),
 ) -> None:
     """Run the whole results table (methods x tasks x splits x rounds), resumable cell by cell, on
-    `--workers` processes; then `a3d-bench report --runs OUT --paper` fills the paper's table."""
-    from ..eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark
+    `--workers` processes; then `a3d-bench report --runs OUT --paper` fills the paper's table. The
+    test tier runs only with --final, once per method and checkpoint, recorded in the ledger."""
+    from ..eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark, run_final
+    from ..eval.locked_tier import DEFAULT_LEDGER, TestTierLocked
     from ..tasks.config import ConfigError
 
+    ledger = ledger or DEFAULT_LEDGER
     kwargs: dict[str, dict] = {}
     for item in method_arg:
         if ":" not in item.split("=", 1)[0]:
@@ -129,10 +141,13 @@ def benchmark(
         kwargs.setdefault(m.strip(), {}).update(parse_pairs([pair], "--method-arg"))
     split_list = lambda s: tuple(v.strip() for v in s.split(",") if v.strip())  # noqa: E731
     try:
-        cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks), split_list(splits), episodes,
-                              rounds, seed, workers, kwargs, backend, address)
+        cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks),
+                              ("train",) if final else split_list(splits), episodes, rounds, seed, workers, kwargs,
+                              backend, address, ledger=str(ledger))
     except ConfigError as e:
         fail(str(e))
+    if final and split_list(splits) not in (("test",), ("train",)):
+        fail(f"--final runs the test tier only; leave out --splits (got {splits!r})")
     if backend == "ray":
         from ..scale.ray_backend import BackendError, require_ray
 
@@ -140,7 +155,14 @@ def benchmark(
             require_ray()
         except BackendError as e:
             fail(str(e))
-    df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run, rerun_stale=rerun_stale)
+    if final:
+        try:
+            df, run_id = run_final(cfg, requested_by, reason, again_because, progress=not quiet)
+        except TestTierLocked as e:
+            fail(str(e))
+        typer.echo(f"final run {run_id}: recorded in {ledger}")
+    else:
+        df = run_benchmark(cfg, progress=not quiet, retry_not_run=retry_not_run, rerun_stale=rerun_stale)
     typer.echo(format_cells(df))
     if (df["state"] == "stale").any():
         typer.echo("stale cells were left as they are: --rerun-stale replaces them with a run of what is configured now")

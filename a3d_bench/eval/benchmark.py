@@ -29,7 +29,7 @@ from pathlib import Path
 import pandas as pd
 from tqdm.auto import tqdm
 
-from .. import benchmark_version
+from .. import __version__, benchmark_version
 from ..methods import list_methods
 from ..methods.registry import PAPER_ROWS, method_revision
 from ..methods.base import stored_revision
@@ -39,6 +39,7 @@ from ..tasks.registration import TASKS
 from ..scale.parent_watch import die_with_parent
 from ..scale.worker_setup import init_worker
 from ..tasks.config import ConfigError
+from .locked_tier import DEFAULT_LEDGER, LOCKED_SPLIT, TierAccess, open_final_run, refuse_test_tier
 from .results_store import LOCATION_ENTRIES, write_atomic
 
 NOT_RUN_FILE = "not_run.json"
@@ -64,7 +65,7 @@ class BenchmarkConfig:
     out: str = "runs/benchmark"
     methods: tuple[str, ...] = tuple(PAPER_ROWS)
     tasks: tuple[str, ...] = tuple(TASKS)
-    splits: tuple[str, ...] = ("train", "test")
+    splits: tuple[str, ...] = ("train",)
     episodes: int = 100
     rounds: int = 3
     seed: int = 0
@@ -72,6 +73,8 @@ class BenchmarkConfig:
     method_kwargs: dict = field(default_factory=dict)  # method -> {arg: value}
     backend: str = "local"  # local: cells on worker processes; ray: each cell's episodes on Ray actors
     address: str | None = None  # ray: an existing cluster (None: start one here)
+    final_run: str | None = None  # the final run's id (run_final opens it): the only leave to run the test tier
+    ledger: str = str(DEFAULT_LEDGER)
 
     def __post_init__(self):
         for name in ("methods", "tasks", "splits"):
@@ -109,6 +112,11 @@ class BenchmarkConfig:
                         f"{self.workers}")
         if errs:
             raise ConfigError("invalid benchmark config: " + "; ".join(errs))
+        if self.final_run and tuple(self.splits) != (LOCKED_SPLIT,):
+            raise ConfigError(f"a final run runs the {LOCKED_SPLIT} tier only (splits {list(self.splits)}): run the "
+                              f"other tiers without --final")
+        if LOCKED_SPLIT in self.splits and not self.final_run:
+            refuse_test_tier(LOCKED_SPLIT, "a benchmark run")
 
     def cells(self) -> list[Cell]:
         """In the table's order: method rows, train columns before test."""
@@ -234,8 +242,10 @@ def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> d
     ev = EvalConfig(cell.task, cell.method, cell.split, cfg.episodes, cfg.rounds, cfg.seed,
                     dict(cfg.method_kwargs.get(cell.method, {})))
     t0 = time.time()
+    access = TierAccess("final", cfg.final_run, cfg.ledger) if cfg.final_run else None
     try:
-        res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=on_episode, **backend)
+        res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=on_episode, tier_access=access,
+                       **backend)
     except _cant_run_errors() as e:
         out.mkdir(parents=True, exist_ok=True)
         write_atomic(out / NOT_RUN_FILE, json.dumps({**asdict(cell), "reason": str(e)}, indent=1))
@@ -290,6 +300,38 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
     df = pd.DataFrame(rows)
     df = df.iloc[sorted(range(len(df)), key=lambda i: order[Cell(df.method[i], df.task[i], df.split[i]).name])]
     return df.reset_index(drop=True)
+
+
+def run_final(cfg: BenchmarkConfig, requested_by: str, reason: str, again_because: str | None = None,
+              progress: bool = True) -> tuple[pd.DataFrame, str]:
+    """A final run of `cfg`'s methods and tasks on the test tier (cfg's splits are ignored), after
+    the ledger (cfg.ledger) has recorded it (eval/locked_tier.py); (the cells' rows, the run's id).
+    Refused (TestTierLocked) where the ledger does not allow it, before anything runs."""
+    from dataclasses import replace
+
+    from ..methods.registry import method_source
+
+    probe = replace(cfg, splits=("train",), final_run=None)  # the test cells' names and states, nothing run
+    methods, cells, unfinished = {}, {}, {}
+    for m in cfg.methods:
+        info = {"source": method_source(m) or {"package": "a3d_bench", "version": __version__}, "revisions": {},
+                "checkpoints": {}, "benchmark_versions": {}}
+        for t in cfg.tasks:
+            try:
+                mc = current_identity(probe, Cell(m, t, LOCKED_SPLIT))["method_config"]
+            except _cant_run_errors() as e:
+                info.setdefault("not_run", {})[t] = str(e)[:200]
+                continue
+            info["revisions"][t] = stored_revision(mc)
+            info["checkpoints"][t] = mc.get("checkpoint_sha256")
+            info["benchmark_versions"][t] = benchmark_version(t)
+        methods[m] = info
+        cells[m] = [Cell(m, t, LOCKED_SPLIT).name for t in cfg.tasks]
+        unfinished[m] = any(cell_state(probe, Cell(m, t, LOCKED_SPLIT)) in ("partial", "todo") for t in cfg.tasks)
+    access = open_final_run(methods, cells, Path(cfg.out), requested_by, reason, again_because, Path(cfg.ledger),
+                            unfinished)
+    final = replace(probe, splits=(LOCKED_SPLIT,), final_run=access.run_id)
+    return run_benchmark(final, progress=progress), access.run_id
 
 
 REPLACED_DIR = ".replaced"

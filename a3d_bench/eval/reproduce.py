@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..results import load
 from ..results.cell import seal
+from .locked_tier import TierAccess, refuse_test_tier
 from .results_store import write_atomic
 from .runner import EvalConfig, evaluate
 
@@ -45,8 +46,11 @@ def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kw
     kwargs = (ev.get("method_kwargs") or {}) if method is None else (method_kwargs or {})
     cfg = EvalConfig(ev["task"], method or ev["method"], ev["split"], episodes=len(first), rounds=1, seed=ev["seed"],
                      method_kwargs=kwargs, task_overrides=ev.get("task_overrides") or {})
+    if method is not None:  # another method's (or other settings') episodes: a new measurement
+        refuse_test_tier(ev["split"], f"adopting a cell for {method}")
+    access = TierAccess("reproduce") if method is None else None  # the cell's own method and settings
     with tempfile.TemporaryDirectory() as tmp:
-        run = evaluate(cfg, out=Path(tmp) / "run", progress=False)
+        run = evaluate(cfg, out=Path(tmp) / "run", progress=False, tier_access=access)
         identity = json.loads((Path(tmp) / "run" / "config.json").read_text())["identity"]
     now = run["episodes"].sort_values("episode").reset_index(drop=True)
     return first, attempts, config, now, run["attempts"], identity
@@ -100,6 +104,7 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
     loaded = load(cell)
     config = loaded[2]
     ev = dict(config["identity"]["eval"])
+    refuse_test_tier(ev["split"], f"adopting a cell for {method}")  # another method's measurement
     target = Path(out_root) / f"{ev['task']}-{ev['split']}-{method}"
     result = {"cell": cell.name, "method": method, "episodes": 0, "reproduces": False, "adopted": False,
               "folder": str(target), "why": ""}

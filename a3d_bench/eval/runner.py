@@ -32,6 +32,7 @@ from ..methods.registry import UnknownMethod, check_method_args, method_source, 
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from ..tasks.config import ConfigError
+from .locked_tier import TierAccess, check_access
 from .protocol import episode_seed, run_episode
 from .results_store import ResultsError, ResultsStore, to_plain, write_atomic
 
@@ -140,7 +141,8 @@ def _check_recording_target(rerun: Path, resume: bool, overwrite: bool) -> None:
 
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
-             on_episode=None, backend: str = "local", ray_options=None, ray_pools=None) -> dict:
+             on_episode=None, backend: str = "local", ray_options=None, ray_pools=None,
+             tier_access: TierAccess | None = None) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
     (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
     tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`.
@@ -148,9 +150,12 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     from an earlier run rather than run now), e.g. to report progress from another process.
     `backend` "ray" runs the episodes on Ray actors (`ray_options`: scale.ray_backend.RayOptions)
     and stores them here as they return: the same tables as the local backend; `ray_pools`
-    (scale.ray_backend.RayPools) lends the actors of an enclosing run instead of starting new ones."""
+    (scale.ray_backend.RayPools) lends the actors of an enclosing run instead of starting new ones.
+    The test tier is refused without `tier_access` (eval/locked_tier.py: a final run's leave, or the
+    re-run of a stored cell with its own method), before anything is built or written."""
     from ..scale.ray_backend import check_backend
 
+    check_access(cfg.split, cfg.method, tier_access)
     check_backend(backend)
     if backend == "ray":
         from ..scale.ray_backend import RayOptions, require_ray
@@ -177,7 +182,8 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
             _check_recording_target(Path(rerun), resume, overwrite)
         store = None
         if out is not None:
-            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds},
+            final = {"final_run": tier_access.run_id} if tier_access is not None and tier_access.kind == "final" else {}
+            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds, **final},
                                  identity, resume=resume, overwrite=overwrite)
         recorder = None
         if rerun is not None:

@@ -38,6 +38,7 @@ from ..models.checkpoint import CheckpointError, load_model, save_checkpoint
 from ..training.losses import LOSSES, STAGES, network_of, stage_rows
 from ..data.store import dataset_identity
 from ..training.prepared import COLUMNS, inputs_from_columns, prepare, select_rows
+from ..eval.locked_tier import refuse_test_tier
 
 ADAPT_SEED_OFFSET = ADAPT_OFFSET  # seeds.py: disjoint from evaluation and dataset seeds
 
@@ -59,6 +60,7 @@ class AdaptConfig:
     rebuilt_data: bool = False  # accept a rebuild of the training data with another sha256 (module docstring)
 
     def __post_init__(self):
+        refuse_test_tier(self.split, "online adaptation")
         for k in ("rounds", "episodes", "updates", "fresh_batch", "offline_batch"):
             if getattr(self, k) < 1:
                 raise ConfigError(f"adapt: {k} must be >= 1, got {getattr(self, k)}")

@@ -28,6 +28,7 @@ from ..methods import list_methods, make_method
 from ..methods.hybrid import check_weights
 from ..methods.registry import UnknownMethod, resolve
 from ..methods.random import DEFAULT_MAX_TILT
+from ..eval.locked_tier import LOCKED_SPLIT
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
 from ..data.chunks import FinishedPrefix, chunk_name, finished_chunks
@@ -60,6 +61,9 @@ class GenerateConfig:
             raise DatasetError(f"unknown task {self.task!r}; valid: {', '.join(TASKS)}")
         if self.split not in SPLIT_NAMES:
             raise DatasetError(f"unknown split {self.split!r}; valid: {', '.join(SPLIT_NAMES)}")
+        if self.split == LOCKED_SPLIT:  # data from the test furniture would train on it
+            raise DatasetError(f"generating a dataset on the {LOCKED_SPLIT} tier is refused: the test tier is locked "
+                               f"(docs/protocol.md); datasets come from the train tier")
         if self.samples < 1 or self.workers < 1:
             raise DatasetError(f"samples and workers must be >= 1, got {self.samples} and {self.workers}")
         try:

@@ -251,7 +251,7 @@ def test_a_killed_driver_leaves_no_worker_running(tmp_path):
     a worker runs on to the end of its episode (an oracle decision simulates 40 candidates: tens
     of seconds) and only then fails to report it."""
     out = tmp_path / "b"
-    args = ["benchmark", "--methods", "oracle", "--tasks", "push", "--splits", "train,test", "--episodes", "5",
+    args = ["benchmark", "--methods", "oracle", "--tasks", "push,pull", "--splits", "train", "--episodes", "5",
             "--rounds", "1", "--workers", "2", "--out", str(out), "--quiet"]
     driver = subprocess.Popen(CLI + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:

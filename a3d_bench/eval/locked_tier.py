@@ -1,0 +1,159 @@
+"""The locked test tier: cells on the test furniture are made only by a final run, and every final
+run leaves a line in a committed ledger (docs/protocol.md, "The locked test tier").
+
+A final run (`a3d-bench benchmark --final --requested-by WHO --reason WHY`) appends one line per
+method to the ledger (leaderboard/v1.0/test-ledger.jsonl): the run's id, date, the method with its
+source, per-task revision and checkpoint sha256, the code commit, the benchmark and catalog
+versions, the cells, who asked and why. Only then do its test cells run, each `evaluate` checking
+that its run id and method are in the ledger. A second final run of a method on the same
+checkpoints is refused unless a reason is given (`--again-because`), which its line keeps; a final
+run that was stopped before its cells finished continues under its own id (a `continues` line),
+not as a second run. Everything else refuses the test tier: `evaluate --split test`, data
+generation, online adaptation, selection, the probes and the calibration scripts. Re-running a
+stored test cell with its own method and settings (eval/reproduce.py) measures nothing new and is
+allowed.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import time
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ConfigError
+
+LOCKED_SPLIT = "test"
+REPO_ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_LEDGER = REPO_ROOT / "leaderboard" / "v1.0" / "test-ledger.jsonl"
+FINAL_COMMAND = "a3d-bench benchmark --final --methods METHOD --requested-by WHO --reason WHY"
+
+
+class TestTierLocked(ConfigError):
+    """A use of the test tier outside a final run, or a final run the ledger does not allow."""
+
+    __test__ = False  # not a pytest test class
+
+
+@dataclass(frozen=True)
+class TierAccess:
+    """Leave to touch the test tier: a final run's id (checked against the ledger), or the re-run of
+    a stored cell with its own method and settings."""
+
+    kind: str             # "final" | "reproduce"
+    run_id: str = ""
+    ledger: str = ""      # the ledger's path (final)
+
+    def __post_init__(self):
+        if self.kind not in ("final", "reproduce"):
+            raise ConfigError(f"unknown tier access {self.kind!r}; valid: final, reproduce")
+
+
+def refuse_test_tier(split: str, what: str) -> None:
+    """Raise TestTierLocked when `split` is the test tier: `what` (a probe, a selection, data
+    generation ...) never reads it."""
+    if split == LOCKED_SPLIT:
+        raise TestTierLocked(f"{what} on the {LOCKED_SPLIT} tier is refused: the test tier is locked (docs/protocol.md, "
+                             f"'The locked test tier'); decide on train and validation. The test tier is run once per "
+                             f"shipped method, by a final run that the ledger records: {FINAL_COMMAND}")
+
+
+def check_access(split: str, method: str, access: TierAccess | None) -> None:
+    """An evaluation of `method` on `split`: refused on the test tier without leave; a final run's
+    leave must be in its ledger for this method."""
+    if split != LOCKED_SPLIT:
+        return
+    if access is None:
+        refuse_test_tier(split, f"evaluating {method}")
+    if access.kind == "reproduce":
+        return
+    entries = [e for e in read_ledger(Path(access.ledger)) if e.get("run_id") == access.run_id]
+    if not any(e.get("method") == method for e in entries):
+        raise TestTierLocked(f"final run {access.run_id!r} of {method} is not in the ledger {access.ledger}: a final "
+                             f"run is opened by `a3d-bench benchmark --final`, which writes its ledger line first")
+
+
+def read_ledger(path: Path) -> list[dict]:
+    path = Path(path)
+    if not path.exists():
+        return []
+    out = []
+    for i, line in enumerate(path.read_text().splitlines(), 1):
+        if line.strip():
+            try:
+                out.append(json.loads(line))
+            except ValueError as e:
+                raise TestTierLocked(f"{path} line {i} is not JSON ({e}): the ledger is append-only, mend it by "
+                                     f"hand from its git history") from None
+    return out
+
+
+def final_runs(path: Path) -> dict[str, int]:
+    """{method: number of final runs} in the ledger (continuations not counted)."""
+    counts: dict[str, int] = {}
+    for e in read_ledger(path):
+        if not e.get("continues"):
+            counts[e["method"]] = counts.get(e["method"], 0) + 1
+    return counts
+
+
+def code_commit() -> dict:
+    """The checkout's commit and whether it has uncommitted changes (unknown outside a git checkout)."""
+    try:
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO_ROOT, capture_output=True, text=True,
+                              check=True).stdout.strip()
+        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO_ROOT,
+                                    capture_output=True, text=True, check=True).stdout.strip())
+        return {"commit": head, "dirty": dirty}
+    except (OSError, subprocess.CalledProcessError):
+        return {"commit": "unknown", "dirty": None}
+
+
+def _relative(path: Path) -> str:
+    try:
+        return str(Path(path).resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return Path(path).name  # published files name no machine's absolute paths
+
+
+def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: Path, requested_by: str, reason: str,
+                   again_because: str | None = None, ledger: Path = DEFAULT_LEDGER,
+                   unfinished: dict[str, bool] | None = None) -> TierAccess:
+    """Write the ledger lines of a final run and return its leave. `methods`: {method: {"source",
+    "revisions": {task: n}, "checkpoints": {task: sha256 or None}, ...}}; `cells`: {method: [cell
+    names]}; `unfinished`: {method: whether any of its cells in `out` is not finished}. Refused:
+    no requester or reason; a method already run on the same checkpoints (unless `again_because`),
+    except the continuation of its own unfinished run into the same folder."""
+    if not requested_by.strip() or not reason.strip():
+        raise TestTierLocked("a final run needs --requested-by (who asks) and --reason (why now): the ledger keeps both")
+    ledger = Path(ledger)
+    past = read_ledger(ledger)
+    where = _relative(out)
+    run_id = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime()) + "-" + uuid.uuid4().hex[:6]
+    lines, continued = [], set()
+    for method, info in methods.items():
+        same = [e for e in past if e.get("method") == method and e.get("checkpoints") == info.get("checkpoints")
+                and e.get("revisions") == info.get("revisions")]
+        if same and (unfinished or {}).get(method) and same[-1].get("out") == where and not again_because:
+            continued.add(same[-1]["run_id"])
+            lines.append({**same[-1], "continues": same[-1]["run_id"], "date": time.strftime("%Y-%m-%d %H:%M UTC",
+                                                                                            time.gmtime())})
+            continue
+        if same and not again_because:
+            first = same[0]
+            raise TestTierLocked(f"{method} had its final run on these checkpoints already ({first['run_id']}, "
+                                 f"{first['date']}, asked by {first['requested_by']}: {first['reason']!r}); a second "
+                                 f"final run needs a reason (--again-because), and both stay published")
+        lines.append({"run_id": run_id, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "method": method,
+                      **info, "code": code_commit(), "cells": cells.get(method, []), "out": where,
+                      "requested_by": requested_by, "reason": reason,
+                      **({"again_because": again_because, "earlier_runs": [e["run_id"] for e in same]} if same else {})})
+    if len(continued) > 1 or (continued and len(continued) != len(lines)):
+        raise TestTierLocked("this final run would continue one earlier run for some methods and start another for "
+                             "others: continue the unfinished run with the same methods, or start a new one")
+    ledger.parent.mkdir(parents=True, exist_ok=True)
+    with open(ledger, "a") as f:
+        for line in lines:
+            f.write(json.dumps(line, sort_keys=True, default=str) + "\n")
+    return TierAccess("final", next(iter(continued)) if continued else run_id, str(ledger))
