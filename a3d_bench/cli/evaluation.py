@@ -169,3 +169,35 @@ def benchmark(
     typer.echo(f"results: {out}; table: a3d-bench report --runs {out} --paper")
     if (df["state"] == "failed").any():
         raise typer.Exit(1)
+
+
+def select(
+    tasks: str = typer.Option(..., help="comma list of tasks the decision covers"),
+    candidate: str = typer.Option(..., help="the candidate method"),
+    incumbent: str = typer.Option(..., help="the incumbent method (what ships now)"),
+    candidate_arg: list[str] = typer.Option([], "--candidate-arg", help="candidate option key=value (repeatable), "
+                                            "e.g. checkpoint=runs/a3d/model.pt"),
+    incumbent_arg: list[str] = typer.Option([], "--incumbent-arg", help="incumbent option key=value (repeatable)"),
+    out: Path = typer.Option(..., help="selection folder: OUT/candidate/, OUT/incumbent/, OUT/selection.md"),
+    split: str = typer.Option("validation", help="validation (the protocol's) | train (a catalog without a "
+                              "validation tier); never test"),
+    workers: int = typer.Option(2, help="cells run at once"),
+    quiet: bool = typer.Option(False, help="no progress bars"),
+) -> None:
+    """Model selection by the protocol's one rule (docs/protocol.md, "Selection"): candidate and
+    incumbent on the same validation episodes (base seed 2000, 100 per task); the higher mean
+    success is chosen, ties by first-attempt success, else the incumbent stays."""
+    from ..eval.selection import Contender, SelectionConfig, run_selection, selection_markdown
+    from ..parts.spec import CatalogError as CatError
+    from ..tasks.config import ConfigError
+
+    try:
+        cfg = SelectionConfig(str(out), tuple(t.strip() for t in tasks.split(",") if t.strip()),
+                              Contender(candidate, parse_pairs(candidate_arg, "--candidate-arg")),
+                              Contender(incumbent, parse_pairs(incumbent_arg, "--incumbent-arg")), split,
+                              workers=workers)
+        result = run_selection(cfg, progress=not quiet)
+    except (ConfigError, CatError) as e:
+        fail(str(e))
+    typer.echo(selection_markdown(result))
+    typer.echo(f"wrote {out / 'selection.json'} and {out / 'selection.md'}")

@@ -34,10 +34,12 @@ def methods() -> None:
 
 
 def tasks() -> None:
-    """List the tasks, their env ids and their train/test furniture types."""
+    """List the tasks, their env ids and the furniture types of each tier."""
+    from ..parts.catalog import SPLIT_NAMES
     from ..tasks import TASKS
 
     cat = catalog(None)
     for name, env_id in TASKS.items():
         sp = cat.splits[name]
-        typer.echo(f"{name:7s} {env_id:15s} train: {', '.join(sp['train'])}; test: {', '.join(sp['test'])}")
+        tiers = "; ".join(f"{tier}: {', '.join(sp[tier])}" for tier in SPLIT_NAMES if sp.get(tier))
+        typer.echo(f"{name:7s} {env_id:15s} {tiers}")

@@ -27,7 +27,9 @@ SPLITS: dict[str, dict[str, list[str]]] = {
     "pull": {"train": ["drawer"], "test": ["cabinet", "dresser", "peg_block", "wardrobe"]},
     "pickup": {"train": ["basket"], "test": ["bucket", "box", "cask"]},
 }
-SPLIT_NAMES = ("train", "test")
+# the tiers: train (data and training), validation (every selection and diagnosis; catalog 1.1 has
+# none, benchmark 1.0 adds it), test (the locked tier: eval/locked_tier.py)
+SPLIT_NAMES = ("train", "validation", "test")
 # task_digest() of every earlier catalog release (computed from its catalog.json), so a record that
 # names only a catalog version (datasets and checkpoints made before catalog 1.1.0) can be checked
 CATALOG_HISTORY: dict[str, dict[str, str]] = {
@@ -145,7 +147,7 @@ class Catalog:
             raise CatalogError(f"unknown task category {task!r}; valid: {', '.join(TASK_CATEGORIES)}")
         if split not in SPLIT_NAMES:
             raise CatalogError(f"unknown split {split!r}; valid: {', '.join(SPLIT_NAMES)}")
-        types = set(self.splits[task][split])
+        types = set(self.splits[task].get(split, []))
         return sorted((a for a in self.assemblies.values() if task in a.tasks and a.furniture_type in types),
                       key=lambda a: a.id)
 

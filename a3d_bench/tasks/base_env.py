@@ -36,7 +36,7 @@ from mani_skill.utils import sapien_utils
 from mani_skill.utils.structs.types import SimConfig
 
 from ..geometry import pose_to_mat, quat_to_mat
-from ..parts.catalog import Catalog
+from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import actor_pose, build_part, build_table
 from ..sim.robot_builders import install_cached_urdf_loader
@@ -89,6 +89,10 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         self.catalog = catalog or Catalog.load()
         self.split = split
         specs = self.catalog.split_assemblies(self.task_category, split)
+        if not specs:
+            raise CatalogError(f"catalog {self.catalog.catalog_version} has no {self.task_category} furniture in its "
+                               f"{split} tier (tiers with furniture: "
+                               f"{', '.join(t for t in SPLIT_NAMES if self.catalog.splits[self.task_category].get(t))})")
         if assemblies is not None:
             by_id = {a.id: a for a in specs}
             unknown = [a for a in assemblies if a not in by_id]

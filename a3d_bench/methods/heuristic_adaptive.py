@@ -1,0 +1,139 @@
+"""`heuristic-adaptive`: a hand-written rule that reads the interaction context. Its first attempt
+is the heuristic's (methods/heuristic.py); after a failed attempt that moved the base, it places the
+next support against the motion that attempt showed (the context's world-frame motion, translation
+and rotation vector, and the clouds before it), never against hidden state:
+
+screw     the base turned about the screw axis in the sense the thread drove it: block a side face
+          that leads that turn (its outward normal along the observed motion there), where the
+          observed motion was largest (the longest lever), approached from `elevation` above;
+push/pull the tool drags the base along its axis and the rail's friction turns it: block the
+          heuristic's face (the one the base is dragged toward) where the failed attempt moved it
+          most along that axis (the end that swung forward: the longest lever against the turn),
+          high on the face, approached from `elevation` above;
+pickup    the lift tilted toward the load's side: grasp the rim (top 10 % of the height) on the side
+          that went down, among the rim points far from the tool's grasp (fingers across the wall).
+
+It is the baseline for whether learning is needed to adapt: A3D's retries are compared with a rule
+that uses the same context. A failed attempt that did not move the base (invalid, unreachable)
+shows nothing: the next one is the heuristic's, away from the earlier supports. Not privileged:
+it sees what every method sees (tests/sim/test_heuristic_adaptive.py).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import tilt_direction
+from .base import ContextEntry, Decision, SupportMethod, clear_of_failed, protocol_action
+from .heuristic import UP, heuristic_scores, tilt_up, tool_motion_axis, top_of_cloud
+from .registry import register_method
+
+MIN_MOTION = 1e-4  # m: below this an attempt showed no motion to place the next support against
+
+
+def observed_motion(entry: ContextEntry, xyz: np.ndarray) -> np.ndarray:
+    """(N, 3) the base's displacement at the points `xyz` over the attempt of `entry`, from its
+    world-frame translation and rotation vector (small-angle, about the observed cloud's centroid
+    before the attempt: the base's origin is not observed)."""
+    t, w = np.asarray(entry.motion[:3], dtype=np.float64), np.asarray(entry.motion[3:6], dtype=np.float64)
+    c = entry.observation.base_points[:, :3].astype(np.float64).mean(axis=0)
+    return np.cross(w, xyz - c) + t
+
+
+def leading_face_scores(xyz: np.ndarray, nrm: np.ndarray, motion: np.ndarray, elevation: float,
+                        sides_only: bool) -> tuple[np.ndarray, np.ndarray]:
+    """screw: score and approach per point for blocking a face that leads `motion`: allowed where the
+    point's horizontal outward normal points along the horizontal motion there (cos > 0.7), scored
+    by how far it moved there (+ a little height), approached from `elevation` above the normal."""
+    v = motion.copy()
+    v[:, 2] = 0.0
+    speed = np.linalg.norm(v, axis=1)
+    n = nrm.copy()
+    n[:, 2] = 0.0
+    nn = np.linalg.norm(n, axis=1)
+    along = np.einsum("ij,ij->i", n, v) / np.maximum(nn * speed, 1e-12)
+    ok = (along > 0.7) & (nn > 0.3)
+    if sides_only:
+        ok &= np.abs(nrm[:, 2]) < 0.5
+    height = (xyz[:, 2] - xyz[:, 2].min()) / max(float(np.ptp(xyz[:, 2])), 1e-9)
+    score = np.where(ok, speed / max(float(speed.max()), 1e-12) + 0.2 * height, -np.inf)
+    return score, tilt_up(nrm, elevation)
+
+
+def dragged_face_scores(obs, xyz: np.ndarray, nrm: np.ndarray, motion: np.ndarray,
+                        elevation: float) -> tuple[np.ndarray, np.ndarray]:
+    """push / pull: on the face the tool drags the base toward (the heuristic's), the points scored by
+    how far the failed attempt moved them along the tool's axis (+ a little height)."""
+    f = tool_motion_axis(obs)
+    along = motion @ f
+    height = (xyz[:, 2] - xyz[:, 2].min()) / max(float(np.ptp(xyz[:, 2])), 1e-9)
+    spread = max(float(np.ptp(along)), 1e-12)
+    score = np.where(nrm @ f > 0.8, (along - along.min()) / spread + 0.2 * height, -np.inf)
+    return score, tilt_up(nrm, elevation)
+
+
+def pickup_scores(obs, tilt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rim points on the side the failed lift tilted toward, among those far from the tool's grasp."""
+    xyz = obs.base_points[:, :3].astype(np.float64)
+    c = xyz.mean(axis=0)
+    far = np.linalg.norm((xyz - obs.p_op)[:, :2], axis=1)
+    allowed = top_of_cloud(xyz[:, 2]) & (far >= 0.5 * far.max())
+    side = (xyz[:, :2] - c[:2]) @ (tilt / max(float(np.linalg.norm(tilt)), 1e-12))
+    score = np.where(allowed, side, -np.inf)
+    dirs = np.tile(UP, (len(xyz), 1))
+    return score, dirs
+
+
+@register_method("heuristic-adaptive")
+class AdaptiveHeuristicSupport(SupportMethod):
+    name = "heuristic-adaptive"
+    arg_ranges = {"avoid_radius": (0.0, None), "elevation": (0.0, 90.0)}  # m, deg
+
+    def __init__(self, seed: int = 0, avoid_radius: float = 0.05, elevation: float = 45.0):
+        self.avoid_radius = avoid_radius
+        self.elevation = elevation
+
+    def _scores(self, obs, context) -> tuple[np.ndarray, np.ndarray, str]:
+        moved = [c for c in context if c.motion is not None and c.action is not None
+                 and np.linalg.norm(observed_motion(c, obs.base_points[:, :3].astype(np.float64)), axis=1).max()
+                 > MIN_MOTION]
+        if not moved:
+            score, dirs = heuristic_scores(obs)
+            return score, dirs, "heuristic"
+        last = moved[-1]
+        xyz, nrm = obs.base_points[:, :3].astype(np.float64), obs.base_points[:, 3:6].astype(np.float64)
+        if obs.task == "pickup":
+            tilt = tilt_direction(last.motion[3:6])
+            if np.linalg.norm(tilt) < 1e-6:
+                score, dirs = heuristic_scores(obs)
+                return score, dirs, "heuristic"
+            score, dirs = pickup_scores(obs, tilt)
+            return score, dirs, "against the tilt"
+        motion = observed_motion(last, xyz)
+        if obs.task in ("push", "pull"):
+            score, dirs = dragged_face_scores(obs, xyz, nrm, motion, self.elevation)
+        else:
+            score, dirs = leading_face_scores(xyz, nrm, motion, self.elevation, sides_only=True)
+        if not np.isfinite(score).any():  # no face leads it (a thin part seen from above): the heuristic
+            score, dirs = heuristic_scores(obs)
+            return score, dirs, "heuristic"
+        return score, dirs, "against the motion"
+
+    def act(self, obs, context, env=None) -> Decision:
+        self.last_source = self.name
+        score, dirs, source = self._scores(obs, context)
+        xyz = obs.base_points[:, :3]
+        score = np.where(clear_of_failed(xyz, context, self.avoid_radius), score, -np.inf)
+        if not np.isfinite(score).any():
+            score, dirs, source = self._scores(obs, context)  # everything excluded: the rule without the avoidance
+        if not np.isfinite(score).any():
+            return Decision(None)
+        self.last_source = f"{self.name} ({source})"
+        i = int(np.argmax(score))
+        finite = np.isfinite(score)
+        vis = np.zeros(len(score))
+        s = score[finite]
+        vis[finite] = (s - s.min()) / max(float(s.max() - s.min()), 1e-9)
+        return Decision(protocol_action(obs, xyz[i], dirs[i]), scores=vis, candidates=xyz[np.argsort(-score)[:10]])
+
+    def config(self) -> dict:
+        return {"avoid_radius": self.avoid_radius, "elevation": self.elevation}
