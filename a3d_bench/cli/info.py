@@ -33,11 +33,17 @@ def methods() -> None:
             typer.echo(f"{m}  (entry point, group {ENTRY_POINT_GROUP})")
 
 
-def tasks() -> None:
+def tasks(parameters: bool = typer.Option(False, "--parameters", help="print the protocol's parameter table "
+                                          "(Markdown, as docs/protocol.md holds it) instead")) -> None:
     """List the tasks, their env ids and the furniture types of each tier."""
     from ..parts.catalog import SPLIT_NAMES
     from ..tasks import TASKS
 
+    if parameters:
+        from ..tasks.parameter_table import parameter_table
+
+        typer.echo(parameter_table(), nl=False)
+        return
     cat = catalog(None)
     for name, env_id in TASKS.items():
         sp = cat.splits[name]

@@ -1,6 +1,8 @@
 """Your cells against published ones (`a3d-bench compare`): for every results folder below `runs`,
 the published cells of the same task and split (e.g. leaderboard/v0.3/cells), each difference
-paired by episode seed with the exact McNemar test the published table uses (significance.py).
+paired by episode seed, with its interval over the shared assemblies (the cluster bootstrap the
+published table uses, clusters.py: significant where it leaves out 0) and the episode-level
+exact McNemar beside it (significance.py).
 
 Two cells are comparable only under one protocol: the same task config, episodes per round,
 rounds, base seed (hence the same episode seeds), catalog and benchmark version. A pair that
@@ -15,6 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import stored_files
+from .clusters import paired_cluster_comparison
 from .significance import episodes_of, paired_comparison, wilson_interval
 
 # what must agree for two cells to be compared (keys of config.json's identity; eval.* flattened)
@@ -86,26 +89,35 @@ def compare(runs: str | Path, against: str | Path, methods: tuple[str, ...] | No
                                    + "); re-run yours with the published settings (a3d-bench evaluate --episodes "
                                      f"{pt.get('eval.episodes')} --rounds {pt.get('eval.rounds')} --seed "
                                      f"{pt.get('eval.seed')}) to compare")
-            c = paired_comparison(mine_eps, episodes_of(t.folder))
+            their_eps = episodes_of(t.folder)
+            c = paired_comparison(mine_eps, their_eps)
+            k = paired_cluster_comparison(mine_eps, their_eps)
             lo, hi = wilson_interval(round(c.a_success * c.pairs), c.pairs)
             tlo, thi = wilson_interval(round(c.b_success * c.pairs), c.pairs)
             rows.append({"task": m.task, "split": m.split, "method": m.method, "published": t.method,
                          "pairs": c.pairs, "success": 100 * c.a_success, "ci": (100 * lo, 100 * hi),
                          "published_success": 100 * c.b_success, "published_ci": (100 * tlo, 100 * thi),
                          "difference": 100 * c.difference, "only_yours": c.a_only, "only_published": c.b_only,
-                         "p_value": c.p_value, "significant": c.significant, "folder": str(m.folder)})
+                         "difference_ci": (100 * k.low, 100 * k.high), "assemblies": k.assemblies,
+                         "p_value": k.p_value, "significant": k.significant,
+                         "mcnemar_p": c.p_value, "mcnemar_significant": c.significant, "folder": str(m.folder)})
     return pd.DataFrame(rows)
 
 
 def to_markdown(table: pd.DataFrame) -> str:
-    lines = ["| task | split | yours | published | pairs | yours % [95 % CI] | published % [95 % CI] | "
-             "difference | only yours | only published | p (exact McNemar) | significant |",
-             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    lines = ["| task | split | yours | published | assemblies | pairs | yours % [95 % CI] | published % [95 % CI] | "
+             "difference [95 % interval over assemblies] | p (assemblies) | significant | only yours | only published "
+             "| p (exact McNemar) |",
+             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"]
     for _, r in table.iterrows():
-        lines.append(f"| {r['task']} | {r['split']} | {r['method']} | {r['published']} | {r['pairs']} | "
-                     f"{r['success']:.1f} [{r['ci'][0]:.1f}, {r['ci'][1]:.1f}] | {r['published_success']:.1f} "
-                     f"[{r['published_ci'][0]:.1f}, {r['published_ci'][1]:.1f}] | {r['difference']:+.1f} | "
-                     f"{r['only_yours']} | {r['only_published']} | {r['p_value']:.3g} | "
-                     f"{'yes' if r['significant'] else 'no'} |")
-    return "\n".join(lines) + ("\n\nPaired by episode seed: the same furniture, pose and hidden parameters for "
-                               "both; significant at 5 % (two-sided).")
+        lo, hi = r["difference_ci"]
+        lines.append(f"| {r['task']} | {r['split']} | {r['method']} | {r['published']} | {r['assemblies']} | "
+                     f"{r['pairs']} | {r['success']:.1f} [{r['ci'][0]:.1f}, {r['ci'][1]:.1f}] | "
+                     f"{r['published_success']:.1f} [{r['published_ci'][0]:.1f}, {r['published_ci'][1]:.1f}] | "
+                     f"{r['difference']:+.1f} [{lo:.1f}, {hi:.1f}] | {r['p_value']:.3g} | "
+                     f"{'yes' if r['significant'] else 'no'} | {r['only_yours']} | {r['only_published']} | "
+                     f"{r['mcnemar_p']:.3g} |")
+    return "\n".join(lines) + ("\n\nPaired by episode seed: the same furniture, pose and hidden parameters for both. "
+                               "Significant: the 95 % interval of the difference over the shared assemblies (a "
+                               "cluster bootstrap, 10,000 resamples) leaves out 0; the exact McNemar beside it "
+                               "treats the episodes as independent, which episodes of one assembly are not.")

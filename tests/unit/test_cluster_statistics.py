@@ -93,3 +93,16 @@ def test_push_star_is_not_significant_over_assemblies_where_mcnemar_says_it_is()
     assert c.low == pytest.approx(-0.209, abs=0.002) and c.high == pytest.approx(0.007, abs=0.002)
     assert not c.significant
     assert paired_comparison(a3d, heuristic).significant  # episode-level: p = 0.003
+
+
+def test_compare_pairs_over_assemblies_and_a_cell_against_itself_differs_by_nothing(tmp_path):
+    import shutil
+
+    from a3d_bench.results.compare import compare, to_markdown
+
+    shutil.copytree(CELLS / "push-train-heuristic", tmp_path / "mine" / "push-train-heuristic")
+    table = compare(tmp_path / "mine", CELLS, ("heuristic",))
+    (row,) = table.to_dict("records")
+    assert row["difference"] == 0 and row["difference_ci"] == (0.0, 0.0) and not row["significant"]
+    assert row["assemblies"] == 16 and row["mcnemar_p"] == 1.0
+    assert "interval over assemblies" in to_markdown(table)
