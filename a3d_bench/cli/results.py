@@ -59,6 +59,9 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                              "episodes (Wilson, exact McNemar)"),
            by_type: bool = typer.Option(False, "--by-type", help="instead of the table: success per furniture "
                                         "type of every column and method, with the mean over types"),
+           ledger: Optional[Path] = typer.Option(None, "--ledger", help="--publish: the test-tier ledger whose "
+                                                 "final runs per row the table shows (e.g. "
+                                                 "leaderboard/v1.0/test-ledger.jsonl)"),
            thresholds: bool = typer.Option(False, "--thresholds", help="instead of the table: success recomputed "
                                            "from the stored attempts at 0.5x-2x the motion thresholds (bounds "
                                            "where it cannot be exact) and the rankings that change; with --out "
@@ -123,7 +126,17 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
         values = _paper_values_or_fail(runs, warnings, stale)
         if values.success.isna().all().all():
             fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
-        for p in write_tables(values, publish):
+        final_runs = None
+        if ledger is not None:
+            from ..eval.locked_tier import TestTierLocked, final_runs as count_final_runs
+
+            if not ledger.exists():
+                fail(f"--ledger {ledger} does not exist")
+            try:
+                final_runs = count_final_runs(ledger)
+            except TestTierLocked as e:
+                fail(str(e))
+        for p in write_tables(values, publish, final_runs):
             typer.echo(f"wrote {p}")
     try:
         table = results_table(runs, metric, warnings, paper=paper, stale=stale)

@@ -24,10 +24,10 @@ import torch
 
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
-from .base import Decision, protocol_action, protocol_rotations
+from .base import Decision, protocol_action
 from .checkpointed import CHECKPOINT_DIR, SCALE_TO_RANGE, CheckpointedMethod
 from .registry import register_method
-from .start_pose import start_pose_clear
+from .start_pose import startable
 
 # the v0.3 checkpoints trained before the operation frame (world-frame inputs), kept measurable as
 # the `a3d-world-frame` row: what the frame is worth
@@ -87,7 +87,7 @@ class A3DSupport(CheckpointedMethod):
         d = to_world_directions(x, out["candidate_dir"][0]).numpy().astype(np.float64)
         scores = self.candidate_scores(x, out)
         if self.start_check:
-            scores[~torch.as_tensor(self._startable(obs, p, d))] = -torch.inf
+            scores[~torch.as_tensor(startable(obs, p, d))] = -torch.inf
         best = int(scores.argmax())  # unchecked: the model's own choice (decide's best)
         return Decision(protocol_action(obs, p[best], d[best]),
                         scores=self._scores_on_cloud(obs, x, out["affordance"][0]),
@@ -97,17 +97,6 @@ class A3DSupport(CheckpointedMethod):
         """(C,) what the candidates are ranked by: the scoring module's value (a copy, so masking it
         leaves `out` intact). A subclass may rank by another rule over the same candidates."""
         return out["candidate_score"][0].clone()
-
-    @staticmethod
-    def _startable(obs, p: np.ndarray, d: np.ndarray) -> np.ndarray:
-        """(C,) bool: the candidates whose start pose is clear, or all of them if none is (the best
-        one is then tried and refused, as without the check)."""
-        from ..tasks.defaults import task_defaults
-
-        facts = task_defaults(obs.task)
-        clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, protocol_rotations(obs, p, d),
-                                 facts.config.support_clearance, facts.finger_start)
-        return clear if clear.any() else np.ones_like(clear)
 
     @staticmethod
     def _scores_on_cloud(obs, x, aff: torch.Tensor) -> np.ndarray:

@@ -6,12 +6,13 @@ and rotation vector, and the clouds before it), never against hidden state:
 screw     the base turned about the screw axis in the sense the thread drove it: block a side face
           that leads that turn (its outward normal along the observed motion there), where the
           observed motion was largest (the longest lever), approached from `elevation` above;
-push/pull the tool drags the base along its axis and the rail's friction turns it: block the
-          heuristic's face (the one the base is dragged toward) where the failed attempt moved it
-          most along that axis (the end that swung forward: the longest lever against the turn),
-          high on the face, approached from `elevation` above;
-pickup    the lift tilted toward the load's side: grasp the rim (top 10 % of the height) on the side
-          that went down, among the rim points far from the tool's grasp (fingers across the wall).
+push/pull the tool drags the base along its axis and the rail's friction turns it: the heuristic's
+          block (the face the base is dragged toward, high, near a line of force along the tool's
+          axis) with that line moved `shift` across the face from the failed support toward the
+          side that swung forward (the tool's own force then turns the base back);
+pickup    the lift tilted toward the load's side of the grasp line: the rim point nearest the failed
+          grasp turned `turn` degrees about the tool's grasp toward that side (the grasp line swung
+          toward the load), fingers across the wall.
 
 It is the baseline for whether learning is needed to adapt: A3D's retries are compared with a rule
 that uses the same context. A failed attempt that did not move the base (invalid, unreachable)
@@ -59,38 +60,57 @@ def leading_face_scores(xyz: np.ndarray, nrm: np.ndarray, motion: np.ndarray, el
     return score, tilt_up(nrm, elevation)
 
 
-def dragged_face_scores(obs, xyz: np.ndarray, nrm: np.ndarray, motion: np.ndarray,
-                        elevation: float) -> tuple[np.ndarray, np.ndarray]:
-    """push / pull: on the face the tool drags the base toward (the heuristic's), the points scored by
-    how far the failed attempt moved them along the tool's axis (+ a little height)."""
+def dragged_face_scores(obs, xyz: np.ndarray, nrm: np.ndarray, motion: np.ndarray, previous: np.ndarray,
+                        shift: float, elevation: float) -> tuple[np.ndarray, np.ndarray]:
+    """push / pull: the heuristic's rule on the face the tool drags the base toward (high on it, near
+    a line of force along the tool's axis) with that line moved `shift` m across the face from the
+    failed support, toward the side the failed attempt moved furthest along the axis (the side that
+    swung forward: the turn to counter)."""
     f = tool_motion_axis(obs)
+    across = np.cross(f, UP)
+    across /= max(float(np.linalg.norm(across)), 1e-12)
+    allowed = nrm @ f > 0.8
+    lateral_pos = (xyz - previous) @ across
     along = motion @ f
-    height = (xyz[:, 2] - xyz[:, 2].min()) / max(float(np.ptp(xyz[:, 2])), 1e-9)
-    spread = max(float(np.ptp(along)), 1e-12)
-    score = np.where(nrm @ f > 0.8, (along - along.min()) / spread + 0.2 * height, -np.inf)
+    if allowed.sum() >= 2 and np.ptp(lateral_pos[allowed]) > 1e-6:
+        slope = np.polyfit(lateral_pos[allowed], along[allowed], 1)[0]  # which side moved further along f
+        side = 1.0 if slope > 0 else -1.0
+    else:
+        side = 0.0
+    line = previous + side * shift * across
+    rel = xyz - line
+    lateral = np.linalg.norm(rel - (rel @ f)[:, None] * f, axis=1)
+    score = np.where(allowed, xyz[:, 2] - 0.5 * lateral, -np.inf)
     return score, tilt_up(nrm, elevation)
 
 
-def pickup_scores(obs, tilt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rim points on the side the failed lift tilted toward, among those far from the tool's grasp."""
+def pickup_scores(obs, tilt: np.ndarray, previous: np.ndarray, turn_deg: float) -> tuple[np.ndarray, np.ndarray]:
+    """The rim point nearest the failed grasp turned `turn_deg` about the tool's grasp toward the
+    side the lift tilted to (the grasp line swung toward the load), among rim points far from the
+    tool's grasp."""
     xyz = obs.base_points[:, :3].astype(np.float64)
-    c = xyz.mean(axis=0)
     far = np.linalg.norm((xyz - obs.p_op)[:, :2], axis=1)
     allowed = top_of_cloud(xyz[:, 2]) & (far >= 0.5 * far.max())
-    side = (xyz[:, :2] - c[:2]) @ (tilt / max(float(np.linalg.norm(tilt)), 1e-12))
-    score = np.where(allowed, side, -np.inf)
-    dirs = np.tile(UP, (len(xyz), 1))
-    return score, dirs
+    r = (previous - obs.p_op)[:2]
+    side = np.sign(r[0] * tilt[1] - r[1] * tilt[0]) or 1.0  # turning r toward the tilt: counter-clockwise if +
+    a = np.deg2rad(turn_deg) * side
+    target = obs.p_op[:2] + np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]) @ r
+    score = np.where(allowed, -np.linalg.norm(xyz[:, :2] - target, axis=1), -np.inf)
+    return score, np.tile(UP, (len(xyz), 1))
 
 
 @register_method("heuristic-adaptive")
 class AdaptiveHeuristicSupport(SupportMethod):
     name = "heuristic-adaptive"
-    arg_ranges = {"avoid_radius": (0.0, None), "elevation": (0.0, 90.0)}  # m, deg
+    arg_ranges = {"avoid_radius": (0.0, None), "elevation": (0.0, 90.0), "shift": (0.0, None),
+                  "turn": (0.0, 90.0)}  # m, deg, m, deg
 
-    def __init__(self, seed: int = 0, avoid_radius: float = 0.05, elevation: float = 45.0):
+    def __init__(self, seed: int = 0, avoid_radius: float = 0.05, elevation: float = 45.0, shift: float = 0.05,
+                 turn: float = 10.0):
         self.avoid_radius = avoid_radius
         self.elevation = elevation
+        self.shift = shift
+        self.turn = turn
 
     def _scores(self, obs, context) -> tuple[np.ndarray, np.ndarray, str]:
         moved = [c for c in context if c.motion is not None and c.action is not None
@@ -106,11 +126,12 @@ class AdaptiveHeuristicSupport(SupportMethod):
             if np.linalg.norm(tilt) < 1e-6:
                 score, dirs = heuristic_scores(obs)
                 return score, dirs, "heuristic"
-            score, dirs = pickup_scores(obs, tilt)
+            score, dirs = pickup_scores(obs, tilt, np.asarray(last.action.point, dtype=np.float64), self.turn)
             return score, dirs, "against the tilt"
         motion = observed_motion(last, xyz)
         if obs.task in ("push", "pull"):
-            score, dirs = dragged_face_scores(obs, xyz, nrm, motion, self.elevation)
+            score, dirs = dragged_face_scores(obs, xyz, nrm, motion, np.asarray(last.action.point, dtype=np.float64),
+                                              self.shift, self.elevation)
         else:
             score, dirs = leading_face_scores(xyz, nrm, motion, self.elevation, sides_only=True)
         if not np.isfinite(score).any():  # no face leads it (a thin part seen from above): the heuristic
@@ -136,4 +157,5 @@ class AdaptiveHeuristicSupport(SupportMethod):
         return Decision(protocol_action(obs, xyz[i], dirs[i]), scores=vis, candidates=xyz[np.argsort(-score)[:10]])
 
     def config(self) -> dict:
-        return {"avoid_radius": self.avoid_radius, "elevation": self.elevation}
+        return {"avoid_radius": self.avoid_radius, "elevation": self.elevation, "shift": self.shift,
+                "turn": self.turn}

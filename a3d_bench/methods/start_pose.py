@@ -1,7 +1,8 @@
 """Which support candidates would start with the gripper inside the observed scene.
 
 The executor refuses a start pose in contact ("collision", tasks/support_execution.py) and the
-attempt is spent. A method that ranks many candidates can drop those first, from what it sees:
+attempt is spent. A method that ranks many candidates can drop those first, from what it sees
+(`startable`, the one rule every method that uses the check calls):
 the gripper's collision pieces (sim/gripper_shape.py) placed at each candidate's start pose
 (`support_clearance` off p_sp along d, hand `TCP_OFFSET` further) against the observed cloud of
 every part and the table top. The cloud is partial (cameras), so this finds the collisions the
@@ -54,3 +55,18 @@ def start_pose_clear(cloud_xyz: np.ndarray, points: np.ndarray, rotations: np.nd
         bad[c_idx[hit]] = True
         clear[s:s + chunk] &= ~bad.numpy()
     return clear
+
+
+def startable(obs, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(C,) bool: the candidates (p_sp, approach direction d) whose start pose, with the orientation
+    the protocol completes (methods/base.protocol_rotations) and the task's start distance and
+    finger opening, holds no observed point; all of them if none is clear (the best one is then
+    tried and refused, as without the check)."""
+    from ..tasks.defaults import task_defaults
+    from .base import protocol_rotations
+
+    facts = task_defaults(obs.task)
+    p = np.asarray(points, dtype=np.float64)
+    clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, protocol_rotations(obs, p, directions),
+                             facts.config.support_clearance, facts.finger_start)
+    return clear if clear.any() else np.ones_like(clear)

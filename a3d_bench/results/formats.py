@@ -55,15 +55,20 @@ def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, b
     return out
 
 
-def _md(cells: pd.DataFrame, values: PaperValues, legend: str) -> str:
-    lines = ["| method | " + " | ".join(COLUMNS) + " |", "|---|" + "---:|" * len(COLUMNS)]
+def _md(cells: pd.DataFrame, values: PaperValues, legend: str, final_runs: dict | None = None) -> str:
+    """The table; with `final_runs` ({method: final runs in the test-tier ledger}) a last column
+    says each row's number of final runs."""
+    extra = final_runs is not None
+    lines = ["| method | " + " | ".join(COLUMNS) + (" | final runs |" if extra else " |"),
+             "|---|" + "---:|" * (len(COLUMNS) + extra)]
     paper = set(values.paper_rows())
     separated = False
     for r in cells.index:
         if r not in paper and not separated:  # reference rows (none, oracle, ...) below the paper's
-            lines.append("| *reference rows (not in the paper)* |" + " |" * len(COLUMNS))
+            lines.append("| *reference rows (not in the paper)* |" + " |" * (len(COLUMNS) + extra))
             separated = True
-        lines.append(f"| {r} | " + " | ".join(cells.loc[r]) + " |")
+        runs = f" | {final_runs.get(r.split(' @')[0], 0)}" if extra else ""
+        lines.append(f"| {r} | " + " | ".join(cells.loc[r]) + runs + " |")
     notes = "\n".join(n for n in (_not_run_notes(values), _stale_notes(values)) if n)
     return "\n".join(lines) + "\n\n" + legend + ("\n\n" + notes if notes else "") + "\n"
 
@@ -94,7 +99,7 @@ def _episodes_note(values: PaperValues) -> str:
             f"{'/'.join(str(p) for p in per)} episodes per cell")
 
 
-def success_markdown(values: PaperValues) -> str:
+def success_markdown(values: PaperValues, final_runs: dict | None = None) -> str:
     legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); * = test split (furniture "
               f"types unseen in training); bold = best of the paper's methods per column.")
     cells = _cells(values, values.success, values.success_std, "**{}**")
@@ -106,7 +111,9 @@ def success_markdown(values: PaperValues) -> str:
         legend += (f"{NOT_SIGNIFICANT} = the heuristic's or DP3's cell does not differ from A3D's significantly: the "
                    f"95 % interval of the paired difference over the column's assemblies holds 0 (cluster bootstrap; "
                    f"significance.md).")
-    return _md(cells, values, legend)
+    if final_runs is not None:
+        legend += " final runs = the row's runs on the locked test tier in its ledger (test-ledger.jsonl)."
+    return _md(cells, values, legend, final_runs)
 
 
 def first_attempt_markdown(values: PaperValues) -> str:
@@ -264,11 +271,11 @@ def per_type_markdown(values: PaperValues) -> str:
     return "\n".join(lines) + "\n"
 
 
-def publish(values: PaperValues, out_dir: Path) -> list[Path]:
-    """Write TABLE_FILES into out_dir; returns their paths."""
+def publish(values: PaperValues, out_dir: Path, final_runs: dict | None = None) -> list[Path]:
+    """Write TABLE_FILES into out_dir; returns their paths. `final_runs`: see success_markdown."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    texts = {"table1.md": success_markdown(values), "table1.csv": success_csv(values),
+    texts = {"table1.md": success_markdown(values, final_runs), "table1.csv": success_csv(values),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
              "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values),
              "per_type.md": per_type_markdown(values)}

@@ -77,6 +77,11 @@ def test_a_final_run_writes_its_ledger_line_first_and_a_second_needs_a_reason(tm
     second = read_ledger(ledger)[1]
     assert second["again_because"] == "the first run's machine lost power" and second["earlier_runs"] == [line["run_id"]]
     assert final_runs(ledger) == {"none": 2}
+    r = _cli("report", "--runs", str(out), "--publish", str(tmp_path / "table"), "--ledger", str(ledger))
+    assert r.returncode == 0, r.stderr
+    table = (tmp_path / "table" / "table1.md").read_text()
+    assert "| final runs |" in table and next(ln for ln in table.splitlines() if ln.startswith("| none |")).endswith(
+        "| 2 |")
 
 
 def test_an_unfinished_final_run_continues_under_its_own_id(tmp_path):
