@@ -20,6 +20,8 @@ def evaluate(
     seed: int = typer.Option(0, help="base seed; episode seeds are derived from it and stored"),
     out: Optional[Path] = typer.Option(None, help="results folder (default runs/eval/TASK-SPLIT-METHOD)"),
     rerun: Optional[Path] = typer.Option(None, "--rerun", help="write a Rerun recording (.rrd) here"),
+    video: Optional[Path] = typer.Option(None, "--video", help="film every episode run now into this folder "
+                                         "(ManiSkill's RecordEpisode: VIDEO/N.mp4, the attempts at the control rate)"),
     set_: list[str] = typer.Option([], "--set", help="task config override key=value (repeatable)"),
     method_arg: list[str] = typer.Option([], "--method-arg", help="method option key=value (repeatable)"),
     resume: bool = typer.Option(False, "--resume", help="continue the run stored in --out (same config)"),
@@ -46,7 +48,7 @@ def evaluate(
                          parse_pairs(set_, "--set"))
         out = out or Path("runs/eval") / f"{task}-{split}-{method}"
         res = run_eval(cfg, out=out, rerun=rerun, progress=not quiet, resume=resume, overwrite=overwrite,
-                       backend=backend, ray_options=opts)
+                       backend=backend, ray_options=opts, video=video)
     except EvaluationInterrupted as e:
         typer.secho(str(e), fg="yellow", err=True)
         raise typer.Exit(130)
@@ -57,6 +59,8 @@ def evaluate(
     typer.echo(f"results: {out}")
     if rerun is not None:
         typer.echo(f"rerun recording: {rerun}  (open with `rerun {rerun}`)")
+    if video is not None:
+        typer.echo(f"videos: {video}/N.mp4, one per episode run now")
 
 
 def view(run: Path = typer.Argument(..., help="a results folder (evaluate --out ... --rerun ...) or an .rrd file"),
@@ -201,3 +205,22 @@ def select(
         fail(str(e))
     typer.echo(selection_markdown(result))
     typer.echo(f"wrote {out / 'selection.json'} and {out / 'selection.md'}")
+
+
+def replay(
+    traj: Path = typer.Argument(..., help="a trajectory file (.h5) that ManiSkill's RecordEpisode wrote"),
+    use_env_states: bool = typer.Option(False, "--use-env-states", help="set the recorded env state after every "
+                                        "step (as ManiSkill's replay does)"),
+    save_video: bool = typer.Option(False, "--save-video", help="film the replay beside the trajectory"),
+    save_traj: bool = typer.Option(True, "--save-traj/--no-save-traj", help="write the replayed trajectory"),
+) -> None:
+    """ManiSkill's trajectory replay (mani_skill.trajectory.replay_trajectory) with the A3D envs
+    registered: each recorded step is one support attempt, replayed from the episode's seed."""
+    if not traj.is_file() or traj.suffix != ".h5":
+        fail(f"{traj} is not a trajectory file (.h5) written by RecordEpisode")
+    import a3d_bench.envs  # noqa: F401  (registers the envs the trajectory names)
+    from mani_skill.trajectory import replay_trajectory
+
+    args = ["--traj-path", str(traj)] + (["--use-env-states"] if use_env_states else []) + \
+        (["--save-video"] if save_video else []) + (["--save-traj"] if save_traj else [])
+    replay_trajectory.main(replay_trajectory.parse_args(args))

@@ -94,7 +94,8 @@ def _run_episode(env, u, method: SupportMethod, seed: int) -> EpisodeRecord:
         except Exception as e:  # noqa: BLE001 - a crashing method is a failed attempt
             decision = Decision(InvalidAction("method_error", f"{type(e).__name__}: {e}"))
         dt = time.perf_counter() - t0
-        next_obs, _, done, _, info = env.step(decision.action)
+        next_obs, _, terminated, _, info = env.step(decision.action)
+        done = bool(terminated)  # a (1,) tensor: ManiSkill's batched form for the one scene
         res = info["result"]
         source = getattr(method, "last_source", "") or method.name
         rec.attempts.append(AttemptRecord(seed, k, decision, obs, res, dt, source, op_direction))

@@ -142,7 +142,7 @@ def _check_recording_target(rerun: Path, resume: bool, overwrite: bool) -> None:
 def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None, progress: bool = True,
              catalog: Catalog | None = None, resume: bool = False, overwrite: bool = False,
              on_episode=None, backend: str = "local", ray_options=None, ray_pools=None,
-             tier_access: TierAccess | None = None) -> dict:
+             tier_access: TierAccess | None = None, video: Path | None = None) -> dict:
     """Run the evaluation. With `out`, every finished episode is stored as it ends
     (eval/results_store.py): `resume=True` continues a killed or interrupted run and ends with the
     tables of an uninterrupted one; an existing folder is refused unless resumed or `overwrite`.
@@ -152,7 +152,10 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
     and stores them here as they return: the same tables as the local backend; `ray_pools`
     (scale.ray_backend.RayPools) lends the actors of an enclosing run instead of starting new ones.
     The test tier is refused without `tier_access` (eval/locked_tier.py: a final run's leave, or the
-    re-run of a stored cell with its own method), before anything is built or written."""
+    re-run of a stored cell with its own method), before anything is built or written.
+    `video` (a folder): every episode run now is filmed by ManiSkill's RecordEpisode at the control
+    rate (approach, operation, back-off of each attempt), one VIDEO/N.mp4 per episode in the order
+    they run; the physics and the results are the same as without it."""
     from ..scale.ray_backend import check_backend
 
     check_access(cfg.split, cfg.method, tier_access)
@@ -162,9 +165,15 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
 
         require_ray()
         ray_options = ray_options or RayOptions()
-        if rerun is not None:
-            raise ConfigError("--rerun records on the driver's own env: use --backend local for a recording")
-    env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog)
+        if rerun is not None or video is not None:
+            raise ConfigError("--rerun and --video record on the driver's own env: use --backend local to record")
+    env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog,
+                   **({"render_mode": "rgb_array"} if video is not None else {}))
+    if video is not None:
+        from mani_skill.utils.wrappers import RecordEpisode
+
+        env = RecordEpisode(env, str(video), save_video=True, save_trajectory=False, render_substeps=True,
+                            video_fps=env.unwrapped.cfg.control_freq, info_on_video=False)
     u = env.unwrapped
     try:
         method = make_method(cfg.method, **cfg.method_kwargs)

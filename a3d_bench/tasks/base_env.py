@@ -69,6 +69,16 @@ class Assembly:
     joint: object | None       # PhysxDriveComponent base <-> operated
 
 
+def _unbatched_action(action):
+    """A ManiSkill-style batched action ((1, 12) numpy or torch, from a vector env or a wrapper)
+    as the one scene's 12-vector; anything else as given."""
+    if isinstance(action, torch.Tensor):
+        action = action.detach().cpu().numpy()
+    if isinstance(action, np.ndarray) and action.shape == (1, 12):
+        return action[0]
+    return action
+
+
 class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, OperationRun, UnscoredEnv):
     """Base class of the A3D tasks; subclasses implement the operation hooks."""
 
@@ -240,7 +250,16 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         out = super().reset(seed=seed, options=options)
         if not self._constructed:
             return out
-        return self.observe(), self._info()
+        info = self._info()
+        info["reconfigure"] = out[1]["reconfigure"]  # ManiSkill's key (RecordEpisode reads it)
+        return out[0], info  # BaseEnv.reset's get_obs: this env's observe()
+
+    def get_obs(self, info: dict | None = None, unflattened: bool = False):
+        """ManiSkill's observation hook (BaseEnv.reset and its tools, e.g. trajectory replay, call
+        it): the A3D `Observation` of the current scene once the env is built."""
+        if not getattr(self, "_constructed", False):
+            return super().get_obs(info, unflattened)
+        return self.observe()
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
         self._cached_obs = None
@@ -308,8 +327,21 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         return out
 
     def render(self):
+        """ManiSkill's render. Mid-attempt (a RecordEpisode frame) the non-colliding tool arm is posed
+        on the held part for the picture only: its IK warm start and miss count are put back, so a
+        filmed episode runs exactly as an unfilmed one (the next observation solves from the same
+        joints)."""
+        arm = self.tool_arm
+        if arm is None or not getattr(self, "_tool_arm_stale", False):
+            self._sync_tool_arm()
+            return super().render()
+        saved = (arm._q.copy(), arm.ik_failures)
         self._sync_tool_arm()
-        return super().render()
+        try:
+            return super().render()
+        finally:
+            arm._q, arm.ik_failures = saved
+            self._tool_arm_stale = True
 
     def tool_state(self) -> np.ndarray:
         body = self.active.operated if self.active.operated is not None else self.active.base
@@ -350,30 +382,46 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
 
     # ------------------------------------------------------------------ the attempt
     def step(self, action):
+        """One support attempt. Returns ManiSkill's batched form for its one scene: obs (the
+        `Observation`, unbatched: docs/design.md), reward, terminated, truncated as (1,) torch
+        tensors, and `info` with ManiSkill's `success`, `fail`, `elapsed_steps` ((1,) tensors)
+        beside the attempt's `result`. `action`: a SupportAction, a 12-vector (numpy, torch, or
+        batched (1, 12)), None (no support) or an InvalidAction."""
         if self.active is None:
             raise RuntimeError("call reset() before step()")
         if self.episode_done:
             raise RuntimeError("episode finished (success or attempts exhausted): call reset()")
-        result = self.run_attempt(action)
+        result = self.run_attempt(_unbatched_action(action))
         self.attempt_index += 1
+        self._elapsed_steps += 1
         self.progress = 0.0
         self._init_operation()  # the tool has returned the part: the next observation shows the start
         self._grasp_with_tool()
         self.episode_done = result.success or self.attempt_index >= self.cfg.max_attempts
         info = self._info(result)
+        obs = None
         if self.episode_done and not self.observe_final:
             info["observation_skipped"] = True  # nothing reads it: 4 renders and a fusion saved
-            return None, result.reward, True, False, info
-        try:
-            obs = self.observe()
-        except PartNotVisible as e:  # the attempt threw a part out of every camera: the episode ends
-            # with an all-zero cloud (still an element of the observation space)
-            self.episode_done = True
-            info["observation_error"] = str(e)
-            g = self.tool_grasp()
-            obs = Observation(np.zeros(self._observation_space["points"].shape, np.float32), self.operation_point(),
-                              self.tool_state(), np.r_[g.p, g.q], (), self.task_category)
-        return obs, result.reward, self.episode_done, False, info
+        else:
+            try:
+                obs = self.observe()
+            except PartNotVisible as e:  # the attempt threw a part out of every camera: the episode ends
+                # with an all-zero cloud (still an element of the observation space)
+                self.episode_done = True
+                info["observation_error"] = str(e)
+                g = self.tool_grasp()
+                obs = Observation(np.zeros(self._observation_space["points"].shape, np.float32),
+                                  self.operation_point(), self.tool_state(), np.r_[g.p, g.q], (), self.task_category)
+        done = torch.tensor([self.episode_done])
+        info.update(success=torch.tensor([bool(result.success)]), fail=done & ~torch.tensor([bool(result.success)]),
+                    elapsed_steps=self._elapsed_steps.clone())
+        return obs, torch.tensor([result.reward], dtype=torch.float32), done, torch.tensor([False]), info
+
+    def _control_step_done(self) -> None:
+        """Called once per control step of an attempt's approach and operation: ManiSkill's
+        `_after_simulation_step` hook, so that RecordEpisode(render_substeps=True) records the
+        attempt at the control rate (a no-op otherwise)."""
+        self._after_simulation_step()
 
     def _info(self, result: AttemptResult | None = None) -> dict:
         # never the hidden state nor the operation's direction: an agent or wrapper reading `info`

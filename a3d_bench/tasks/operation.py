@@ -34,6 +34,7 @@ class OperationRun:
                 self.scene.step()
                 t += dt
             self._follow_with_tool()
+            self._control_step_done()
             if self._tool_touches_support():
                 res.reason = "arm_collision"  # the tool arm stops on contact, as a real one would
                 break

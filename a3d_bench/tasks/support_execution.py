@@ -111,6 +111,7 @@ class SupportGripperExecution:
                 s = min(s + per_step, s_max)
                 self._set_gripper_targets(np.array([0, 0, s, 0, 0, 0]), finger)
                 self.scene.step()
+            self._control_step_done()
             force, who = self._contact(bodies)
             if who and not touched:
                 touched = who

@@ -3,6 +3,7 @@ the physics, never observed; Gymnasium conformance of the four v2 ids; the blind
 from __future__ import annotations
 
 import numpy as np
+import torch
 import pytest
 from gymnasium.utils.env_checker import check_env
 
@@ -16,13 +17,22 @@ from a3d_bench.tasks.hidden import draw_hidden
 @pytest.mark.parametrize("task", sorted(TASKS))
 def test_the_current_ids_pass_the_gymnasium_checker(task):
     assert TASKS[task].endswith("-v3" if task == "pickup" else "-v2")  # pick-up: benchmark 0.4
+    from a3d_bench.envs import A3DGymWrapper
+
     env = make_env(task, "train", {"max_attempts": 1})
     try:
-        check_env(env.unwrapped, skip_render_check=True)
-        obs, _ = env.reset(seed=3)
+        gym_env = A3DGymWrapper(env.unwrapped)  # Gymnasium's conventions (ManiSkill's CPUGymWrapper)
+        check_env(gym_env, skip_render_check=True)
+        obs, _ = gym_env.reset(seed=3)
         assert env.unwrapped.observation_space.contains(obs)
-        _, reward, terminated, truncated, _ = env.step(env.unwrapped.action_space.sample())
+        _, reward, terminated, truncated, info = gym_env.step(env.unwrapped.action_space.sample())
         assert type(terminated) is type(truncated) is bool and isinstance(reward, float)
+        assert type(info["success"]) is bool
+        # the env itself: ManiSkill's batched form for its one scene
+        env.reset(seed=3)
+        _, reward, terminated, truncated, info = env.step(env.unwrapped.action_space.sample())
+        assert reward.shape == terminated.shape == truncated.shape == info["success"].shape == (1,)
+        assert terminated.dtype == truncated.dtype == torch.bool
     finally:
         env.close()
 
