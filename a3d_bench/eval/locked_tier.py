@@ -23,9 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ConfigError
+from ..repo_paths import REPO_ROOT, shown_path
 
 LOCKED_SPLIT = "test"
-REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_LEDGER = REPO_ROOT / "leaderboard" / "v1.0" / "test-ledger.jsonl"
 FINAL_COMMAND = "a3d-bench benchmark --final --methods METHOD --requested-by WHO --reason WHY"
 
@@ -111,10 +111,10 @@ def code_commit() -> dict:
 
 
 def _relative(path: Path) -> str:
-    try:
-        return str(Path(path).resolve().relative_to(REPO_ROOT))
-    except ValueError:
-        return Path(path).name  # published files name no machine's absolute paths
+    """The results folder as the ledger names it: repository-relative, or its name only (the
+    committed ledger names no machine's absolute path)."""
+    shown = shown_path(path)
+    return shown if not Path(shown).is_absolute() else Path(path).name
 
 
 def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: Path, requested_by: str, reason: str,

@@ -14,6 +14,7 @@ import torch
 from ..digest import sha256_file
 from ..seeds import method_episode_seed
 from .base import SupportMethod
+from ..repo_paths import shown_path
 
 CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
 # `scale_to`'s accepted heights, m (0: as observed). The catalog's bases are 0.12-0.60 m tall; a
@@ -85,4 +86,4 @@ class CheckpointedMethod(SupportMethod):
 
     def checkpoint_config(self) -> dict:
         """The file the weights came from and the seed (the first keys of the method's config)."""
-        return {"checkpoint": str(getattr(self, "path", self.checkpoint)), "seed": self.seed}
+        return {"checkpoint": shown_path(getattr(self, "path", self.checkpoint)), "seed": self.seed}

@@ -15,6 +15,7 @@ from ..data.schema import SCHEMA_VERSION
 from .config import A3DConfig
 from .dp3 import PRE_OPERATION_FRAME as DP3_PRE_OPERATION_FRAME, DP3Config, DP3Policy
 from .networks import A3DModel
+from ..repo_paths import shown_path
 
 FORMAT = "a3d-checkpoint"
 FORMAT_VERSION = 1
@@ -33,7 +34,7 @@ def save_checkpoint(path: Path, payload: dict) -> None:
 def read_checkpoint(path: Path) -> dict:
     path = Path(path)
     if not path.is_file():
-        raise CheckpointError(f"checkpoint {path} does not exist")
+        raise CheckpointError(f"checkpoint {shown_path(path)} does not exist")
     try:
         ck = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as e:  # noqa: BLE001 - any unreadable file gets the same clear error
@@ -80,7 +81,7 @@ def check_benchmark(path, trained_on: str | None, task: str, escape: str | None 
 
     now = benchmark_version(task)
     if trained_on != now:
-        raise CheckpointError(f"checkpoint {path} was trained on {task} data of benchmark version "
+        raise CheckpointError(f"checkpoint {shown_path(path)} was trained on {task} data of benchmark version "
                               f"{trained_on or 'unknown (before 0.3)'}, and {task} is benchmark {now} now (other "
                               f"physics or hidden parameters): retrain it on a dataset generated with this version"
                               + (f", or pass {escape}" if escape else ""))
@@ -98,12 +99,12 @@ def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = N
         check_benchmark(path, checkpoint_benchmark(ck), cfg.task,
                         "--method-arg allow_other_benchmark=true to run it anyway (not a benchmark result)")
     if task is not None and cfg.task != task:
-        raise CheckpointError(f"checkpoint {path} was trained for task {cfg.task!r}, not {task!r}; "
+        raise CheckpointError(f"checkpoint {shown_path(path)} was trained for task {cfg.task!r}, not {task!r}; "
                               f"train one with a {task} dataset (a3d-bench train --dataset ...)")
     if expect is not None:
         diff = cfg.architecture_diff(expect)
         if diff:
-            raise CheckpointError(f"checkpoint {path} has a different model config in {diff}: checkpoint "
+            raise CheckpointError(f"checkpoint {shown_path(path)} has a different model config in {diff}: checkpoint "
                                   + ", ".join(f"{k}={cfg.to_dict()[k]!r}" for k in diff) + "; requested "
                                   + ", ".join(f"{k}={expect.to_dict()[k]!r}" for k in diff))
         cfg = cfg.with_(top_k=expect.top_k, proposals=expect.proposals)
@@ -111,14 +112,14 @@ def load_model(path: Path, task: str | None = None, expect: A3DConfig | None = N
     try:
         model.load_state_dict(ck["model"])
     except RuntimeError as e:
-        raise CheckpointError(f"checkpoint {path} does not match the A3D network of this code: {e}") from None
+        raise CheckpointError(f"checkpoint {shown_path(path)} does not match the A3D network of this code: {e}") from None
     model.eval()
     from ..parts.catalog import Catalog, CatalogMismatch
 
     ds = ck.get("dataset", {})
     try:
         Catalog.load().check_record(cfg.task, ds.get("catalog_version"), ds.get("catalog_digest"),
-                                    f"checkpoint {path} (trained on dataset {ds.get('name')} {ds.get('version')})")
+                                    f"checkpoint {shown_path(path)} (trained on dataset {ds.get('name')} {ds.get('version')})")
     except CatalogMismatch as e:
         raise CheckpointError(str(e)) from None
     return model, ck

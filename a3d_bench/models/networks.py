@@ -254,11 +254,6 @@ def kl_per_dim(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
     return -0.5 * (1 + logvar - mu.square() - logvar.exp())
 
 
-def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
-    """KL(N(mu, sigma) || N(0, I)) summed over the latent, per sample."""
-    return kl_per_dim(mu, logvar).sum(-1)
-
-
 class A3DModel(nn.Module):
     """The three networks together, with the decision rule used at inference."""
 

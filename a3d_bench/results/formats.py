@@ -82,10 +82,18 @@ def _stale_notes(values: PaperValues) -> str:
     return "\n".join(lines)
 
 
+def _shortened(text: str, limit: int) -> str:
+    """`text`, or its words up to `limit` characters and "..." (never cut inside a word)."""
+    if len(text) <= limit:
+        return text
+    cut = text[:limit - 3].rsplit(" ", 1)[0].rstrip(" ,;:")
+    return cut + "..."
+
+
 def _not_run_notes(values: PaperValues) -> str:
     reasons: dict[str, str] = {}
     for (method, _col), reason in sorted(values.not_run.items()):
-        reasons.setdefault(method, reason if len(reason) <= 240 else reason[:237] + "...")
+        reasons.setdefault(method, _shortened(reason, 240))
     return "\n".join(f"- {m}: not run — {why}" for m, why in reasons.items())
 
 

@@ -55,8 +55,7 @@ from .support_execution import GRIPPER_PARK, SupportGripperExecution
 from .tool_mount import ToolArmMount
 
 HOLD_POSE = sapien.Pose(p=[0.0, 0.0, 0.0])  # build pose; the episode pose is set at initialisation
-TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])
-FINGER_PAIR_BIT = 30  # PhysX group-2 bit: shapes sharing it never collide (the support's two fingers)  # load pose only: every episode mounts the arm at its operation
+TOOL_BASE = sapien.Pose(p=[-1.1, 0.0, 0.0])  # load pose only: every episode mounts the arm at its operation
 
 
 @dataclass
@@ -315,16 +314,6 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         g = self.tool_grasp()
         return Observation(points, self.operation_point(), self.tool_state(), np.r_[g.p, g.q], names,
                            self.task_category, self.tool_arm_chain())
-
-    def get_rgb_views(self) -> dict[str, np.ndarray]:
-        """uint8 RGB image of each camera (for the LLM-guided method and visualisation)."""
-        self._sync_tool_arm()
-        self.scene.update_render()
-        out = {}
-        for name, cam in self._sensors.items():
-            cam.capture()
-            out[name] = cam.get_obs(rgb=True, depth=False, position=False, segmentation=False)["rgb"][0].numpy()
-        return out
 
     def render(self):
         """ManiSkill's render. Mid-attempt (a RecordEpisode frame) the non-colliding tool arm is posed

@@ -19,9 +19,9 @@ def register_task(task: str):
     """Class decorator: registers the env under TASKS[task] with ManiSkill and gymnasium, sets its
     `env_id` and `task_category`, and removes ManiSkill's TimeLimit wrapper.
 
-    ManiSkill's registration wraps every env in its TimeLimit wrapper, which replaces `truncated`
-    by a torch tensor; an A3D episode ends by its attempts (`terminated`), so gym.make returns the
-    env without it and step() gives `terminated` and `truncated` as two Python bools.
+    ManiSkill's registration wraps every env in its TimeLimit wrapper; an A3D episode ends by its
+    attempts (`terminated`), so gym.make returns the env without it. step() gives `terminated` and
+    `truncated` as (1,) torch tensors, ManiSkill's form (docs/design.md, "ManiSkill's conventions").
     """
     if task not in TASKS:
         raise ValueError(f"unknown task {task!r}; add it to TASKS ({', '.join(TASKS)}) first")

@@ -28,13 +28,6 @@ class SupportAction:
         """(12,) [p_sp (3), R row-major (9)]: the gym action layout."""
         return np.concatenate([self.point, self.rotation.reshape(-1)]).astype(np.float64)
 
-    @classmethod
-    def from_vector(cls, v) -> "SupportAction":
-        v = np.asarray(v, dtype=np.float64).reshape(-1)
-        if v.shape != (12,):
-            raise InvalidAction("shape", f"action must have 12 numbers [p(3), R(9)], got shape {v.shape}")
-        return cls(v[:3].copy(), v[3:].reshape(3, 3).copy())
-
 
 class InvalidAction(ValueError):
     """An action that cannot be executed; `reason` is a short machine-readable code."""

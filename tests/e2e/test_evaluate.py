@@ -97,7 +97,7 @@ def test_evaluate_bad_input_is_a_clear_error():
     res = runner_invoke(["evaluate", "--method", "random", "--task", "drill", "--episodes", "1"])
     assert res.exit_code == 2 and "valid: screw, push, pull, pickup" in res.output
     res = runner_invoke(["evaluate", "--method", "random", "--split", "val", "--episodes", "1"])
-    assert res.exit_code == 2 and "valid: train, test" in res.output
+    assert res.exit_code == 2 and "valid: train, validation, test" in res.output
     res = runner_invoke(["evaluate", "--method", "random", "--episodes", "1", "--set", "support_presload=3"])
     assert res.exit_code == 2 and "support_preload" in res.output
     for bad, words in (("support_preload=NaN", ("support_preload", "finite", "nan")),

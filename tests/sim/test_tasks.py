@@ -154,7 +154,7 @@ def test_bad_input_errors_list_valid_choices():
         EvalConfig("weld", "random")
     with pytest.raises(ConfigError, match="unknown method 'magic'.*heuristic"):
         EvalConfig("screw", "magic")
-    with pytest.raises(ConfigError, match="unknown split 'val'.*train, test"):
+    with pytest.raises(ConfigError, match="unknown split 'val'.*train, validation, test"):
         EvalConfig("screw", "random", split="val")
     with pytest.raises(CatalogError, match="not in the screw/train split; valid: desk-"):
         make_env("screw", "train", assemblies=["lamp-disc-centre"])
