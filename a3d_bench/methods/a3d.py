@@ -35,8 +35,8 @@ WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
 # The height (m) every base is shown at where the task's training bases are of one size class:
 # push and pull train on drawers alone (0.12-0.30 m tall, median 0.20 m, catalog 1.1; checked by
 # tests/learned/test_operation_frame.py) and are tested on furniture up to 0.6 m tall, which the
-# absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry. Measured on
-# the selection seeds (docs/results.md, "Bases shown at the training bases' height"); screw and pick-up
+# absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry (its selection:
+# docs/results.md, "Push and pull bases shown at the training drawers' height"); screw and pick-up
 # are shown as observed.
 TRAINING_BASE_HEIGHT = {"push": 0.2, "pull": 0.2}
 

@@ -12,14 +12,15 @@ The loaded face, from what the tool knows (operation_frame.tool_motion_axes, as 
 With `top_band` > 0 (push / pull only), the top surface's band behind the loaded face's edge joins
 it: the top points (n_z >= min_facing) whose depth along the motion axis from the base's centroid
 is at least 1 - top_band of the cloud's extent that way, approached as a block is (along the axis,
-raised by the elevation). Why: A3D pull's operation-frame candidate put 47 of 100 first supports on
-the top 0.1-0.3 of the extent behind a drawer's front edge (1 of 47 succeeded), a place and
-direction the 4.0.0 data holds 12 rows of (docs/results.md, "A3D pull ... second training").
-Why it exists (docs/design.md, "The face sampler"): the heuristic puts every support at one spot
-of the loaded face (high, on the line of force; far-side rim) and the random sampler lands there in
-proportion to area, so the data said little about *where on the face* a support holds (push: 286 of
-300 of A3D's first supports on the top face; pull: low on the right face) or which side of the rim
-works. Geometry only, like the heuristic: never the hidden state.
+raised by the elevation). Why: A3D pull's operation-frame candidate chose the top just behind a
+drawer's front edge, where supports rarely hold, and the 4.0.0 data barely tried that place and
+direction, so a critic could not learn that it fails (docs/results.md, "A3D pull in the operation
+frame, second training").
+Why it exists (docs/design.md, "The face sampler in the data"): the heuristic puts every support
+at one spot of the loaded face (high, on the line of force; far-side rim) and the random sampler
+lands there in proportion to area, so the data said little about *where on the face* a support
+holds (A3D's first supports gathered on the top face on push, low on the face on pull) or which
+side of the rim works. Geometry only, like the heuristic: never the hidden state.
 Points within `avoid_radius` of an earlier failed support are skipped (the next try goes elsewhere).
 """
 from __future__ import annotations

@@ -2,13 +2,12 @@
 side-facing surface (normal within `max_normal_z` of horizontal), approached along its normal raised
 to `elevation` deg and tilted by up to `max_tilt` deg about a random axis.
 
-Why it exists (docs/design.md, "The side sampler"): the hidden state of v0.3 (a thread's hand, a
-rail's asymmetry, a load's offset) decides *which side* must be blocked, and the base's motion after
-a failure says which. The random sampler (normal tilted by <= 30 deg) lands on side faces only in
-proportion to their area and the heuristic presses straight down, so a dataset of those two holds
-few side blocks and almost no evidence of how the side that works depends on the motion seen:
-measured on a3d-screw-train 3.0.0, 12 % of the later attempts' supports have a tangential component
-above 0.3, and among them success is 13.5 % on the side the base turned toward vs 1.1 % opposite.
+Why it exists (docs/design.md, "A side sampler in the data, not a smarter model"; docs/dataset.md,
+"Why a side sampler"): the hidden state of v0.3 (a thread's hand, a rail's asymmetry, a load's
+offset) decides *which side* must be blocked, and the base's motion after a failure says which. The
+random sampler (normal tilted by <= 30 deg) lands on side faces only in proportion to their area and
+the heuristic presses straight down, so a dataset of those two holds few side blocks and almost no
+evidence of how the side that works depends on the motion seen.
 Like the heuristic it is geometry only: both sides are drawn alike, never the hidden state.
 Points within `avoid_radius` of an earlier failed support are skipped (the next try goes elsewhere).
 """
