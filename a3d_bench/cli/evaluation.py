@@ -213,6 +213,8 @@ def replay(
                                         "step (as ManiSkill's replay does)"),
     save_video: bool = typer.Option(False, "--save-video", help="film the replay beside the trajectory"),
     save_traj: bool = typer.Option(True, "--save-traj/--no-save-traj", help="write the replayed trajectory"),
+    allow_failure: bool = typer.Option(False, "--allow-failure", help="keep replayed episodes that did not "
+                                       "succeed (ManiSkill's replay drops them by default)"),
 ) -> None:
     """ManiSkill's trajectory replay (mani_skill.trajectory.replay_trajectory) with the A3D envs
     registered: each recorded step is one support attempt, replayed from the episode's seed."""
@@ -222,5 +224,6 @@ def replay(
     from mani_skill.trajectory import replay_trajectory
 
     args = ["--traj-path", str(traj)] + (["--use-env-states"] if use_env_states else []) + \
-        (["--save-video"] if save_video else []) + (["--save-traj"] if save_traj else [])
+        (["--save-video"] if save_video else []) + (["--save-traj"] if save_traj else []) + \
+        (["--allow-failure"] if allow_failure else [])
     replay_trajectory.main(replay_trajectory.parse_args(args))

@@ -48,15 +48,16 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                       "and eight columns always, cells without results written 'not run'"),
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
-                                                  "mean_attempts.md, significance.md (e.g. leaderboard/v0.3)"),
+                                                  "mean_attempts.md, significance.md, per_type.md (e.g. "
+                                                  "leaderboard/v1.0)"),
            by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
                                           "first-attempt success per bin of each hidden parameter, per method "
                                           "and split, for every task in the results"),
            bins: int = typer.Option(3, help="--by-hidden: equal-width bins per range parameter"),
            significance: bool = typer.Option(False, "--significance", help="instead of the table: every cell's "
-                                             "95 % Wilson interval and A3D against the heuristic and DP3 per "
-                                             "column: over assemblies (cluster bootstrap) and over "
-                                             "episodes (Wilson, exact McNemar)"),
+                                             "95 % interval over assemblies (cluster bootstrap) and over episodes "
+                                             "(Wilson), and A3D against the heuristic and DP3 per column, paired "
+                                             "over assemblies, the exact McNemar beside it"),
            by_type: bool = typer.Option(False, "--by-type", help="instead of the table: success per furniture "
                                         "type of every column and method, with the mean over types"),
            ledger: Optional[Path] = typer.Option(None, "--ledger", help="--publish: the test-tier ledger whose "

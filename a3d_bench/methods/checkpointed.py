@@ -86,4 +86,5 @@ class CheckpointedMethod(SupportMethod):
 
     def checkpoint_config(self) -> dict:
         """The file the weights came from and the seed (the first keys of the method's config)."""
-        return {"checkpoint": shown_path(getattr(self, "path", self.checkpoint)), "seed": self.seed}
+        path = getattr(self, "path", self.checkpoint)
+        return {"checkpoint": str(path) if path is None else shown_path(path), "seed": self.seed}

@@ -22,11 +22,11 @@ from a3d_bench.tasks import TASKS
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def _record(task: str, out: Path, save_trajectory: bool = True) -> dict:
+def _record(task: str, out: Path, save_video: bool = True) -> dict:
     from mani_skill.utils.wrappers import RecordEpisode
 
     env = RecordEpisode(gym.make(TASKS[task], render_mode="rgb_array", render_backend="cpu"), str(out),
-                        save_video=True, save_trajectory=save_trajectory, render_substeps=True, video_fps=20,
+                        save_video=save_video, save_trajectory=True, render_substeps=save_video, video_fps=20,
                         info_on_video=False)
     method = make_method("heuristic")
     method.bind(task)
@@ -60,17 +60,18 @@ def test_record_episode_writes_a_video_of_the_attempts_and_a_trajectory(task, tm
         assert list(f["traj_0/success"][:]) == [r.success for r in rec["results"]]
 
 
-def test_the_trajectory_replays_with_maniskills_replay(tmp_path):
-    rec = _record("push", tmp_path)
+@pytest.mark.parametrize("task", sorted(TASKS))
+def test_the_trajectory_replays_with_maniskills_replay(task, tmp_path):
+    rec = _record(task, tmp_path, save_video=False)
     (traj,) = tmp_path.glob("*.h5")
-    r = subprocess.run([sys.executable, "-m", "a3d_bench.cli", "replay", str(traj)], capture_output=True, text=True,
-                       cwd=tmp_path)
+    r = subprocess.run([sys.executable, "-m", "a3d_bench.cli", "replay", str(traj), "--allow-failure"],
+                       capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
     (replayed,) = [p for p in tmp_path.glob("*.h5") if p != traj]
     with h5py.File(traj) as a, h5py.File(replayed) as b:
         assert np.array_equal(a["traj_0/actions"][:], b["traj_0/actions"][:])
-        assert list(b["traj_0/success"][:]) == [x.success for x in rec["results"]]
-    assert rec["results"][-1].success, "a successful episode: the replay kept it (failed replays are dropped)"
+        # every attempt replays to the recorded outcome, from the episode's seed and the actions alone
+        assert list(b["traj_0/success"][:]) == list(a["traj_0/success"][:]) == [x.success for x in rec["results"]]
 
 
 @pytest.mark.parametrize("task", sorted(TASKS))
