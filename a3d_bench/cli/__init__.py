@@ -9,6 +9,7 @@ them, with the module that holds it.
     train, adapt                  training.py    A3D and DP3 training, online adaptation
     compare, report               results.py     the table, intervals, by-hidden, your cells vs ours
     cells verify / seal           results.py     a cell's files against its manifest
+    cli-reference                 reference.py   docs/cli.md, written from this command line
     generate, dataset ...         data.py        the HDF5 interaction dataset
     assets ...                    assets.py      the procedural part catalog
 Each command imports what it runs on first use, so `a3d-bench --help` stays fast (no ManiSkill)."""
@@ -40,6 +41,14 @@ for name, command in (("verify", results.cells_verify), ("seal", results.cells_s
     cells_app.command(name)(command)
 for name, command in (("list", data.dataset_list), ("info", data.dataset_info), ("validate", data.dataset_validate)):
     dataset_app.command(name)(command)
+
+
+@app.command("cli-reference")
+def cli_reference_command() -> None:
+    """Print the command reference (docs/cli.md) written from this command line."""
+    from .reference import cli_reference
+
+    typer.echo(cli_reference(), nl=False)
 
 
 def main() -> None:

@@ -12,7 +12,8 @@ from .common import address_opt, backend_opt, cpus_opt, fail, parse_pairs, ray_o
 
 def generate(
     task: str = typer.Option(..., "--task", "-t", help="screw | push | pull | pickup"),
-    split: str = typer.Option("train", "--split", "-s", help="train | test"),
+    split: str = typer.Option("train", "--split", "-s", help="the tier the data comes from: train (training data "
+                              "comes from train; test is refused)"),
     samples: int = typer.Option(1000, help="support attempts (rows) in the dataset"),
     sampler: str = typer.Option("hybrid", help="random | heuristic | hybrid | oracle | method:NAME"),
     random_weight: float = typer.Option(0.5, help="hybrid: probability of the random sampler per attempt"),

@@ -13,8 +13,8 @@ from .common import address_opt, backend_opt, cpus_opt, fail, parse_pairs, ray_o
 def evaluate(
     method: str = typer.Option(..., "--method", "-m", help="registered method (see `a3d-bench methods`)"),
     task: str = typer.Option("screw", "--task", "-t", help="screw | push | pull | pickup"),
-    split: str = typer.Option("train", "--split", "-s", help="train | test (unseen furniture types; locked: only "
-                              "`benchmark --final` runs it)"),
+    split: str = typer.Option("train", "--split", "-s", help="train | validation | test (test: "
+                              "locked, only `benchmark --final` runs it)"),
     episodes: int = typer.Option(100, help="episodes per round"),
     rounds: int = typer.Option(3, help="rounds (success is reported as mean +- std over rounds)"),
     seed: int = typer.Option(0, help="base seed; episode seeds are derived from it and stored"),
