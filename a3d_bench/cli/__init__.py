@@ -5,6 +5,7 @@ them, with the module that holds it.
     doctor, methods, tasks        info.py        what this install has
     evaluate, view, benchmark     evaluation.py  the protocol: one cell, its recording, the table
     replay                        evaluation.py  ManiSkill's trajectory replay on the A3D envs
+    submit --check                evaluation.py  a result submission checked before it joins the leaderboard
     select                        evaluation.py  model selection on validation by the protocol's rule
     train, adapt                  training.py    A3D and DP3 training, online adaptation
     compare, report               results.py     the table, intervals, by-hidden, your cells vs ours
@@ -31,7 +32,7 @@ app.add_typer(dataset_app, name="dataset")
 app.add_typer(cells_app, name="cells")
 
 for command in (info.doctor, evaluation.evaluate, evaluation.view, evaluation.benchmark, evaluation.select,
-                evaluation.replay, training.train,
+                evaluation.replay, evaluation.submit, training.train,
                 training.adapt, results.compare, info.methods, info.tasks, results.report, data.generate):
     app.command()(command)
 for name, command in (("build", assets.assets_build), ("verify", assets.assets_verify), ("list", assets.assets_list),

@@ -227,3 +227,30 @@ def replay(
         (["--save-video"] if save_video else []) + (["--save-traj"] if save_traj else []) + \
         (["--allow-failure"] if allow_failure else [])
     replay_trajectory.main(replay_trajectory.parse_args(args))
+
+
+def submit(
+    folder: Path = typer.Argument(..., help="the submission: cells as evaluate / benchmark write them and "
+                                  "submission.json (CONTRIBUTING.md)"),
+    check: bool = typer.Option(False, "--check", help="check the submission (the only mode: a maintainer's CI "
+                               "runs it on a pull request)"),
+    episodes: int = typer.Option(100, help="the protocol's episodes per round"),
+    rounds: int = typer.Option(3, help="the protocol's rounds"),
+    seed: int = typer.Option(0, help="the protocol's base seed"),
+    rerun: int = typer.Option(2, help="cells whose first episode is re-run here (where the method imports)"),
+) -> None:
+    """Check a result submission: metadata, every cell's manifest and summary, the method, the
+    protocol (episodes, rounds, seed, task defaults, benchmark version, catalog), the final run
+    of test-tier cells, and a bit-for-bit re-run of a sample of cells' first episode."""
+    from ..eval.submission import Protocol, check_submission
+
+    if not check:
+        fail("say what to do: `a3d-bench submit --check DIR`")
+    if not folder.is_dir():
+        fail(f"{folder} is not a folder")
+    rep = check_submission(folder, Protocol(episodes, rounds, seed), rerun)
+    for line in rep.rerun:
+        typer.echo(line)
+    if not rep.ok:
+        fail(f"{len(rep.problems)} problem(s) in {folder}:\n" + "\n".join(f"- {p}" for p in rep.problems))
+    typer.echo(f"{folder}: {len(rep.cells)} cell(s) pass (manifests, summaries, method, protocol, re-runs)")

@@ -89,3 +89,37 @@ def test_bad_method_paths_exit_2_with_the_reason(method, reason, tmp_path):
                        timeout=600, env=env)
     assert r.returncode == 2, r.stdout + r.stderr
     assert reason in r.stdout + r.stderr
+
+
+def test_an_example_submission_passes_the_check_and_a_tampered_one_does_not(installed, tmp_path):
+    """`a3d-bench submit --check` (eval/submission.py) on the example method's cells: passes, with a
+    bit-for-bit re-run of its first episode; refused for an edited summary and for a cell of another
+    protocol, each named. (The protocol is shrunk to the cells' 2 episodes x 1 round here.)"""
+    method = "my_support_method:FarFaceSupport"
+    sub = tmp_path / "submission"
+    _run(["benchmark", "--methods", method, "--tasks", "push", "--splits", "train", "--episodes", "2", "--rounds", "1",
+          "--workers", "1", "--out", str(sub), "--quiet"], tmp_path)
+    (sub / "benchmark.json").unlink()
+    (sub / "submission.json").write_text(json.dumps({"method": method, "source": {"package": "my-support-method",
+                                                                                   "version": "0.1.0"},
+                                                     "code_commit": "example", "submitted_by": "the test suite"}))
+    small = ["--episodes", "2", "--rounds", "1", "--rerun", "1"]
+    ok = _run(["submit", "--check", str(sub), *small], tmp_path)
+    assert "re-runs bit for bit" in ok.stdout and "1 cell(s) pass" in ok.stdout
+    full = _run(["submit", "--check", str(sub)], tmp_path, ok=False)  # the benchmark's own protocol: 3 x 100
+    assert full.returncode == 2 and "eval.episodes is 2, the protocol's is 100" in full.stderr
+
+    edited = tmp_path / "edited"
+    shutil.copytree(sub, edited)
+    cell = next(edited.glob("push-train-*"))
+    s = json.loads((cell / "summary.json").read_text())
+    (cell / "summary.json").write_text(json.dumps({**s, "success_mean": 0.99}))
+    r = _run(["submit", "--check", str(edited), *small], tmp_path, ok=False)
+    assert r.returncode == 2 and "summary.json" in r.stderr and cell.name in r.stderr
+
+    other = tmp_path / "other"
+    _run(["evaluate", "--method", method, "--task", "push", "--split", "train", "--episodes", "2", "--rounds", "1",
+          "--seed", "5", "--out", str(other / "push-train-mine"), "--quiet"], tmp_path)
+    shutil.copy(sub / "submission.json", other / "submission.json")
+    r = _run(["submit", "--check", str(other), *small], tmp_path, ok=False)
+    assert r.returncode == 2 and "push-train-mine: eval.seed is 5, the protocol's is 0" in r.stderr
