@@ -7,8 +7,9 @@ source, per-task revision and checkpoint sha256, the code commit, the benchmark 
 versions, the cells, who asked and why. Only then do its test cells run, each `evaluate` checking
 that its run id and method are in the ledger. A second final run of a method on the same
 checkpoints is refused unless a reason is given (`--again-because`), which its line keeps; a final
-run that was stopped before its cells finished continues under its own id (a `continues` line),
-not as a second run. Everything else refuses the test tier: `evaluate --split test`, data
+run that was stopped before its cells finished continues under its own id (a `continues` line, on
+the same code commit only), not as a second run; a final run of some of the tasks of an earlier one
+on the same model is a second run too. Everything else refuses the test tier: `evaluate --split test`, data
 generation, online adaptation, selection, the probes and the calibration scripts. Re-running a
 stored test cell with its own method and settings (eval/reproduce.py) measures nothing new and is
 allowed.
@@ -117,6 +118,14 @@ def _relative(path: Path) -> str:
     return shown if not Path(shown).is_absolute() else Path(path).name
 
 
+def _shares_a_model(entry: dict, info: dict) -> bool:
+    """Whether a ledger line ran the method on any task with the same revision and checkpoint as
+    `info` would (a final run of fewer tasks is not a new model)."""
+    old_r, old_c = entry.get("revisions") or {}, entry.get("checkpoints") or {}
+    new_r, new_c = info.get("revisions") or {}, info.get("checkpoints") or {}
+    return any(t in old_r and old_r[t] == new_r[t] and old_c.get(t) == new_c.get(t) for t in new_r)
+
+
 def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: Path, requested_by: str, reason: str,
                    again_because: str | None = None, ledger: Path = DEFAULT_LEDGER,
                    unfinished: dict[str, bool] | None = None) -> TierAccess:
@@ -132,13 +141,20 @@ def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: P
     where = _relative(out)
     run_id = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime()) + "-" + uuid.uuid4().hex[:6]
     lines, continued = [], set()
+    now_code = code_commit()
     for method, info in methods.items():
-        same = [e for e in past if e.get("method") == method and e.get("checkpoints") == info.get("checkpoints")
-                and e.get("revisions") == info.get("revisions")]
-        if same and (unfinished or {}).get(method) and same[-1].get("out") == where and not again_because:
-            continued.add(same[-1]["run_id"])
-            lines.append({**same[-1], "continues": same[-1]["run_id"], "date": time.strftime("%Y-%m-%d %H:%M UTC",
-                                                                                            time.gmtime())})
+        same = [e for e in past if e.get("method") == method and not e.get("continues")
+                and _shares_a_model(e, info)]
+        last = same[-1] if same else None
+        if last and (unfinished or {}).get(method) and last.get("out") == where and not again_because:
+            if (last.get("code") or {}).get("commit") != now_code["commit"]:
+                raise TestTierLocked(f"{method}'s final run {last['run_id']} would continue on other code "
+                                     f"({now_code['commit'][:12]}; the run began on "
+                                     f"{str((last.get('code') or {}).get('commit'))[:12]}): give --again-because "
+                                     f"to make it a second final run")
+            continued.add(last["run_id"])
+            lines.append({**last, "continues": last["run_id"], "code": now_code, "requested_by": requested_by,
+                          "reason": reason, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())})
             continue
         if same and not again_because:
             first = same[0]
@@ -146,7 +162,7 @@ def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: P
                                  f"{first['date']}, asked by {first['requested_by']}: {first['reason']!r}); a second "
                                  f"final run needs a reason (--again-because), and both stay published")
         lines.append({"run_id": run_id, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "method": method,
-                      **info, "code": code_commit(), "cells": cells.get(method, []), "out": where,
+                      **info, "code": now_code, "cells": cells.get(method, []), "out": where,
                       "requested_by": requested_by, "reason": reason,
                       **({"again_because": again_because, "earlier_runs": [e["run_id"] for e in same]} if same else {})})
     if len(continued) > 1 or (continued and len(continued) != len(lines)):

@@ -22,7 +22,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..results import load
 from ..results.cell import seal
-from .locked_tier import TierAccess, refuse_test_tier
+from .locked_tier import LOCKED_SPLIT, TierAccess, refuse_test_tier
 from .results_store import write_atomic
 from .runner import EvalConfig, evaluate
 
@@ -48,12 +48,31 @@ def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kw
                      method_kwargs=kwargs, task_overrides=ev.get("task_overrides") or {})
     if method is not None:  # another method's (or other settings') episodes: a new measurement
         refuse_test_tier(ev["split"], f"adopting a cell for {method}")
-    access = TierAccess("reproduce") if method is None else None  # the cell's own method and settings
+    access = None
+    if method is None:  # the cell's own method and settings: on the test tier, only the same model
+        if ev["split"] == LOCKED_SPLIT:
+            _check_same_model(cfg, config["identity"].get("method_config") or {})
+        access = TierAccess("reproduce")
     with tempfile.TemporaryDirectory() as tmp:
         run = evaluate(cfg, out=Path(tmp) / "run", progress=False, tier_access=access)
         identity = json.loads((Path(tmp) / "run" / "config.json").read_text())["identity"]
     now = run["episodes"].sort_values("episode").reset_index(drop=True)
     return first, attempts, config, now, run["attempts"], identity
+
+
+def _check_same_model(cfg: EvalConfig, stored: dict) -> None:
+    """Refuse re-running a test cell with a model other than the one it stored (a checkpoint
+    retrained at the same path would make a new test measurement without a final run)."""
+    from ..methods import make_method
+    from .locked_tier import TestTierLocked
+
+    method = make_method(cfg.method, **cfg.method_kwargs)
+    method.bind(cfg.task)
+    now = json.loads(json.dumps(method.identity(cfg.task), default=str))
+    differs = sorted(k for k in set(now) | set(stored) if k != "checkpoint" and now.get(k) != stored.get(k))
+    if differs:
+        raise TestTierLocked(f"re-running this test cell would run another model than it stored (differs in "
+                             f"{', '.join(differs)}): a new measurement on the locked tier needs a final run")
 
 
 def reproduce_cell(cell: Path, episodes: int) -> dict:

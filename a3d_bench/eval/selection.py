@@ -65,7 +65,7 @@ def _cells(cfg: SelectionConfig, who: str, c: Contender, progress: bool):
 
 def decide(candidate: dict[str, dict], incumbent: dict[str, dict]) -> dict:
     """The rule on per-task figures ({task: {"success", "first_attempt"}}, fractions)."""
-    mean = lambda d, k: sum(v[k] for v in d.values()) / len(d)  # noqa: E731
+    mean = lambda d, k: round(sum(v[k] for v in d.values()) / len(d), 9)  # noqa: E731  (no float-noise ties)
     cs, is_ = mean(candidate, "success"), mean(incumbent, "success")
     cf, if_ = mean(candidate, "first_attempt"), mean(incumbent, "first_attempt")
     if cs != is_:

@@ -41,7 +41,7 @@ class SubmissionReport:
         return not self.problems
 
 
-def _cell_problems(cell, meta: dict, protocol: Protocol, ledger_runs: set[str]) -> list[str]:
+def _cell_problems(cell, meta: dict, protocol: Protocol, ledger: list[dict]) -> list[str]:
     from .. import benchmark_version
     from ..parts.catalog import Catalog
     from ..tasks.defaults import TASK_DEFAULTS
@@ -70,9 +70,16 @@ def _cell_problems(cell, meta: dict, protocol: Protocol, ledger_runs: set[str]) 
         here = Catalog.load().task_digest(task)
         if ident.get("catalog_digest") != here:
             out.append(f"{name}: catalog content {ident.get('catalog_digest')} is not this catalog's ({here})")
-    if ev.get("split") == LOCKED_SPLIT and cfg.get("final_run") not in ledger_runs:
-        out.append(f"{name}: a test-tier cell needs the final run that made it in the submission's {LEDGER_FILE} "
-                   f"(its final_run: {cfg.get('final_run')!r})")
+    if ev.get("split") == LOCKED_SPLIT:
+        run = cfg.get("final_run")
+        lines = [e for e in ledger if run and e.get("run_id") == run and e.get("method") == ev.get("method")
+                 and name in (e.get("cells") or [])]
+        if not lines:
+            out.append(f"{name}: a test-tier cell needs the line of the final run that made it (run id, method, this "
+                       f"cell) in the submission's {LEDGER_FILE} (its final_run: {run!r})")
+        elif task and (lines[0].get("checkpoints") or {}).get(task) != (ident.get("method_config") or {}).get(
+                "checkpoint_sha256"):
+            out.append(f"{name}: its checkpoint is not the one its final run's ledger line names")
     return out
 
 
@@ -100,7 +107,7 @@ def check_submission(folder: str | Path, protocol: Protocol = Protocol(), rerun:
     missing = [k for k in REQUIRED if not meta.get(k)]
     if missing:
         rep.problems.append(f"{meta_path} lacks {', '.join(missing)}")
-    ledger_runs = {e.get("run_id") for e in read_ledger(d / LEDGER_FILE)} if (d / LEDGER_FILE).exists() else set()
+    ledger = read_ledger(d / LEDGER_FILE) if (d / LEDGER_FILE).exists() else []
     folders = [p.parent for p in stored_files(d, "summary.json")]
     if not folders:
         rep.problems.append(f"{d} holds no cell (a folder with summary.json)")
@@ -112,7 +119,11 @@ def check_submission(folder: str | Path, protocol: Protocol = Protocol(), rerun:
         except CellIntegrityError as e:
             rep.problems.append(f"{f.name}: {e}")
     for c in cells:
-        rep.problems += _cell_problems(c, meta, protocol, ledger_runs)
+        rep.problems += _cell_problems(c, meta, protocol, ledger)
+    listed = {cell for e in ledger if e.get("method") == meta.get("method") for cell in (e.get("cells") or [])}
+    missing_cells = sorted(listed - set(rep.cells))
+    if missing_cells:  # a final run is published whole, whatever it showed
+        rep.problems.append(f"the ledger's final runs made {', '.join(missing_cells)}, which the submission leaves out")
     if rep.problems:
         return rep
     try:

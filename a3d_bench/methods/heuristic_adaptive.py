@@ -32,11 +32,17 @@ MIN_MOTION = 1e-4  # m: below this an attempt showed no motion to place the next
 
 
 def observed_motion(entry: ContextEntry, xyz: np.ndarray) -> np.ndarray:
-    """(N, 3) the base's displacement at the points `xyz` over the attempt of `entry`, from its
-    world-frame translation and rotation vector (small-angle, about the observed cloud's centroid
-    before the attempt: the base's origin is not observed)."""
+    """(N, 3) the base's displacement at the points `xyz` over the attempt of `entry` (small-angle),
+    from its world-frame rotation vector w and translation t. The base's origin, about which t is
+    measured, is not observed, so the pivot is taken where the task fixes it: on screw the base
+    turns about the screw's axis through p_op (v = w x (x - p_op)); elsewhere about the observed
+    cloud's centroid, v = w x (x - c) + t (push / pull and pick-up use only what a pivot cannot
+    change: which side moved further along the tool's axis, and the tilt's direction)."""
     t, w = np.asarray(entry.motion[:3], dtype=np.float64), np.asarray(entry.motion[3:6], dtype=np.float64)
-    c = entry.observation.base_points[:, :3].astype(np.float64).mean(axis=0)
+    obs = entry.observation
+    if obs.task == "screw":
+        return np.cross(w, xyz - np.asarray(obs.p_op, dtype=np.float64))
+    c = obs.base_points[:, :3].astype(np.float64).mean(axis=0)
     return np.cross(w, xyz - c) + t
 
 

@@ -151,6 +151,10 @@ def read_cell(folder: str | Path) -> Cell:
     d = Path(folder)
     verify_files(d)
     episodes, attempts, config = load(d, verify=False)
+    ident = config.get("identity")
+    if isinstance(ident, dict) and "eval" in ident and config.get("eval") != ident["eval"]:
+        raise CellIntegrityError(f"{d / 'config.json'}: its eval settings and its identity's differ (task, method or "
+                                 f"split would read one way in the table and another in a re-run)")
     derived = cell_summary(episodes, attempts, config)
     check_summary(d, derived)
     return Cell(d, episodes, attempts, config, derived)

@@ -107,7 +107,7 @@ def compare(runs: str | Path, against: str | Path, methods: tuple[str, ...] | No
 def _p(p: float) -> str:
     from .clusters import RESAMPLES
 
-    return f"< {1 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"
+    return f"< {2 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"  # none of the resamples on the other side
 
 
 def to_markdown(table: pd.DataFrame) -> str:

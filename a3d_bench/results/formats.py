@@ -216,7 +216,7 @@ def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
 def _p(p: float) -> str:
     from .clusters import RESAMPLES
 
-    return f"< {1 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"
+    return f"< {2 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"  # none of the resamples on the other side
 
 
 def _iv(v) -> str:

@@ -298,7 +298,8 @@ def comparisons(values: PaperValues, method: str = "a3d", rivals: tuple[str, ...
                 c = paired_comparison(ea, eb)
                 k = paired_cluster_comparison(ea, eb)
             except (OSError, ValueError, KeyError) as e:  # PairingError, ClusterError are ValueErrors
-                kind = "no shared seed" if isinstance(e, (PairingError, ClusterError)) else "unreadable episodes"
+                kind = ("no shared seed" if isinstance(e, PairingError) else "not pairable over assemblies"
+                        if isinstance(e, ClusterError) else "unreadable episodes")
                 warnings.append(f"{method} vs {rival} on {col}: not compared ({kind}: {e})")
                 continue
             rows.append({"column": col, "method": method, "rival": rival, "pairs": c.pairs, "assemblies": k.assemblies,

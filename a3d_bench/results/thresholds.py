@@ -6,10 +6,12 @@ and `max_rotation` (tasks/attempt.py). Every attempt stores its largest motions,
 thresholds scaled by s is partly exact and partly bounded; the bounds are given, never guessed:
 
 - s <= 1 (stricter): an attempt that ran to its end passes iff its stored motions are within the new
-  thresholds (exact); a displaced one failed and still fails. An episode is exact up to its first
-  passing attempt. An episode whose stored success no longer passes, with attempts left, would have
-  gone on with attempts that were never run: unknown (its lower bound counts it a failure, its upper
-  bound a success).
+  thresholds (exact); one that was displaced failed and still fails. But an attempt whose motion
+  crossed the new thresholds would have stopped sooner, with the base elsewhere and another context
+  for the next attempt: every attempt after it is unknown. So an episode is exact up to its first
+  passing attempt only while no earlier attempt crossed the new thresholds; an episode whose stored
+  success no longer passes, with attempts left, would have gone on with attempts never run. Unknown
+  episodes count as failures in the lower bound and as successes in the upper one.
 - s > 1 (looser): a displaced attempt was stopped when it crossed the protocol's threshold; where
   its stored motion is within the new one, it would have gone on: unknown, and so is the rest of
   its episode (the next attempts would have seen another context). Attempts before it are exact.
@@ -24,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 SCALES = (0.5, 0.625, 0.75, 0.875, 1.0, 1.25, 1.5, 1.75, 2.0)
-RUN_TO_END = ("ok", "goal_missed")  # reasons of valid attempts that were not stopped by the thresholds
+RUN_TO_END = ("ok", "goal_missed", "arm_collision")  # valid attempts not stopped by the thresholds
 PASS, FAIL, UNKNOWN = 1, 0, -1
 
 
@@ -50,7 +52,17 @@ def attempt_status(attempts: pd.DataFrame, task_config: dict, scale: float,
     ran = valid & np.isin(reason, RUN_TO_END)
     status = np.where(ran & within & goal, PASS, FAIL)
     stopped_early = valid & (reason == "displaced") & within  # crossed a threshold that is now looser
-    return np.where(stopped_early, UNKNOWN, status)
+    status = np.where(stopped_early, UNKNOWN, status)
+    return status
+
+
+def crossed(attempts: pd.DataFrame, task_config: dict, translation_scale: float, rotation_scale: float) -> np.ndarray:
+    """(N,) bool: valid attempts whose stored motion exceeds the scaled thresholds (under stricter
+    ones they would have stopped sooner, leaving the base elsewhere for the next attempt)."""
+    t_lim = translation_scale * float(task_config["max_translation"])
+    r_lim = rotation_scale * float(task_config["max_rotation"])
+    mt, mr = attempts["max_translation"].to_numpy(float), attempts["max_rotation"].to_numpy(float)
+    return attempts["valid"].to_numpy(bool) & ((mt > t_lim) | (mr > r_lim))
 
 
 def episode_bounds(episodes: pd.DataFrame, attempts: pd.DataFrame, task_config: dict, scale: float,
@@ -59,8 +71,15 @@ def episode_bounds(episodes: pd.DataFrame, attempts: pd.DataFrame, task_config: 
     if not len(episodes):
         raise ThresholdError("the cell has no episodes")
     max_attempts = int(task_config.get("max_attempts", 3))
-    a = attempts.assign(status=attempt_status(attempts, task_config, scale, **scales))
+    ft = scales.get("translation_scale", scale)
+    fr = scales.get("rotation_scale", scale)
+    a = attempts.assign(status=attempt_status(attempts, task_config, scale, **scales),
+                        crossed=crossed(attempts, task_config, ft, fr) if min(ft, fr) < 1.0 else False)
     a = a.sort_values(["round", "episode", "attempt"])
+    # after an attempt that crossed stricter thresholds, the stored attempts never ran as stored
+    after = a.groupby(["round", "episode"], sort=False)["crossed"].transform(
+        lambda x: x.shift(1, fill_value=False).cummax()).to_numpy(bool)
+    a.loc[after, "status"] = UNKNOWN
     lower = upper = 0
     groups = dict(tuple(a.groupby(["round", "episode"], sort=False)))
     for key in zip(episodes["round"], episodes["episode"]):

@@ -96,6 +96,12 @@ def test_an_unfinished_final_run_continues_under_its_own_id(tmp_path):
         open_final_run(info, {"none": ["push-test-none"]}, out, "me", "more", ledger=ledger)
     other = {"none": {**info["none"], "checkpoints": {"push": "ab" * 32}}}  # another model: its own first run
     assert open_final_run(other, {"none": ["push-test-none"]}, out, "me", "new model", ledger=ledger).run_id != first.run_id
+    # a final run of fewer tasks on a model already run is a second run, not a first one
+    more = {"none": {"source": {}, "revisions": {"push": 1, "pull": 1}, "checkpoints": {"push": "cd" * 32, "pull": None}}}
+    open_final_run(more, {"none": ["push-test-none", "pull-test-none"]}, tmp_path / "two", "me", "two", ledger=ledger)
+    fewer = {"none": {"source": {}, "revisions": {"pull": 1}, "checkpoints": {"pull": None}}}
+    with pytest.raises(TestTierLocked, match="already"):
+        open_final_run(fewer, {"none": ["pull-test-none"]}, tmp_path / "three", "me", "pull alone", ledger=ledger)
 
 
 def test_a_final_run_of_a_run_id_not_in_the_ledger_is_refused(tmp_path):

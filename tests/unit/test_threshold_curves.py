@@ -38,8 +38,11 @@ def test_episode_bounds_exact_and_bounded():
         _attempt(2, 0, 0.03, 1.0, reason="displaced"), _attempt(2, 1, 0.03, 1.0, reason="displaced"),
         _attempt(2, 2, 0.03, 1.0, reason="displaced")])                                 # ep 2: all three fail
     assert episode_bounds(episodes, a, CFG, 1.0) == (2 / 3, 2 / 3)
-    # half: ep 0's 12 mm fails and it had attempts left (unknown); ep 1's 5 mm still passes
-    assert episode_bounds(episodes, a, CFG, 0.5) == (1 / 3, 2 / 3)
+    # half: ep 0's 12 mm fails and it had attempts left (unknown); ep 1's and ep 2's first attempts cross
+    # 1 cm, so they would have stopped sooner and their later attempts never ran as stored (unknown)
+    assert episode_bounds(episodes, a, CFG, 0.5) == (0.0, 1.0)
+    # 0.8x: ep 0's 12 mm still passes (exact); the 3 cm first attempts still cross 1.6 cm: unknown after
+    assert episode_bounds(episodes, a, CFG, 0.8) == (1 / 3, 1.0)
     # 1.25x: 3 cm displacements are still over 2.5 cm: all exact
     assert episode_bounds(episodes, a, CFG, 1.25) == (2 / 3, 2 / 3)
     # 2x: ep 1's first attempt and all of ep 2 would have gone on: unknown
@@ -53,12 +56,15 @@ def test_the_committed_cells_at_the_protocols_thresholds_are_their_stored_succes
         assert lo == hi == pytest.approx(c.episodes["success"].mean()), s.parent.name
 
 
-def test_push_star_levels_at_half_the_thresholds():
+def test_push_star_at_half_the_thresholds_is_mostly_unknown():
+    """At 0.5x only attempts before any crossing of the stricter thresholds are exact: the lower
+    bounds fall to about the first attempts that stay within them."""
     got = {}
     for m in ("a3d", "heuristic", "dp3"):
         c = read_cell(CELLS / f"push-test-{m}")
-        got[m] = round(100 * episode_bounds(c.episodes, c.attempts, c.config["task_config"], 0.5)[0], 1)
-    assert got == {"a3d": 22.3, "heuristic": 21.3, "dp3": 22.7}
+        got[m] = tuple(round(100 * x, 1) for x in episode_bounds(c.episodes, c.attempts, c.config["task_config"], 0.5))
+    assert {m: lo for m, (lo, _) in got.items()} == {"a3d": 5.0, "heuristic": 15.0, "dp3": 11.7}
+    assert all(hi > 50 for _, hi in got.values())
 
 
 def test_ranking_changes_name_certain_and_lower_bound_reversals():
