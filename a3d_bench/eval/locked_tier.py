@@ -1,5 +1,5 @@
 """The locked test tier: cells on the test furniture are made only by a final run, and every final
-run leaves a line in a committed ledger (docs/protocol.md, "The locked test tier").
+run leaves a line in a committed ledger (docs/protocol.md, "Tiers and the locked test tier").
 
 A final run (`a3d-bench benchmark --final --requested-by WHO --reason WHY`) appends one line per
 method to the ledger (leaderboard/v1.0/test-ledger.jsonl): the run's id, date, the method with its
@@ -55,9 +55,10 @@ def refuse_test_tier(split: str, what: str) -> None:
     """Raise TestTierLocked when `split` is the test tier: `what` (a probe, a selection, data
     generation ...) never reads it."""
     if split == LOCKED_SPLIT:
-        raise TestTierLocked(f"{what} on the {LOCKED_SPLIT} tier is refused: the test tier is locked (docs/protocol.md, "
-                             f"'The locked test tier'); decide on train and validation. The test tier is run once per "
-                             f"shipped method, by a final run that the ledger records: {FINAL_COMMAND}")
+        raise TestTierLocked(f"{what} on the {LOCKED_SPLIT} tier is refused: the test tier is locked "
+                             f"(docs/protocol.md, 'Tiers and the locked test tier'); decide on train and validation. "
+                             f"The test tier is run once per shipped method, by a final run that the ledger records: "
+                             f"{FINAL_COMMAND}")
 
 
 def check_access(split: str, method: str, access: TierAccess | None) -> None:
