@@ -44,7 +44,7 @@ class SubmissionReport:
 def _cell_problems(cell, meta: dict, protocol: Protocol, ledger: list[dict]) -> list[str]:
     from .. import benchmark_version
     from ..parts.catalog import Catalog
-    from ..tasks.defaults import TASK_DEFAULTS
+    from ..tasks.defaults import TASK_DEFAULTS, departures_from_defaults
     from .locked_tier import LOCKED_SPLIT
 
     name, cfg = cell.folder.name, cell.config
@@ -60,8 +60,7 @@ def _cell_problems(cell, meta: dict, protocol: Protocol, ledger: list[dict]) -> 
         out.append(f"{name}: task overrides {ev['task_overrides']} (the protocol runs the task's defaults)")
     task = ev.get("task")
     if task in TASK_DEFAULTS:
-        default = json.loads(json.dumps(TASK_DEFAULTS[task].config.to_dict(), default=str))
-        differs = sorted(k for k, v in (ident.get("task_config") or {}).items() if default.get(k) != v)
+        differs = sorted(departures_from_defaults(task, ident.get("task_config")))
         if differs:
             out.append(f"{name}: task config differs from {task}'s in {', '.join(differs)}")
         if ident.get("benchmark_version") != benchmark_version(task):

@@ -121,6 +121,11 @@ def paired_cluster_comparison(a: pd.DataFrame, b: pd.DataFrame, key: str = "seed
     return ClusterComparison(len(joined), len(per), float(joined["sa"].mean()), float(joined["sb"].mean()), lo, hi, p)
 
 
+def format_p(p: float) -> str:
+    """A bootstrap p as printed: "< 2/RESAMPLES" where no resample fell on the other side of 0."""
+    return f"< {2 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"
+
+
 def per_type(episodes: pd.DataFrame) -> pd.Series:
     """Success per furniture type (fraction), with the mean over types (each type weighted alike)."""
     s = episodes.groupby("furniture_type")["success"].mean().astype(float)

@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import stored_files
-from .clusters import paired_cluster_comparison
+from .clusters import format_p, paired_cluster_comparison
 from .significance import episodes_of, paired_comparison, wilson_interval
 
 # what must agree for two cells to be compared (keys of config.json's identity; eval.* flattened)
@@ -104,12 +104,6 @@ def compare(runs: str | Path, against: str | Path, methods: tuple[str, ...] | No
     return pd.DataFrame(rows)
 
 
-def _p(p: float) -> str:
-    from .clusters import RESAMPLES
-
-    return f"< {2 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"  # none of the resamples on the other side
-
-
 def to_markdown(table: pd.DataFrame) -> str:
     lines = ["| task | split | yours | published | assemblies | pairs | yours % [95 % CI] | published % [95 % CI] | "
              "difference [95 % interval over assemblies] | p (assemblies) | significant | only yours | only published "
@@ -120,7 +114,7 @@ def to_markdown(table: pd.DataFrame) -> str:
         lines.append(f"| {r['task']} | {r['split']} | {r['method']} | {r['published']} | {r['assemblies']} | "
                      f"{r['pairs']} | {r['success']:.1f} [{r['ci'][0]:.1f}, {r['ci'][1]:.1f}] | "
                      f"{r['published_success']:.1f} [{r['published_ci'][0]:.1f}, {r['published_ci'][1]:.1f}] | "
-                     f"{r['difference']:+.1f} [{lo:.1f}, {hi:.1f}] | {_p(r['p_value'])} | "
+                     f"{r['difference']:+.1f} [{lo:.1f}, {hi:.1f}] | {format_p(r['p_value'])} | "
                      f"{'yes' if r['significant'] else 'no'} | {r['only_yours']} | {r['only_published']} | "
                      f"{r['mcnemar_p']:.3g} |")
     return "\n".join(lines) + ("\n\nPaired by episode seed: the same furniture, pose and hidden parameters for both. "

@@ -213,12 +213,6 @@ def _not_significant(values: PaperValues) -> set[tuple[str, str]]:
                                      if not sig}
 
 
-def _p(p: float) -> str:
-    from .clusters import RESAMPLES
-
-    return f"< {2 / RESAMPLES:g}" if p == 0 else f"{p:.3g}"  # none of the resamples on the other side
-
-
 def _iv(v) -> str:
     return "" if not isinstance(v, tuple) else f"[{v[0]:.1f}, {v[1]:.1f}]"
 
@@ -227,7 +221,7 @@ def significance_markdown(values: PaperValues) -> str:
     """Every cell's 95 % interval over assemblies (cluster bootstrap) and over episodes (Wilson), then
     A3D against the heuristic and DP3 per column: the paired difference with its interval over the
     shared assemblies, and the episode-level exact McNemar beside it."""
-    from .clusters import CONFIDENCE, RESAMPLES, SEED
+    from .clusters import CONFIDENCE, RESAMPLES, SEED, format_p
     from .table import cell_intervals, comparisons
     from .significance import ALPHA
 
@@ -257,7 +251,8 @@ def significance_markdown(values: PaperValues) -> str:
               "|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
     for _, x in comp.iterrows():
         lines.append(f"| {x['column']} | {x['rival']} | {x['assemblies']} | {x['pairs']} | {x['method_success']:.1f} | "
-                     f"{x['rival_success']:.1f} | {x['difference']:+.1f} {_iv(x['difference_ci'])} | {_p(x['p_value'])} | "
+                     f"{x['rival_success']:.1f} | {x['difference']:+.1f} {_iv(x['difference_ci'])} | "
+                     f"{format_p(x['p_value'])} | "
                      f"{'yes' if x['significant'] else 'no'} | {x['method_only']} | {x['rival_only']} | "
                      f"{x['mcnemar_p']:.3g} | {'yes' if x['mcnemar_significant'] else 'no'} |")
     return "\n".join(lines) + "\n"

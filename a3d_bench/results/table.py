@@ -22,14 +22,13 @@ def config_key(config: dict) -> dict:
     defaults (a `--set`), the method config, the versions and the protocol's sample (episodes per
     round, rounds, base seed: two runs on other seeds are two measurements, never one cell chosen by
     folder name)."""
-    from ..tasks.defaults import TASK_DEFAULTS
+    from ..tasks.defaults import TASK_DEFAULTS, departures_from_defaults
 
     ident = config.get("identity", config)
     task = (ident.get("eval") or {}).get("task")
     cfg = ident.get("task_config") or {}
     if task in TASK_DEFAULTS:
-        default = json.loads(json.dumps(TASK_DEFAULTS[task].config.to_dict(), default=str))
-        cfg = {k: v for k, v in cfg.items() if default.get(k) != v}
+        cfg = departures_from_defaults(task, cfg)
     method = (ident.get("eval") or {}).get("method")
     method_config = _task_default_scale_as_default(
         _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task), method, task),

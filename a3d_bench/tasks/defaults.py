@@ -59,3 +59,12 @@ def task_defaults(task: str) -> TaskDefaults:
     if task not in TASK_DEFAULTS:
         raise KeyError(f"unknown task {task!r}; valid: {', '.join(TASK_DEFAULTS)}")
     return TASK_DEFAULTS[task]
+
+
+def departures_from_defaults(task: str, task_config: dict) -> dict:
+    """The entries of a stored task config (as read back from JSON) that differ from `task`'s
+    defaults: what a `--set` changed. {} for the defaults themselves."""
+    import json
+
+    default = json.loads(json.dumps(task_defaults(task).config.to_dict(), default=str))
+    return {k: v for k, v in (task_config or {}).items() if default.get(k) != v}

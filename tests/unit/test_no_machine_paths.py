@@ -8,7 +8,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 # a checkout under /work, a home folder, a macOS or Windows user folder
-MACHINE_PATH = re.compile(r"(?<![\w.])(/work/[\w.-]+/|/home/[\w.-]+/|/root/|/Users/[\w.-]+/|[A-Z]:\\Users\\)")
+# (written in pieces, so that this file does not itself name such a path)
+W, H, R, U = "/" + "work", "/" + "home", "/" + "root", "/" + "Users"
+MACHINE_PATH = re.compile(rf"(?<![\w.])({W}/[\w.-]+/|{H}/[\w.-]+/|{R}/|{U}/[\w.-]+/|[A-Z]:\\Users\\)")
 
 
 def tracked_files() -> list[Path]:
@@ -39,10 +41,10 @@ def test_no_tracked_file_names_a_machines_absolute_path():
 
 def test_the_scan_finds_one(tmp_path):
     f = tmp_path / "config.json"
-    f.write_text('{"checkpoint": "/work/main/assets/checkpoints/a3d-screw.pt", "ok": "assets/x.pt"}\n'
-                 'see /home/alice/runs and /root/.cache\n')
+    f.write_text(f'{{"checkpoint": "{W}/main/assets/checkpoints/a3d-screw.pt", "ok": "assets/x.pt"}}\n'
+                 f'see {H}/alice/runs and {R}/.cache\n')
     hits = machine_paths([f])
-    assert len(hits) == 3 and "config.json:1: /work/main/" in hits[0]
+    assert len(hits) == 3 and f"config.json:1: {W}/main/" in hits[0]
 
 
 def test_a_method_records_its_shipped_checkpoint_repository_relative():
