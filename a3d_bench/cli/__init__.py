@@ -16,6 +16,10 @@ them, with the module that holds it.
 Each command imports what it runs on first use, so `a3d-bench --help` stays fast (no ManiSkill)."""
 from __future__ import annotations
 
+import os
+from pathlib import Path
+from typing import Optional
+
 import typer
 
 from . import assets, data, evaluation, info, results, training
@@ -27,6 +31,27 @@ assets_app = typer.Typer(help="Build, verify, list, show and render the procedur
 dataset_app = typer.Typer(help="List, inspect and validate generated HDF5 datasets.", no_args_is_help=True)
 cells_app = typer.Typer(help="Check result cells against their manifests, or seal cells made before manifests.",
                         no_args_is_help=True)
+
+
+@app.callback()
+def use_catalog(catalog: Optional[Path] = typer.Option(
+        None, "--catalog", help="the part catalog folder every command of this run uses (default: $A3D_CATALOG, "
+                                "else the shipped assets/); e.g. one built by `assets build --variant-seed S --out DIR`")
+                ) -> None:
+    """a3d-bench: dual-arm assembly with adaptive support (A3D)."""
+    if catalog is not None:
+        from ..parts.catalog import CATALOG_ENV, Catalog
+        from ..parts.spec import CatalogError
+        from .common import fail
+
+        try:
+            Catalog.load(catalog)
+        except CatalogError as e:
+            fail(f"--catalog {catalog}: {e}")
+        # the command and every worker it starts (process pools, Ray) load this catalog
+        os.environ[CATALOG_ENV] = str(Path(catalog).resolve())
+
+
 app.add_typer(assets_app, name="assets")
 app.add_typer(dataset_app, name="dataset")
 app.add_typer(cells_app, name="cells")
@@ -36,7 +61,7 @@ for command in (info.doctor, evaluation.evaluate, evaluation.view, evaluation.be
                 training.adapt, results.compare, info.methods, info.tasks, results.report, data.generate):
     app.command()(command)
 for name, command in (("build", assets.assets_build), ("verify", assets.assets_verify), ("list", assets.assets_list),
-                      ("show", assets.assets_show), ("render", assets.assets_render)):
+                      ("show", assets.assets_show), ("tiers", assets.assets_tiers), ("render", assets.assets_render)):
     assets_app.command(name)(command)
 for name, command in (("verify", results.cells_verify), ("seal", results.cells_seal)):
     cells_app.command(name)(command)

@@ -51,10 +51,10 @@ def fail(msg: str) -> None:
 
 
 def catalog(root: Optional[Path]):
-    from ..parts.catalog import DEFAULT_ROOT, Catalog
+    from ..parts.catalog import Catalog
 
     try:
-        return Catalog.load(root or DEFAULT_ROOT)
+        return Catalog.load(root)
     except CatalogError as e:
         fail(str(e))
 

@@ -27,15 +27,27 @@ def render_parts(catalog: Catalog, part_ids: list[str], size: int = 160) -> list
         env.close()
 
 
-def contact_sheet(catalog: Catalog, out: Path, size: int = 160, cols: int = 12) -> Path:
-    ids = sorted(catalog.parts, key=lambda p: (catalog.parts[p].furniture_type, p))
+def tier_parts(catalog: Catalog, tier: str) -> list[str]:
+    """The parts of the assemblies in `tier` (train / validation / test) of any task."""
+    return sorted({pid for a in catalog.assemblies.values() if catalog.tier(a.id) == tier
+                   for pid in (a.base_part, a.operated_part) if pid is not None})
+
+
+def contact_sheet(catalog: Catalog, out: Path, size: int = 160, cols: int = 12, tier: str | None = None) -> Path:
+    """Every part (or those of one tier) rendered and labelled, as one PNG."""
+    ids = sorted(tier_parts(catalog, tier) if tier else catalog.parts,
+                 key=lambda p: (catalog.parts[p].furniture_type, p))
+    if not ids:
+        raise ValueError(f"catalog {catalog.catalog_version} has no parts in tier {tier!r}")
     images = render_parts(catalog, ids, size)
     label_h = 26
     rows = math.ceil(len(ids) / cols)
     sheet = Image.new("RGB", (cols * size, rows * (size + label_h) + 30), "white")
     draw = ImageDraw.Draw(sheet)
-    draw.text((6, 8), f"a3d-bench part catalog {catalog.catalog_version}: {len(ids)} parts, "
-                      f"{len(catalog.furniture_types())} furniture types", fill="black")
+    types = sorted({catalog.parts[p].furniture_type for p in ids})
+    what = f" {tier} tier" if tier else ""
+    draw.text((6, 8), f"a3d-bench part catalog {catalog.catalog_version}{what}: {len(ids)} parts, "
+                      f"{len(types)} furniture types ({', '.join(types)})", fill="black")
     for i, (pid, img) in enumerate(zip(ids, images)):
         x, y = (i % cols) * size, 30 + (i // cols) * (size + label_h)
         sheet.paste(Image.fromarray(img), (x, y))

@@ -1,6 +1,10 @@
 """The versioned part catalog on disk: build (deterministic), load, verify and query.
 
-Layout under the assets root:
+Which catalog a process uses: `Catalog.load(root)`, else the folder named by the environment
+variable A3D_CATALOG (`a3d-bench --catalog DIR ...` sets it for the command and its workers, as
+ManiSkill's MS_ASSET_DIR does for its assets), else the shipped default under assets/.
+
+Layout under a catalog root:
     catalog.json            schema/catalog versions, splits, parts (with file hashes), assemblies
     meshes/<part>.obj       visual mesh of each part
     collision/<part>-<i>.obj  convex hull of each prism primitive (boxes/cylinders/spheres are native)
@@ -9,27 +13,35 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from ..digest import sha256_file
-from .furniture import furniture_types, get_furniture_type
+from .editions import CATALOG_1_1, TIER_NAMES, get_edition
+from .furniture import get_furniture_type
 from .meshes import obj_bytes, part_mesh, prism_mesh
 from .spec import TASK_CATEGORIES, AssemblySpec, CatalogError, PartSpec, Primitive
 
-SCHEMA_VERSION = "1.0"
-CATALOG_VERSION = "1.1.0"
+SCHEMA_VERSION = "1.0"  # catalog 1.1.0's; catalog 2.0.0 writes 1.1 (adds variant_seed and each assembly's tier)
+CATALOG_VERSION = "1.1.0"  # the default catalog's version (benchmark 0.3/0.4)
 DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "assets"
-SPLITS: dict[str, dict[str, list[str]]] = {
-    "screw": {"train": ["desk"], "test": ["square_table", "round_table", "stool", "chair", "lamp"]},
-    "push": {"train": ["drawer"], "test": ["cabinet", "dresser", "wardrobe"]},
-    "pull": {"train": ["drawer"], "test": ["cabinet", "dresser", "peg_block", "wardrobe"]},
-    "pickup": {"train": ["basket"], "test": ["bucket", "box", "cask"]},
-}
-# the tiers: train (data and training), validation (every selection and diagnosis; catalog 1.1 has
-# none, benchmark 1.0 adds it), test (the locked tier: eval/locked_tier.py)
-SPLIT_NAMES = ("train", "validation", "test")
+# where each published catalog lives in a checkout (`a3d-bench assets build --catalog-version V`)
+PUBLISHED_ROOTS = {"1.1.0": DEFAULT_ROOT, "2.0.0": DEFAULT_ROOT / "catalogs" / "2.0.0"}
+CATALOG_ENV = "A3D_CATALOG"
+SPLITS: dict[str, dict[str, list[str]]] = CATALOG_1_1.splits()
+# the tiers: train (data and training), validation (every selection and diagnosis; catalog 2.0.0
+# has it), test (the locked tier: eval/locked_tier.py)
+SPLIT_NAMES = TIER_NAMES
+
+
+def default_root() -> Path:
+    """The catalog a process uses when none is passed: $A3D_CATALOG, else the shipped default."""
+    env = os.environ.get(CATALOG_ENV)
+    return Path(env) if env else DEFAULT_ROOT
+
+
 # task_digest() of every earlier catalog release (computed from its catalog.json), so a record that
 # names only a catalog version (datasets and checkpoints made before catalog 1.1.0) can be checked
 CATALOG_HISTORY: dict[str, dict[str, str]] = {
@@ -42,10 +54,20 @@ class CatalogMismatch(CatalogError):
     """A dataset, checkpoint or run made on other catalog content than the one loaded."""
 
 
-def generate_specs() -> tuple[list[PartSpec], list[AssemblySpec]]:
+def generate_specs(version: str = CATALOG_VERSION, variant_seed: int | None = None
+                   ) -> tuple[list[PartSpec], list[AssemblySpec]]:
+    """Parts and assemblies of catalog `version`: its types' listed variants, or (catalog 2) n
+    variants per type drawn with `variant_seed` (default: the edition's published seed)."""
+    edition = get_edition(version)
+    if edition.draws is None and variant_seed is not None:
+        raise CatalogError(f"catalog {version} is made of listed variants; --variant-seed needs a catalog that "
+                           f"draws its variants: {', '.join(v for v in ('2.0.0',))}")
+    seed = edition.default_seed if variant_seed is None else int(variant_seed)
     parts, assemblies = [], []
-    for name in furniture_types():
-        p, a = get_furniture_type(name).generate_all()
+    for name in edition.types():
+        ftype = get_furniture_type(name)
+        variants = None if edition.draws is None else ftype.draw_variants(seed, edition.draws[name])
+        p, a = ftype.generate_all(variants)
         parts += p
         assemblies += a
     ids = [p.id for p in parts]
@@ -65,12 +87,45 @@ def _part_json(part: PartSpec, files: dict[str, str]) -> dict[str, Any]:
     }
 
 
-def build_catalog(root: Path = DEFAULT_ROOT) -> Path:
-    """Write meshes and catalog.json under root; the same code always writes the same bytes."""
+def build_catalog(root: Path | None = None, version: str = CATALOG_VERSION, variant_seed: int | None = None) -> Path:
+    """Write catalog `version`'s meshes and catalog.json under root (default: where that version is
+    published); the same code and seed always write the same bytes."""
+    edition = get_edition(version)
+    root = Path(root) if root is not None else PUBLISHED_ROOTS[version]
+    if root.exists() and (root / "catalog.json").exists():
+        old = json.loads((root / "catalog.json").read_text())
+        if old.get("catalog_version") != version:
+            raise CatalogError(f"{root} holds catalog {old.get('catalog_version')}; building catalog {version} there "
+                               f"would mix two catalogs' files: choose an empty folder (--out)")
+    parts, assemblies = generate_specs(version, variant_seed)
+    header = {"schema_version": edition.schema_version, "catalog_version": version, "splits": edition.splits()}
+    if edition.draws is None:
+        return write_catalog(root, parts, assemblies, header)
+    seed = edition.default_seed if variant_seed is None else int(variant_seed)
+    stale = _stale_files(root, parts)
+    for f in stale:  # a rebuild with another seed: the other seed's files go, nothing else is touched
+        f.unlink()
+
+    def tier(a: AssemblySpec) -> dict[str, str]:
+        return {"tier": edition.tier_of(a.tasks[0], a.furniture_type)}
+    return write_catalog(root, parts, assemblies, header | {"variant_seed": seed}, tier)
+
+
+def _stale_files(root: Path, parts: list[PartSpec]) -> list[Path]:
+    """Mesh files under root that the parts being written will not write (left from another build)."""
+    keep = {f"meshes/{p.id}.obj" for p in parts} | {
+        f"collision/{p.id}-{i}.obj" for p in parts for i, q in enumerate(p.primitives) if q.kind == "prism"}
+    return [f for sub in ("meshes", "collision") if (root / sub).exists()
+            for f in sorted((root / sub).glob("*.obj")) if f"{sub}/{f.name}" not in keep]
+
+
+def write_catalog(root: Path, parts: list[PartSpec], assemblies: list[AssemblySpec],
+                  header: dict[str, Any], assembly_extra=None) -> Path:
+    """Write each part's meshes and a catalog.json of `header` + parts + assemblies under root.
+    `assembly_extra(assembly) -> dict` adds fields to an assembly's entry (catalog 2: its tier)."""
     root = Path(root)
     (root / "meshes").mkdir(parents=True, exist_ok=True)
     (root / "collision").mkdir(parents=True, exist_ok=True)
-    parts, assemblies = generate_specs()
     part_entries = []
     for part in parts:
         files = {}
@@ -83,10 +138,8 @@ def build_catalog(root: Path = DEFAULT_ROOT) -> Path:
                 (root / rel).write_bytes(obj_bytes(prism_mesh(prim.polygon, prim.size[0], prim.pos)))
                 files[rel] = sha256_file(root / rel)
         part_entries.append(_part_json(part, files))
-    doc = {
-        "schema_version": SCHEMA_VERSION, "catalog_version": CATALOG_VERSION,
-        "splits": SPLITS, "parts": part_entries, "assemblies": [a.to_json() for a in assemblies],
-    }
+    entries = [a.to_json() | (assembly_extra(a) if assembly_extra else {}) for a in assemblies]
+    doc = dict(header) | {"parts": part_entries, "assemblies": entries}
     path = root / "catalog.json"
     path.write_text(json.dumps(doc, indent=1, sort_keys=True, default=float) + "\n")
     return path
@@ -101,10 +154,11 @@ class Catalog:
     files: dict[str, dict[str, str]]
     assemblies: dict[str, AssemblySpec]
     splits: dict[str, dict[str, list[str]]]
+    variant_seed: int | None = None  # catalog 2: the seed its variants were drawn with
 
     @classmethod
-    def load(cls, root: Path | str = DEFAULT_ROOT) -> "Catalog":
-        root = Path(root)
+    def load(cls, root: Path | str | None = None) -> "Catalog":
+        root = Path(root) if root is not None else default_root()
         path = root / "catalog.json"
         if not path.exists():
             raise CatalogError(f"no catalog at {path}; run `a3d-bench assets build` first")
@@ -120,7 +174,13 @@ class Catalog:
                                       e["friction"], tuple(e["color"]))
             files[e["id"]] = e["files"]
         assemblies = {a["id"]: AssemblySpec.from_json(a) for a in doc["assemblies"]}
-        return cls(root, doc["schema_version"], doc["catalog_version"], parts, files, assemblies, doc["splits"])
+        cat = cls(root, doc["schema_version"], doc["catalog_version"], parts, files, assemblies, doc["splits"],
+                  doc.get("variant_seed"))
+        for a in doc["assemblies"]:  # catalog 2 records each assembly's tier: it must agree with the splits
+            if "tier" in a and a["tier"] != cat.tier(a["id"]):
+                raise CatalogError(f"{path}: assembly {a['id']} is recorded in tier {a['tier']!r} but its type "
+                                   f"{a['furniture_type']} is in {cat.tier(a['id'])!r}; rebuild the catalog")
+        return cat
 
     def part(self, part_id: str) -> PartSpec:
         if part_id not in self.parts:
@@ -140,6 +200,15 @@ class Catalog:
 
     def furniture_types(self) -> list[str]:
         return sorted({p.furniture_type for p in self.parts.values()})
+
+    def tier(self, assembly_id: str) -> str | None:
+        """The tier (train / validation / test) of an assembly's furniture type for its tasks."""
+        a = self.assembly(assembly_id)
+        for task in a.tasks:
+            for tier, types in self.splits.get(task, {}).items():
+                if a.furniture_type in types:
+                    return tier
+        return None
 
     def split_assemblies(self, task: str, split: str) -> list[AssemblySpec]:
         """Assemblies of `task` whose furniture type is in the task's `split` (sorted by id)."""
@@ -195,3 +264,36 @@ class Catalog:
                 elif sha256_file(path) != digest:
                     problems.append(f"{rel}: sha256 mismatch (part {pid}): catalog {digest[:12]}, file {sha256_file(path)[:12]}")
         return problems
+
+
+def tier_table(cat: Catalog) -> list[dict[str, Any]]:
+    """Per task and tier: the number of assemblies and, per furniture type, its assemblies."""
+    rows = []
+    for task in TASK_CATEGORIES:
+        for tier in SPLIT_NAMES:
+            asms = cat.split_assemblies(task, tier)
+            if not asms and tier not in cat.splits.get(task, {}):
+                continue
+            types: dict[str, int] = {t: 0 for t in cat.splits[task].get(tier, [])}
+            for a in asms:
+                types[a.furniture_type] += 1
+            rows.append({"task": task, "tier": tier, "assemblies": len(asms), "types": types})
+    return rows
+
+
+TIERS_BEGIN = "<!-- tiers: generated by `a3d-bench assets tiers --markdown`; do not edit by hand -->"
+TIERS_END = "<!-- tiers: end -->"
+
+
+def tier_markdown(cat: Catalog) -> str:
+    """The tier table of a catalog as markdown: per task, each tier's types with their assemblies."""
+    rows = tier_table(cat)
+    lines = [f"Catalog {cat.catalog_version}" + ("" if cat.variant_seed is None else f", variant seed {cat.variant_seed}")
+             + f": {len(cat.parts)} parts, {len(cat.assemblies)} assemblies, {len(cat.furniture_types())} types.", "",
+             "| task | " + " | ".join(dict.fromkeys(r["tier"] for r in rows)) + " |",
+             "|---|" + "---|" * len(dict.fromkeys(r["tier"] for r in rows))]
+    for task in dict.fromkeys(r["task"] for r in rows):
+        cells = [f"{r['assemblies']}: " + ", ".join(f"{t} {n}" for t, n in r["types"].items())
+                 for r in rows if r["task"] == task]
+        lines.append(f"| {task} | " + " | ".join(cells) + " |")
+    return f"{TIERS_BEGIN}\n" + "\n".join(lines) + f"\n{TIERS_END}"

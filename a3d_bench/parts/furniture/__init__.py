@@ -3,11 +3,19 @@
 Each furniture type lives in its own module and registers a `FurnitureType` with
 `@register_furniture`. A type declares its variant parameter table and a generator that
 turns one variant's validated parameters into parts and assemblies.
+
+Two ways to get a type's variants: the listed `variants` (catalog 1.1.0 is made of them) and
+`draw_variants(seed, n)`, which draws n variants from the declared ranges (`Param.draw`, or the
+accepted range, and the choices) with a seeded generator of its own per type, so that a type's draws
+do not depend on which other types are built (catalog 2.0.0 and every `--variant-seed` build).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+import zlib
 from typing import Any, Callable
+
+import numpy as np
 
 from ..spec import AssemblySpec, CatalogError, PartSpec
 
@@ -16,12 +24,35 @@ Generated = tuple[list[PartSpec], list[AssemblySpec]]
 
 @dataclass(frozen=True)
 class Param:
-    """One generator parameter: a default and either a numeric range or a set of choices."""
+    """One generator parameter: a default and either a numeric range or a set of choices.
+
+    `draw` narrows the range that `FurnitureType.draw_variants` draws from (the accepted range
+    [lo, hi] stays what a listed variant may use); `step` is the grid a draw is rounded to (1 for
+    counts; 1 mm by default)."""
 
     default: Any
     lo: float | None = None
     hi: float | None = None
     choices: tuple[Any, ...] | None = None
+    draw: tuple[float, float] | None = None
+    step: float = 0.001
+
+    def __post_init__(self):
+        if self.draw is not None:
+            a, b = self.draw
+            if not (a <= b) or (self.lo is not None and a < self.lo) or (self.hi is not None and b > self.hi):
+                raise CatalogError(f"draw range {self.draw} must lie inside the accepted [{self.lo}, {self.hi}]")
+        if self.choices is None and self.draw is None and (self.lo is None or self.hi is None):
+            raise CatalogError("a numeric parameter needs an accepted range [lo, hi]")
+
+    def sample(self, rng: np.random.Generator) -> Any:
+        """One value drawn uniformly from the choices or the draw range, on the step grid."""
+        if self.choices is not None:
+            return self.choices[int(rng.integers(len(self.choices)))]
+        a, b = self.draw if self.draw is not None else (self.lo, self.hi)
+        v = round(round(float(rng.uniform(a, b)) / self.step) * self.step, 6)
+        v = min(max(v, a), b)
+        return int(v) if self.step >= 1 else v
 
     def check(self, where: str, name: str, value: Any) -> Any:
         if self.choices is not None:
@@ -55,10 +86,20 @@ class FurnitureType:
     def generate(self, variant: str, params: dict[str, Any]) -> Generated:
         return self.generator(variant, self.validate(variant, params))
 
-    def generate_all(self) -> Generated:
+    def draw_variants(self, seed: int, n: int) -> tuple[dict[str, Any], ...]:
+        """n variants named v00, v01, ... drawn from the declared ranges. The generator is seeded
+        by (seed, crc32 of the type's name): the same seed always gives the same variants."""
+        if n < 1:
+            raise CatalogError(f"{self.name}: the number of drawn variants must be >= 1, got {n}")
+        rng = np.random.default_rng([int(seed), zlib.crc32(self.name.encode())])
+        return tuple({"name": f"v{i:02d}", **{k: p.sample(rng) for k, p in self.schema.items()}}
+                     for i in range(n))
+
+    def generate_all(self, variants: tuple[dict[str, Any], ...] | None = None) -> Generated:
+        """Parts and assemblies of `variants` (default: the listed ones)."""
         parts: list[PartSpec] = []
         assemblies: list[AssemblySpec] = []
-        for v in self.variants:
+        for v in (self.variants if variants is None else variants):
             v = dict(v)
             name = v.pop("name")
             p, a = self.generate(name, v)
@@ -94,6 +135,15 @@ def furniture_types() -> list[str]:
     return sorted(_REGISTRY)
 
 
+BUILTIN = ("basket", "bench", "bookcase", "box", "bucket", "cabinet", "cask", "chair", "corner_cabinet", "crate",
+           "cross_foot", "desk", "drawer", "dresser", "filing_cabinet", "frame", "lamp", "lid_box", "nightstand", "pan",
+           "pantry_pullout", "peg_block", "planter", "round_table", "sideboard", "square_table", "stool", "tub",
+           "wardrobe")
+
+
 def _load_builtin() -> None:
-    from . import (basket, box, bucket, cabinet, cask, chair, desk, drawer, dresser, lamp,  # noqa: F401
-                   peg_block, round_table, square_table, stool, wardrobe)
+    """Import every built-in type's module (importing registers it)."""
+    import importlib
+
+    for name in BUILTIN:
+        importlib.import_module(f"{__name__}.{name}")

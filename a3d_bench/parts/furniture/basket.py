@@ -7,13 +7,13 @@ from . import Param, register_furniture
 from ._shapes import lift_assembly, open_box
 
 SCHEMA = {
-    "width": Param(0.3, 0.15, 0.5),
-    "depth": Param(0.22, 0.12, 0.4),
-    "height": Param(0.14, 0.06, 0.3),
-    "wall": Param(0.008, 0.004, 0.02),
-    "rim": Param(0.0, 0.0, 0.02),
+    "width": Param(0.3, 0.15, 0.5, draw=(0.17, 0.45)),
+    "depth": Param(0.22, 0.12, 0.4, draw=(0.14, 0.34)),
+    "height": Param(0.14, 0.06, 0.3, draw=(0.065, 0.22)),
+    "wall": Param(0.008, 0.004, 0.02, draw=(0.006, 0.018)),
+    "rim": Param(0.0, 0.0, 0.02, draw=(0.0, 0.02), step=0.005),
     "dividers": Param(0, choices=(0, 1, 2, 3)),
-    "divider_height": Param(0.7, 0.3, 1.0),  # fraction of the wall height
+    "divider_height": Param(0.7, 0.3, 1.0, draw=(0.5, 1.0)),  # fraction of the wall height
 }
 VARIANTS = [
     {"name": "small", "width": 0.24, "depth": 0.18, "height": 0.1},

@@ -6,10 +6,10 @@ from . import Param, register_furniture
 from ._shapes import lift_assembly, ring_segments
 
 SCHEMA = {
-    "radius": Param(0.12, 0.06, 0.2),
-    "height": Param(0.18, 0.08, 0.3),
-    "wall": Param(0.01, 0.005, 0.02),
-    "segments": Param(16, 8, 24),
+    "radius": Param(0.12, 0.06, 0.2, draw=(0.08, 0.16)),
+    "height": Param(0.18, 0.08, 0.3, draw=(0.1, 0.24)),
+    "wall": Param(0.01, 0.005, 0.02, draw=(0.008, 0.014)),
+    "segments": Param(16, 8, 24, draw=(12, 20), step=1),
 }
 VARIANTS = [
     {"name": "small", "radius": 0.09, "height": 0.12},

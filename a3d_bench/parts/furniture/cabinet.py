@@ -6,12 +6,12 @@ from . import Param, register_furniture
 from ._shapes import WOOD, open_box, rail_strength
 
 SCHEMA = {
-    "width": Param(0.5, 0.3, 0.8),
-    "depth": Param(0.28, 0.18, 0.45),
-    "height": Param(0.3, 0.15, 0.5),
-    "wall": Param(0.018, 0.01, 0.03),
-    "door_fraction": Param(0.5, 0.35, 0.6),
-    "handle_height": Param(0.5, 0.2, 0.8),
+    "width": Param(0.5, 0.3, 0.8, draw=(0.4, 0.65)),
+    "depth": Param(0.28, 0.18, 0.45, draw=(0.24, 0.38)),
+    "height": Param(0.3, 0.15, 0.5, draw=(0.22, 0.45)),
+    "wall": Param(0.018, 0.01, 0.03, draw=(0.015, 0.022)),
+    "door_fraction": Param(0.5, 0.35, 0.6, draw=(0.4, 0.5)),
+    "handle_height": Param(0.5, 0.2, 0.8, draw=(0.3, 0.7)),
 }
 VARIANTS = [
     {"name": "low-wide", "width": 0.6, "height": 0.25},

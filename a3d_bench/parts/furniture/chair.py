@@ -6,15 +6,15 @@ from . import Param, register_furniture
 from ._shapes import WOOD, inset_vertices, leg_part, outline, screw_assemblies
 
 SCHEMA = {
-    "width": Param(0.42, 0.3, 0.6),
-    "depth": Param(0.4, 0.3, 0.6),
-    "thickness": Param(0.03, 0.015, 0.05),
-    "back_height": Param(0.12, 0.04, 0.3),
-    "back_thickness": Param(0.025, 0.015, 0.05),
-    "hole_inset": Param(0.045, 0.02, 0.1),
+    "width": Param(0.42, 0.3, 0.6, draw=(0.38, 0.52)),
+    "depth": Param(0.4, 0.3, 0.6, draw=(0.36, 0.5)),
+    "thickness": Param(0.03, 0.015, 0.05, draw=(0.025, 0.04)),
+    "back_height": Param(0.12, 0.04, 0.3, draw=(0.06, 0.22)),
+    "back_thickness": Param(0.025, 0.015, 0.05, draw=(0.02, 0.035)),
+    "hole_inset": Param(0.045, 0.02, 0.1, draw=(0.04, 0.07)),
     "leg_profile": Param("square", choices=("round", "square")),
-    "leg_radius": Param(0.018, 0.01, 0.035),
-    "leg_length": Param(0.2, 0.1, 0.35),
+    "leg_radius": Param(0.018, 0.01, 0.035, draw=(0.014, 0.022)),
+    "leg_length": Param(0.2, 0.1, 0.35, draw=(0.15, 0.28)),
 }
 VARIANTS = [
     {"name": "dining", "width": 0.42, "depth": 0.4, "back_height": 0.12},

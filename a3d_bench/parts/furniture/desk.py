@@ -7,14 +7,14 @@ from ._shapes import WOOD, inset_vertices, leg_part, outline, screw_assemblies
 
 SCHEMA = {
     "shape": Param("rectangle", choices=("rectangle", "trapezoid", "triangle", "polygon")),
-    "n_sides": Param(6, 5, 8),
-    "width": Param(0.6, 0.3, 1.0),
-    "depth": Param(0.4, 0.2, 0.8),
-    "thickness": Param(0.025, 0.012, 0.05),
-    "hole_inset": Param(0.05, 0.02, 0.15),
+    "n_sides": Param(6, 5, 8, draw=(5, 8), step=1),
+    "width": Param(0.6, 0.3, 1.0, draw=(0.5, 0.7)),
+    "depth": Param(0.4, 0.2, 0.8, draw=(0.3, 0.5)),
+    "thickness": Param(0.025, 0.012, 0.05, draw=(0.02, 0.035)),
+    "hole_inset": Param(0.05, 0.02, 0.15, draw=(0.04, 0.09)),
     "leg_profile": Param("round", choices=("round", "square")),
-    "leg_radius": Param(0.02, 0.01, 0.04),
-    "leg_length": Param(0.25, 0.1, 0.4),
+    "leg_radius": Param(0.02, 0.01, 0.04, draw=(0.015, 0.025)),
+    "leg_length": Param(0.25, 0.1, 0.4, draw=(0.2, 0.3)),
 }
 VARIANTS = [
     {"name": "rect-wide", "shape": "rectangle", "width": 0.64, "depth": 0.4},

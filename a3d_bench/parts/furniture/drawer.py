@@ -7,13 +7,13 @@ from . import Param, register_furniture
 from ._shapes import WOOD, open_box, rail_strength
 
 SCHEMA = {
-    "width": Param(0.36, 0.2, 0.6),
-    "depth": Param(0.32, 0.2, 0.5),
-    "height": Param(0.2, 0.1, 0.35),
-    "wall": Param(0.015, 0.008, 0.03),
-    "rail": Param(0.04, 0.02, 0.08),
+    "width": Param(0.36, 0.2, 0.6, draw=(0.24, 0.56)),
+    "depth": Param(0.32, 0.2, 0.5, draw=(0.24, 0.45)),
+    "height": Param(0.2, 0.1, 0.35, draw=(0.14, 0.3)),
+    "wall": Param(0.015, 0.008, 0.03, draw=(0.01, 0.02)),
+    "rail": Param(0.04, 0.02, 0.08, draw=(0.025, 0.05)),
     "handle": Param("centre", choices=("centre", "left", "right", "high", "low")),
-    "travel_fraction": Param(0.45, 0.2, 0.7),
+    "travel_fraction": Param(0.45, 0.2, 0.7, draw=(0.25, 0.65)),
 }
 VARIANTS = [
     {"name": "std-centre"},

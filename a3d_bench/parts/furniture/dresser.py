@@ -11,12 +11,12 @@ from . import Param, register_furniture
 from ._shapes import WOOD, open_box, rail_strength
 
 SCHEMA = {
-    "width": Param(0.4, 0.25, 0.6),
-    "depth": Param(0.3, 0.2, 0.45),
-    "height": Param(0.34, 0.18, 0.5),
-    "wall": Param(0.015, 0.01, 0.025),
+    "width": Param(0.4, 0.25, 0.6, draw=(0.3, 0.48)),
+    "depth": Param(0.3, 0.2, 0.45, draw=(0.26, 0.34)),
+    "height": Param(0.34, 0.18, 0.5, draw=(0.26, 0.42)),
+    "wall": Param(0.015, 0.01, 0.025, draw=(0.012, 0.018)),
     "drawers": Param(3, choices=(2, 3, 4)),
-    "travel_fraction": Param(0.4, 0.2, 0.6),
+    "travel_fraction": Param(0.4, 0.2, 0.6, draw=(0.3, 0.45)),
 }
 VARIANTS = [
     {"name": "two", "width": 0.46, "depth": 0.3, "height": 0.26, "drawers": 2},

@@ -9,12 +9,12 @@ from ._shapes import thread_torque
 
 SCHEMA = {
     "foot": Param("disc", choices=("disc", "square")),
-    "foot_size": Param(0.1, 0.06, 0.2),
-    "foot_height": Param(0.02, 0.01, 0.04),
-    "post_radius": Param(0.02, 0.01, 0.04),
-    "post_height": Param(0.08, 0.03, 0.2),
-    "post_offset": Param(0.0, 0.0, 0.12),
-    "bulb_radius": Param(0.035, 0.02, 0.06),
+    "foot_size": Param(0.1, 0.06, 0.2, draw=(0.08, 0.14)),
+    "foot_height": Param(0.02, 0.01, 0.04, draw=(0.015, 0.03)),
+    "post_radius": Param(0.02, 0.01, 0.04, draw=(0.015, 0.025)),
+    "post_height": Param(0.08, 0.03, 0.2, draw=(0.05, 0.12)),
+    "post_offset": Param(0.0, 0.0, 0.12, draw=(0.0, 0.05)),
+    "bulb_radius": Param(0.035, 0.02, 0.06, draw=(0.03, 0.045)),
 }
 VARIANTS = [
     {"name": "disc-centre", "foot": "disc", "foot_size": 0.1},

@@ -12,15 +12,15 @@ from . import Param, register_furniture
 from ._shapes import WOOD, rail_strength
 
 SCHEMA = {
-    "width": Param(0.22, 0.12, 0.4),
-    "depth": Param(0.18, 0.1, 0.3),
-    "height": Param(0.14, 0.08, 0.25),
-    "slab": Param(0.03, 0.0, 0.06),       # plinth slab under the block (0: none)
-    "hole": Param(0.02, 0.012, 0.03),     # half size of the square hole
-    "hole_height": Param(0.5, 0.3, 0.7),  # hole centre as a fraction of the block height
-    "hole_offset": Param(0.0, -0.3, 0.3), # hole centre across the width, fraction of the width
-    "insert": Param(0.08, 0.04, 0.15),    # hole depth (m)
-    "peg_out": Param(0.06, 0.03, 0.1),    # peg length outside the hole (m)
+    "width": Param(0.22, 0.12, 0.4, draw=(0.16, 0.34)),
+    "depth": Param(0.18, 0.1, 0.3, draw=(0.14, 0.22)),
+    "height": Param(0.14, 0.08, 0.25, draw=(0.1, 0.16)),
+    "slab": Param(0.03, 0.0, 0.06, draw=(0.0, 0.05)),       # plinth slab under the block (0: none)
+    "hole": Param(0.02, 0.012, 0.03, draw=(0.015, 0.02)),     # half size of the square hole
+    "hole_height": Param(0.5, 0.3, 0.7, draw=(0.45, 0.6)),  # hole centre as a fraction of the block height
+    "hole_offset": Param(0.0, -0.3, 0.3, draw=(-0.25, 0.25)), # hole centre across the width, fraction of the width
+    "insert": Param(0.08, 0.04, 0.15, draw=(0.06, 0.1)),    # hole depth (m)
+    "peg_out": Param(0.06, 0.03, 0.1, draw=(0.05, 0.07)),    # peg length outside the hole (m)
 }
 VARIANTS = [
     {"name": "cube-centre", "width": 0.18, "depth": 0.18, "height": 0.16},

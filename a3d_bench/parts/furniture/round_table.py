@@ -8,13 +8,13 @@ from . import Param, register_furniture
 from ._shapes import WOOD, circle_points, leg_part, screw_assemblies
 
 SCHEMA = {
-    "radius": Param(0.3, 0.15, 0.5),
-    "thickness": Param(0.03, 0.015, 0.06),
-    "n_holes": Param(3, 1, 6),
-    "hole_radius": Param(0.22, 0.0, 0.45),
+    "radius": Param(0.3, 0.15, 0.5, draw=(0.24, 0.38)),
+    "thickness": Param(0.03, 0.015, 0.06, draw=(0.025, 0.045)),
+    "n_holes": Param(3, 1, 6, draw=(3, 4), step=1),
+    "hole_radius": Param(0.22, 0.0, 0.45, draw=(0.14, 0.2)),
     "leg_profile": Param("round", choices=("round", "square")),
-    "leg_radius": Param(0.022, 0.01, 0.05),
-    "leg_length": Param(0.3, 0.1, 0.45),
+    "leg_radius": Param(0.022, 0.01, 0.05, draw=(0.018, 0.028)),
+    "leg_length": Param(0.3, 0.1, 0.45, draw=(0.25, 0.35)),
 }
 VARIANTS = [
     {"name": "three-leg", "radius": 0.3, "n_holes": 3, "hole_radius": 0.24},

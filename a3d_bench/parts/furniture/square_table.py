@@ -6,12 +6,12 @@ from . import Param, register_furniture
 from ._shapes import WOOD, inset_vertices, leg_part, outline, screw_assemblies
 
 SCHEMA = {
-    "size": Param(0.5, 0.25, 0.9),
-    "thickness": Param(0.03, 0.015, 0.06),
-    "hole_inset": Param(0.05, 0.02, 0.15),
+    "size": Param(0.5, 0.25, 0.9, draw=(0.4, 0.7)),
+    "thickness": Param(0.03, 0.015, 0.06, draw=(0.025, 0.045)),
+    "hole_inset": Param(0.05, 0.02, 0.15, draw=(0.04, 0.09)),
     "leg_profile": Param("square", choices=("round", "square")),
-    "leg_radius": Param(0.022, 0.01, 0.04),
-    "leg_length": Param(0.3, 0.1, 0.45),
+    "leg_radius": Param(0.022, 0.01, 0.04, draw=(0.018, 0.028)),
+    "leg_length": Param(0.3, 0.1, 0.45, draw=(0.25, 0.35)),
 }
 VARIANTS = [
     {"name": "small", "size": 0.4, "hole_inset": 0.04},

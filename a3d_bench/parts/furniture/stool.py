@@ -9,12 +9,12 @@ from ._shapes import WOOD, circle_points, leg_part, screw_assemblies
 
 SCHEMA = {
     "seat": Param("round", choices=("round", "square", "triangle")),
-    "size": Param(0.17, 0.1, 0.3),
-    "thickness": Param(0.04, 0.02, 0.07),
-    "hole_radius": Param(0.12, 0.04, 0.25),
+    "size": Param(0.17, 0.1, 0.3, draw=(0.16, 0.22)),
+    "thickness": Param(0.04, 0.02, 0.07, draw=(0.035, 0.055)),
+    "hole_radius": Param(0.12, 0.04, 0.25, draw=(0.09, 0.12)),
     "leg_profile": Param("round", choices=("round", "square")),
-    "leg_radius": Param(0.018, 0.01, 0.035),
-    "leg_length": Param(0.22, 0.1, 0.4),
+    "leg_radius": Param(0.018, 0.01, 0.035, draw=(0.014, 0.022)),
+    "leg_length": Param(0.22, 0.1, 0.4, draw=(0.18, 0.28)),
 }
 VARIANTS = [
     {"name": "round", "seat": "round", "size": 0.17, "hole_radius": 0.12},

@@ -12,12 +12,12 @@ from . import Param, register_furniture
 from ._shapes import WOOD, open_box, rail_strength, shifted
 
 SCHEMA = {
-    "width": Param(0.6, 0.4, 0.8),
-    "depth": Param(0.24, 0.16, 0.35),
-    "height": Param(0.45, 0.3, 0.6),
-    "wall": Param(0.016, 0.01, 0.025),
-    "plinth": Param(0.03, 0.0, 0.08),
-    "handle_height": Param(0.5, 0.3, 0.7),  # fraction of the door height
+    "width": Param(0.6, 0.4, 0.8, draw=(0.5, 0.76)),
+    "depth": Param(0.24, 0.16, 0.35, draw=(0.2, 0.3)),
+    "height": Param(0.45, 0.3, 0.6, draw=(0.34, 0.55)),
+    "wall": Param(0.016, 0.01, 0.025, draw=(0.012, 0.02)),
+    "plinth": Param(0.03, 0.0, 0.08, draw=(0.0, 0.05), step=0.01),
+    "handle_height": Param(0.5, 0.3, 0.7, draw=(0.4, 0.6)),  # fraction of the door height
 }
 VARIANTS = [
     {"name": "two-door", "width": 0.6, "height": 0.42},
