@@ -133,10 +133,12 @@ def benchmark(
     `--workers` processes; then `a3d-bench report --runs OUT --paper` fills the paper's table. The
     test tier runs only with --final, once per method and checkpoint, recorded in the ledger."""
     from ..eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark, run_final
-    from ..eval.locked_tier import DEFAULT_LEDGER, TestTierLocked
+    from ..eval.locked_tier import DEFAULT_LEDGER, NO_LEDGER, TestTierLocked
     from ..tasks.config import ConfigError
 
     ledger = ledger or DEFAULT_LEDGER
+    if final and ledger is None:  # an installed a3d-bench: no committed ledger to append to
+        fail(NO_LEDGER)
     kwargs: dict[str, dict] = {}
     for item in method_arg:
         if ":" not in item.split("=", 1)[0]:
@@ -147,7 +149,7 @@ def benchmark(
     try:
         cfg = BenchmarkConfig(str(out), parse_methods(methods), split_list(tasks),
                               ("train",) if final else split_list(splits), episodes, rounds, seed, workers, kwargs,
-                              backend, address, ledger=str(ledger))
+                              backend, address, ledger=str(ledger or ""))
     except ConfigError as e:
         fail(str(e))
     if final and split_list(splits) not in (("test",), ("train",)):

@@ -74,7 +74,7 @@ class BenchmarkConfig:
     backend: str = "local"  # local: cells on worker processes; ray: each cell's episodes on Ray actors
     address: str | None = None  # ray: an existing cluster (None: start one here)
     final_run: str | None = None  # the final run's id (run_final opens it): the only leave to run the test tier
-    ledger: str = str(DEFAULT_LEDGER)
+    ledger: str = str(DEFAULT_LEDGER or "")  # "": none (an installed a3d-bench has no committed ledger)
 
     def __post_init__(self):
         for name in ("methods", "tasks", "splits"):
@@ -328,8 +328,8 @@ def run_final(cfg: BenchmarkConfig, requested_by: str, reason: str, again_becaus
         methods[m] = info
         cells[m] = [Cell(m, t, LOCKED_SPLIT).name for t in cfg.tasks]
         unfinished[m] = any(cell_state(probe, Cell(m, t, LOCKED_SPLIT)) in ("partial", "todo") for t in cfg.tasks)
-    access = open_final_run(methods, cells, Path(cfg.out), requested_by, reason, again_because, Path(cfg.ledger),
-                            unfinished)
+    access = open_final_run(methods, cells, Path(cfg.out), requested_by, reason, again_because,
+                            Path(cfg.ledger) if cfg.ledger else None, unfinished)
     final = replace(probe, splits=(LOCKED_SPLIT,), final_run=access.run_id)
     return run_benchmark(final, progress=progress), access.run_id
 

@@ -24,10 +24,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ConfigError
-from ..repo_paths import REPO_ROOT, shown_path
+from ..repo_paths import CHECKOUT_ROOT, shown_path
 
 LOCKED_SPLIT = "test"
-DEFAULT_LEDGER = REPO_ROOT / "leaderboard" / "v1.0" / "test-ledger.jsonl"
+# the committed ledger of a source checkout; an installed a3d-bench has none (None): a final run
+# there names its ledger (--ledger PATH), never one inside site-packages
+DEFAULT_LEDGER: Path | None = (CHECKOUT_ROOT / "leaderboard" / "v1.0" / "test-ledger.jsonl"
+                               if CHECKOUT_ROOT is not None else None)
+NO_LEDGER = ("a final run records itself in the test-tier ledger, which a source checkout commits "
+             "(leaderboard/v1.0/test-ledger.jsonl); this a3d-bench is an installed package: give the ledger "
+             "to append to with --ledger PATH (or run from a checkout)")
 FINAL_COMMAND = "a3d-bench benchmark --final --methods METHOD --requested-by WHO --reason WHY"
 
 
@@ -102,10 +108,12 @@ def final_runs(path: Path) -> dict[str, int]:
 
 def code_commit() -> dict:
     """The checkout's commit and whether it has uncommitted changes (unknown outside a git checkout)."""
+    if CHECKOUT_ROOT is None:
+        return {"commit": "unknown", "dirty": None}
     try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO_ROOT, capture_output=True, text=True,
+        head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=CHECKOUT_ROOT, capture_output=True, text=True,
                               check=True).stdout.strip()
-        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO_ROOT,
+        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=CHECKOUT_ROOT,
                                     capture_output=True, text=True, check=True).stdout.strip())
         return {"commit": head, "dirty": dirty}
     except (OSError, subprocess.CalledProcessError):
@@ -128,7 +136,7 @@ def _shares_a_model(entry: dict, info: dict) -> bool:
 
 
 def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: Path, requested_by: str, reason: str,
-                   again_because: str | None = None, ledger: Path = DEFAULT_LEDGER,
+                   again_because: str | None = None, ledger: Path | None = DEFAULT_LEDGER,
                    unfinished: dict[str, bool] | None = None) -> TierAccess:
     """Write the ledger lines of a final run and return its leave. `methods`: {method: {"source",
     "revisions": {task: n}, "checkpoints": {task: sha256 or None}, ...}}; `cells`: {method: [cell
@@ -137,6 +145,8 @@ def open_final_run(methods: dict[str, dict], cells: dict[str, list[str]], out: P
     except the continuation of its own unfinished run into the same folder."""
     if not requested_by.strip() or not reason.strip():
         raise TestTierLocked("a final run needs --requested-by (who asks) and --reason (why now): the ledger keeps both")
+    if not ledger:
+        raise TestTierLocked(NO_LEDGER)
     ledger = Path(ledger)
     past = read_ledger(ledger)
     where = _relative(out)

@@ -14,9 +14,9 @@ import torch
 from ..digest import sha256_file
 from ..seeds import method_episode_seed
 from .base import SupportMethod
-from ..repo_paths import shown_path
+from ..repo_paths import assets_root, shown_path
 
-CHECKPOINT_DIR = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+CHECKPOINT_DIR = assets_root() / "checkpoints"  # the checkout's assets/checkpoints, or the installed wheel's
 # `scale_to`'s accepted heights, m (0: as observed). The catalog's bases are 0.12-0.60 m tall; a
 # shown height beyond 2 m is a typo (centimetres for metres), not an experiment.
 SCALE_TO_RANGE = (0.0, 2.0)

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from ..digest import sha256_file
+from ..repo_paths import CHECKOUT_ROOT, assets_root
 from .editions import CATALOG_1_1, TIER_NAMES, get_edition
 from .furniture import get_furniture_type
 from .meshes import obj_bytes, part_mesh, prism_mesh
@@ -26,8 +27,9 @@ from .spec import TASK_CATEGORIES, AssemblySpec, CatalogError, PartSpec, Primiti
 
 SCHEMA_VERSION = "1.0"  # catalog 1.1.0's; catalog 2.0.0 writes 1.1 (adds variant_seed and each assembly's tier)
 CATALOG_VERSION = "1.1.0"  # the default catalog's version (benchmark 0.3/0.4)
-DEFAULT_ROOT = Path(__file__).resolve().parents[2] / "assets"
-# where each published catalog lives in a checkout (`a3d-bench assets build --catalog-version V`)
+# the shipped catalog: the checkout's assets/, or the installed wheel's copy of it (repo_paths.py)
+DEFAULT_ROOT = assets_root()
+# where each published catalog lives (`a3d-bench assets build --catalog-version V` rebuilds it in a checkout)
 PUBLISHED_ROOTS = {"1.1.0": DEFAULT_ROOT, "2.0.0": DEFAULT_ROOT / "catalogs" / "2.0.0"}
 CATALOG_ENV = "A3D_CATALOG"
 SPLITS: dict[str, dict[str, list[str]]] = CATALOG_1_1.splits()
@@ -91,6 +93,10 @@ def build_catalog(root: Path | None = None, version: str = CATALOG_VERSION, vari
     """Write catalog `version`'s meshes and catalog.json under root (default: where that version is
     published); the same code and seed always write the same bytes."""
     edition = get_edition(version)
+    if root is None and CHECKOUT_ROOT is None:
+        raise CatalogError(f"catalog {version} is published in a source checkout's assets/; this a3d-bench is an "
+                           f"installed package, whose shipped catalog is not rebuilt in place: give the folder "
+                           f"to write (--out DIR) and use it with --catalog DIR")
     root = Path(root) if root is not None else PUBLISHED_ROOTS[version]
     if root.exists() and (root / "catalog.json").exists():
         old = json.loads((root / "catalog.json").read_text())
@@ -161,6 +167,11 @@ class Catalog:
         root = Path(root) if root is not None else default_root()
         path = root / "catalog.json"
         if not path.exists():
+            if CHECKOUT_ROOT is None and root == DEFAULT_ROOT:
+                raise CatalogError(f"no catalog at {path}: this installed a3d-bench lacks its shipped files "
+                                   f"(the package data a3d_bench_assets); reinstall it from a checkout "
+                                   f"(`pip install .`), or build one with `a3d-bench assets build --out DIR` "
+                                   f"and pass --catalog DIR")
             raise CatalogError(f"no catalog at {path}; run `a3d-bench assets build` first")
         doc = json.loads(path.read_text())
         major = str(doc.get("schema_version", "?")).split(".")[0]
