@@ -7,7 +7,7 @@ The heuristic's first support of each seeded episode is executed as the protocol
 forces are read right after the closing phase (PickUpEnv._begin_operation), then the attempt goes
 on unchanged. One JSON line per episode, then a summary per wall thickness.
 
-    .venv/bin/python probes/probe_pinch_force.py [--split train] [--seeds 0:48]
+    .venv/bin/python probes/probe_pinch_force.py [--split train] [--seeds 0:48] [--hand franka]
 """
 from __future__ import annotations
 
@@ -37,7 +37,7 @@ def finger_forces(u) -> dict[str, float]:
     return out
 
 
-def probe(split: str, seeds: range) -> list[dict]:
+def probe(split: str, seeds: range, hand: str = "task") -> list[dict]:
     from a3d_bench.methods import make_method
     from a3d_bench.tasks.make import make_env
     from a3d_bench.tasks.pickup import PickUpEnv
@@ -52,7 +52,9 @@ def probe(split: str, seeds: range) -> list[dict]:
             seen.update(forces=finger_forces(self), fingers=[float(x) for x in q[-2:]])
 
     PickUpEnv._begin_operation = measured
-    env = make_env("pickup", split, {"max_attempts": 1})
+    from a3d_bench.sim.hands import HANDS
+
+    env = make_env("pickup", split, {"max_attempts": 1}, **({} if hand == "task" else {"support_hand": HANDS[hand]}))
     method = make_method("heuristic")
     method.bind("pickup")
     rows = []
@@ -79,10 +81,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--split", default="train")
     ap.add_argument("--seeds", default="0:48")
+    ap.add_argument("--hand", default="task", choices=("task", "spring", "franka"),
+                    help="the support's hand: the task's own (default) or one of sim/hands.py")
     args = ap.parse_args()
     refuse_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
-    rows = [r for r in probe(args.split, range(lo, hi)) if r["closed"]]
+    rows = [r for r in probe(args.split, range(lo, hi), args.hand) if r["closed"]]
     walls = sorted({r["wall_m"] for r in rows})
     print("wall (mm) | episodes | pressing finger, N (median, min-max) | other finger, N (median, max) | "
           "both fingers in contact | success %")

@@ -14,6 +14,7 @@ from mani_skill.agents.registration import register_agent
 from mani_skill.agents.robots.floating_panda_gripper import FloatingPandaGripper
 
 from .gripper_shape import TCP_OFFSET  # noqa: F401  (re-exported: the hand's geometry lives there)
+from .hands import SPRING_HAND, HandSpec
 
 
 @register_agent()
@@ -36,11 +37,15 @@ class SupportGripper(FloatingPandaGripper):
 
 
 @lru_cache(maxsize=None)
-def support_gripper_class(stiffness: float, damping: float, force_limit: float) -> type[SupportGripper]:
-    """A SupportGripper subclass with the given root PD (cached: one class per setting)."""
+def support_gripper_class(stiffness: float, damping: float, force_limit: float,
+                          hand: HandSpec = SPRING_HAND) -> type[SupportGripper]:
+    """A SupportGripper subclass with the given root PD and hand (cached: one class per setting)."""
     if stiffness == SupportGripper.root_stiffness and damping == SupportGripper.root_damping \
-            and force_limit == SupportGripper.root_force_limit:
+            and force_limit == SupportGripper.root_force_limit and hand == SPRING_HAND:
         return SupportGripper
-    return type(f"SupportGripper_k{stiffness:g}", (SupportGripper,),
-                {"root_stiffness": float(stiffness), "root_damping": float(damping),
-                 "root_force_limit": float(force_limit)})
+    attrs = {"root_stiffness": float(stiffness), "root_damping": float(damping),
+             "root_force_limit": float(force_limit)}
+    if hand != SPRING_HAND:
+        attrs |= {"gripper_stiffness": hand.finger_stiffness, "gripper_damping": hand.finger_damping,
+                  "gripper_force_limit": hand.finger_force_limit, "urdf_config": hand.urdf_config()}
+    return type(f"SupportGripper_k{stiffness:g}_{hand.name}", (SupportGripper,), attrs)

@@ -41,6 +41,7 @@ from ..parts.spec import AssemblySpec, CatalogError
 from ..sim.builders import actor_pose, build_part, build_table
 from ..sim.robot_builders import install_cached_urdf_loader
 from ..sim.unscored_env import UnscoredEnv
+from ..sim.hands import SPRING_HAND, HandSpec
 from ..sim.support_gripper import support_gripper_class
 from ..sim.visual_lod import simplify_visuals
 from ..sim.tool_arm import ARM_BIT, WORLD_BIT, ToolArm, set_collision_bits
@@ -85,12 +86,14 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
     task_category = ""
     default_config = TaskConfig()
     default_op_speed = 1.0
+    support_hand: HandSpec = SPRING_HAND  # what the support's fingers do when they close (sim/hands.py)
     # render the observation after an episode's last attempt (Gymnasium's step always returns one;
     # the protocol's runner, which never reads it, turns this off: eval/protocol.py)
     observe_final = True
 
     def __init__(self, *args, split: str = "train", config: TaskConfig | None = None,
-                 catalog: Catalog | None = None, assemblies: list[str] | None = None, **kwargs):
+                 catalog: Catalog | None = None, assemblies: list[str] | None = None,
+                 support_hand: HandSpec | None = None, **kwargs):
         self.cfg = config or self.default_config
         if not isinstance(self.cfg, TaskConfig):
             raise TypeError(f"config must be a TaskConfig, got {type(self.cfg).__name__}")
@@ -115,8 +118,10 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         self.active: Assembly | None = None
         self.attempt_index = 0
         self.progress = 0.0
+        if support_hand is not None:  # another hand than the task's (probes of benchmark 1.0's hand only:
+            self.support_hand = support_hand  # the runners never pass it, so no cell is made with it)
         support = support_gripper_class(self.cfg.support_stiffness, self.cfg.support_damping,
-                                        self.cfg.support_force_limit)
+                                        self.cfg.support_force_limit, self.support_hand)
         # a fresh scene at every reset: the only way to make an episode independent of the
         # episodes before it (a reused PhysX scene carries solver state across episodes)
         kwargs.setdefault("reconfiguration_freq", 1)

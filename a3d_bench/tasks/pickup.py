@@ -127,12 +127,18 @@ class PickUpEnv(A3DSupportEnv):
         # close the support's fingers on the object before lifting
         hold = self._hold_s
         self._support_active = hold is not None
+        self._grip_shift = np.zeros(3)  # where the hand settled along its finger axis (compliant close)
         if self._support_active:
             self._R = quat_to_mat(self.support.robot.pose.raw_pose[0].numpy()[3:])
+            compliant = self.support_hand.compliant_close
             for k in range(int(0.3 * self.cfg.sim_freq)):
                 f = OPEN + (CLOSED - OPEN) * min(1.0, (k + 1) / (0.2 * self.cfg.sim_freq))
-                self._set_gripper_targets(np.array([0, 0, hold, 0, 0, 0]), f)
+                if compliant:  # the hand yields along its fingers (root y): it centres on the wall
+                    self._grip_shift[1] = float(self.support.robot.get_qpos()[0, 1])
+                self._set_gripper_targets(np.r_[np.array([0.0, 0.0, hold]) + self._grip_shift, np.zeros(3)], f)
                 self.scene.step()
+            if compliant:
+                self._grip_shift[1] = float(self.support.robot.get_qpos()[0, 1])
         self._lift = 0.0
 
     def _centre_z(self) -> float:
@@ -140,7 +146,7 @@ class PickUpEnv(A3DSupportEnv):
 
     def _support_targets(self, lift: float) -> np.ndarray:
         up_root = self._R.T @ np.array([0.0, 0.0, 1.0])
-        return np.r_[np.array([0.0, 0.0, self._hold_s]) + lift * up_root, np.zeros(3)]
+        return np.r_[np.array([0.0, 0.0, self._hold_s]) + self._grip_shift + lift * up_root, np.zeros(3)]
 
     def _operation_step(self, dt: float):
         self._lift = min(self._lift + self.op_speed * dt, self.goal_amount() * 1.02)
