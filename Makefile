@@ -1,4 +1,5 @@
 # Two entry points (README): `make demo` runs the main job, `make test` runs the tests.
+# `make speed` times the code (benchmarks/); the results table is `a3d-bench benchmark`, not a make target.
 # Both run scripts/setup.sh first: Vulkan software renderer if no GPU, .venv, torch, package.
 VENV ?= .venv
 BIN := $(VENV)/bin
@@ -7,7 +8,7 @@ DEMO_OUT ?= runs/demo
 # worker (--dist loadfile) so a module's fixtures (a Ray head, a small dataset) are built once.
 TEST_WORKERS ?= 2
 
-.PHONY: setup demo test test-unit test-slow benchmark mutation clean-venv
+.PHONY: setup demo test test-unit test-slow speed mutation clean-venv
 
 setup:
 	@bash scripts/setup.sh
@@ -27,7 +28,7 @@ demo: setup
 	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-a3d.rrd (open with: $(BIN)/rerun FILE)"
 
 # speed figures (docs/results.md); AGAINST=REV also measures git revision REV side by side
-benchmark: setup
+speed: setup
 	$(BIN)/python benchmarks/trials.py $(if $(AGAINST),--against $(AGAINST))
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/generate.py $(if $(AGAINST),--against $(AGAINST))

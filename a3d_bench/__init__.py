@@ -26,3 +26,24 @@ def benchmark_of(code_version: str | None) -> str | None:
         return None
     parts = str(code_version).split(".")
     return ".".join(parts[:2]) if parts[0] == "0" and len(parts) > 1 else None
+
+
+def evaluate(method, task: str, split: str = "train", *, episodes: int = 100, rounds: int = 3, seed: int = 0,
+             method_args: dict | None = None, task_overrides: dict | None = None, out=None, resume: bool = False,
+             overwrite: bool = False, catalog=None, progress: bool = False):
+    """Evaluate a method on a task and split at the protocol; returns (summary, episodes, attempts):
+    summary.json's figures as a dict and the episode and attempt tables as pandas DataFrames.
+
+        import a3d_bench
+        summary, episodes, attempts = a3d_bench.evaluate("heuristic", task="screw", episodes=2, rounds=1)
+        summary, episodes, attempts = a3d_bench.evaluate(MySupport, task="push")  # a SupportMethod subclass
+
+    `method`: a registered name, an entry point, "package.module:Class" or a SupportMethod subclass;
+    every argument: a3d_bench.eval.api.evaluate. The same run as `a3d-bench evaluate`."""
+    # the package root's one reach up the layers, inside the function: `import a3d_bench` stays light
+    # (docs/design.md, "Layers"; tests/unit/test_layers.py allows it only here)
+    from .eval.api import evaluate as run
+
+    return run(method, task, split, episodes=episodes, rounds=rounds, seed=seed, method_args=method_args,
+               task_overrides=task_overrides, out=out, resume=resume, overwrite=overwrite, catalog=catalog,
+               progress=progress)

@@ -11,6 +11,7 @@ VENV=${VENV:-.venv}
 PY=${PYTHON:-python3}
 TORCH_SPEC=${TORCH_SPEC:-torch==2.13.0}
 SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+APT_DIR=${APT_DIR:-/etc/apt}  # where apt's sources are (tests point it at a folder of their own)
 
 have_gpu_vulkan() {
   ls /usr/share/vulkan/icd.d/nvidia_icd*.json /etc/vulkan/icd.d/nvidia_icd*.json >/dev/null 2>&1
@@ -23,11 +24,18 @@ mesa_vulkan_ok() {
 }
 if ! have_gpu_vulkan && ! mesa_vulkan_ok; then
   echo "[setup] installing Mesa lavapipe (Vulkan on CPU) from bookworm-backports"
-  if ! grep -rqs "bookworm-backports" /etc/apt/sources.list /etc/apt/sources.list.d/; then
-    uri=$(grep -hs "^URIs:" /etc/apt/sources.list.d/debian.sources | head -1 | awk '{print $2}')
-    uri=${uri:-http://deb.debian.org/debian}
+  if ! grep -rqs "bookworm-backports" "$APT_DIR/sources.list" "$APT_DIR/sources.list.d/"; then
+    # backports from the mirror this machine already uses for bookworm, never a host named here
+    if ! uri=$(bash scripts/debian_mirror.sh "$APT_DIR"); then
+      echo "[setup] error: no apt source of this machine ($APT_DIR/sources.list, $APT_DIR/sources.list.d/) serves" \
+           "Debian's suite bookworm over http(s), so there is no mirror to add bookworm-backports from. Add your" \
+           "Debian mirror to the apt sources (or a bookworm-backports source), or install Mesa >= 24.3" \
+           "(mesa-vulkan-drivers, libvulkan1) yourself; then run this again." >&2
+      exit 1
+    fi
+    echo "[setup] adding bookworm-backports from $uri ($APT_DIR/sources.list.d/bookworm-backports.sources)"
     printf 'Types: deb\nURIs: %s\nSuites: bookworm-backports\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' "$uri" \
-      | $SUDO tee /etc/apt/sources.list.d/bookworm-backports.sources >/dev/null
+      | $SUDO tee "$APT_DIR/sources.list.d/bookworm-backports.sources" >/dev/null
   fi
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq -t bookworm-backports mesa-vulkan-drivers libvulkan1 >/dev/null

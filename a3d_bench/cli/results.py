@@ -45,7 +45,8 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
            metric: str = typer.Option("success", help="success | first_attempt_success | mean_attempts | "
                                       "invalid_attempt_rate | median_max_translation_cm | median_max_rotation_deg"),
            paper: bool = typer.Option(False, "--paper", help="the paper's Table 1 layout: its seven method rows "
-                                      "and eight columns always, cells without results written 'not run'"),
+                                      "and eight columns always, cells without results written 'not run' "
+                                      "(any other method's cells below them as reference rows)"),
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
                                                   "mean_attempts.md, significance.md, per_type.md (e.g. "

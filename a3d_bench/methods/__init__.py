@@ -5,7 +5,7 @@
 """
 from __future__ import annotations
 
-from .base import ContextEntry, Decision, SupportMethod  # noqa: F401
+from .base import ContextEntry, Decision, SupportMethod, protocol_action  # noqa: F401
 from .registry import list_methods, make_method, register_method  # noqa: F401
 
 from . import a3d, dp3, face, heuristic, heuristic_adaptive, hybrid, llm, none, oracle, oracle_blind, random, side  # noqa: F401,E402  (register the built-in methods)

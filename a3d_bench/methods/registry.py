@@ -33,6 +33,7 @@ PAPER_ROWS = ["random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt"
 ENTRY_POINT_GROUP = "a3d_bench.methods"
 IMPORT_PATH = re.compile(r"[A-Za-z_][\w]*(\.[A-Za-z_][\w]*)*:[A-Za-z_][\w]*")
 _SOURCES: dict[str, dict] = {}  # external method name -> where it was imported from
+_LOCAL: set[str] = set()  # classes registered by name_of_class that no other process can import
 
 
 class UnknownMethod(KeyError):
@@ -156,6 +157,41 @@ def resolve(name: str) -> Callable[..., SupportMethod]:
         factory.method_name = name
     _SOURCES[name] = source
     return factory
+
+
+def name_of_class(factory: type) -> str:
+    """The name a method class is evaluated under when it is given as a class (a3d_bench.evaluate):
+    the name it is registered by (a built-in, or a class resolved before); else its import path
+    `module:Class` when importing that gives this very class back (recorded as `--method
+    module:Class` records it); else (a class defined in a script, a notebook or an exec'd string)
+    `module:Class` registered for this process only, its source saying it does not import: the
+    processes that import a method by its name (benchmark's workers, Ray actors, the re-run of
+    `submit --check`) cannot run it. Defining such a class again (a notebook cell re-run) replaces
+    the earlier one under the same name."""
+    if not (inspect.isclass(factory) and issubclass(factory, SupportMethod)):
+        raise MethodImportError(f"{factory!r} is not a method class (a subclass of a3d_bench.methods.SupportMethod "
+                                f"with an act(obs, context, env=None) -> Decision)")
+    own = getattr(factory, "method_name", None)  # may be inherited: only this class's own registration counts
+    if own and _METHODS.get(own) is factory:
+        return own
+    module_name, qualname = factory.__module__, factory.__qualname__
+    path = f"{module_name}:{qualname}"
+    if module_name != "__main__" and IMPORT_PATH.fullmatch(path):
+        try:
+            module = importlib.import_module(module_name)
+        except Exception:  # noqa: BLE001 - a module that does not import again: the class is local
+            module = None
+        if module is not None and getattr(module, qualname, None) is factory:
+            resolve(path)
+            return path
+    if path in _METHODS and path not in _LOCAL:
+        raise MethodImportError(f"method class {path!r}: that name is taken by another method; rename the class")
+    _METHODS[path] = factory
+    _LOCAL.add(path)
+    if "method_name" not in vars(factory):
+        factory.method_name = path
+    _SOURCES[path] = {"defined_in": module_name, "class": qualname, "importable": False}
+    return path
 
 
 def _import_path(name: str) -> tuple[Callable[..., SupportMethod], dict]:

@@ -1,10 +1,11 @@
 """A method from outside the package (docs/your-method.md): the example package installed with pip
-in editable mode from a temporary copy, evaluated through the CLI by import path and by entry
+from a temporary copy into a folder of its own, evaluated through the CLI by import path and by entry
 point, through `benchmark` with 2 workers (identical results), compared with a published cell
 paired by seed; bad paths exit 2 with the reason."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -18,8 +19,11 @@ EXAMPLE = ROOT / "docs" / "examples" / "my-support-method"
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
 
 
+ENV: dict[str, str] = {}  # what the commands run with besides this process's environment (`installed`)
+
+
 def _run(args, cwd, ok=True):
-    r = subprocess.run(CLI + args, cwd=cwd, capture_output=True, text=True, timeout=900)
+    r = subprocess.run(CLI + args, cwd=cwd, capture_output=True, text=True, timeout=900, env={**os.environ, **ENV})
     if ok:
         assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
     return r
@@ -27,15 +31,20 @@ def _run(args, cwd, ok=True):
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
+    """The example package installed with pip into a folder of this test's own (not into the venv: two
+    test workers installing and uninstalling one package in one venv would pull it from under each
+    other); every command below runs with that folder on PYTHONPATH, entry points included."""
     pkg = tmp_path_factory.mktemp("pkg") / "my-support-method"
     shutil.copytree(EXAMPLE, pkg, ignore=shutil.ignore_patterns("*.egg-info", "__pycache__", "build"))
-    pip = [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation", "-e", str(pkg)]
+    target = tmp_path_factory.mktemp("site")
+    pip = [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation", "--no-index",
+           "--target", str(target), str(pkg)]
     subprocess.run(pip, check=True, capture_output=True, timeout=300)
+    ENV["PYTHONPATH"] = str(target)
     try:
         yield pkg
     finally:
-        subprocess.run([sys.executable, "-m", "pip", "uninstall", "-q", "-y", "my-support-method"],
-                       capture_output=True, timeout=300)
+        ENV.pop("PYTHONPATH", None)
 
 
 def _episodes(folder: Path) -> pd.DataFrame:

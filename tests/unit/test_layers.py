@@ -5,6 +5,8 @@ imports with `ast`, function-level imports included; a new module must be given 
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -27,6 +29,10 @@ LAYERS = [
     {"cli"},
 ]
 LAYER_OF = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
+# the package root's public functions (a3d_bench.evaluate) may import these units, and only inside a
+# function's body: `import a3d_bench` then loads none of them, and nothing imports them at import time
+ROOT_FACADE = {"eval"}
+ROOT_FILE = ROOT / "__init__.py"
 
 
 def _unit(path: Path) -> str:
@@ -34,11 +40,23 @@ def _unit(path: Path) -> str:
     return rel[0] if len(rel) > 1 else rel[0].removesuffix(".py")
 
 
-def _imported_units(path: Path) -> set[str]:
-    """The a3d_bench units (top-level modules or packages) that `path` imports."""
+def _module_level_nodes(tree: ast.AST):
+    """Every node of `tree` outside function bodies (what runs when the module is imported)."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        todo += [c for c in ast.iter_child_nodes(node)
+                 if not isinstance(c, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))]
+
+
+def _imported_units(path: Path, module_level_only: bool = False) -> set[str]:
+    """The a3d_bench units (top-level modules or packages) that `path` imports (`module_level_only`:
+    those imported outside function bodies)."""
     package = list(path.relative_to(ROOT.parent).with_suffix("").parts[:-1])
     units = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    tree = ast.parse(path.read_text())
+    for node in (_module_level_nodes(tree) if module_level_only else ast.walk(tree)):
         targets = []
         if isinstance(node, ast.ImportFrom):
             if node.level:
@@ -61,10 +79,15 @@ def _imported_units(path: Path) -> set[str]:
 
 
 def _import_graph() -> dict[str, set[str]]:
+    """unit -> the units it imports; the package root's function-level imports of ROOT_FACADE left
+    out (test_the_package_root_reaches_up_only_inside_functions checks them)."""
     graph: dict[str, set[str]] = {}
     for path in ROOT.rglob("*.py"):
         unit = _unit(path)
-        graph.setdefault(unit, set()).update(_imported_units(path) - {unit})
+        units = _imported_units(path) - {unit}
+        if path == ROOT_FILE:
+            units -= ROOT_FACADE - _imported_units(path, module_level_only=True)
+        graph.setdefault(unit, set()).update(units)
     return graph
 
 
@@ -78,6 +101,26 @@ def test_every_import_runs_down_the_layers():
                     for src, dsts in _import_graph().items() if src in LAYER_OF
                     for dst in dsts if dst in LAYER_OF and LAYER_OF[dst] >= LAYER_OF[src])
     assert not upward, "imports that run sideways or back up the layers:\n" + "\n".join(upward)
+
+
+def test_the_package_root_reaches_up_only_inside_functions():
+    """a3d_bench.evaluate imports the eval layer when it is called: never at import time, and
+    `import a3d_bench` loads no unit above layer 0."""
+    assert not _imported_units(ROOT_FILE, module_level_only=True) & ROOT_FACADE, \
+        "a3d_bench/__init__.py imports the eval layer at module level: move the import into the function"
+    assert {u for u in _imported_units(ROOT_FILE) if LAYER_OF.get(u, 0) > 0} <= ROOT_FACADE
+    code = ("import sys, a3d_bench; callable(a3d_bench.evaluate) or sys.exit(3); "
+            "print(sorted(m for m in sys.modules if m.startswith('a3d_bench.')))")
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert loaded.strip() == "[]", f"import a3d_bench loaded {loaded}"
+
+
+def test_a_module_level_import_up_from_the_root_is_caught(monkeypatch):
+    """Negative control: the same import at module level in the package root is an upward import."""
+    code = "from .eval.api import evaluate\n"
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: code if self == ROOT_FILE else Path.open(self).read())
+    assert _imported_units(ROOT_FILE, module_level_only=True) == {"eval"}
+    assert "eval" in _import_graph()["__init__"]
 
 
 @pytest.mark.parametrize("code, expected", [
