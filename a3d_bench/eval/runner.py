@@ -192,8 +192,10 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         store = None
         if out is not None:
             final = {"final_run": tier_access.run_id} if tier_access is not None and tier_access.kind == "final" else {}
-            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds, **final},
-                                 identity, resume=resume, overwrite=overwrite)
+            # a catalog of drawn variants also names its seed (the digest already pins its content)
+            drawn = {} if u.catalog.variant_seed is None else {"catalog_variant_seed": u.catalog.variant_seed}
+            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds, **final,
+                                             **drawn}, identity, resume=resume, overwrite=overwrite)
         recorder = None
         if rerun is not None:
             from ..viz.rerun_log import EpisodeRecorder

@@ -23,6 +23,8 @@ from a3d_bench.results.formats import TABLE_FILES, publish, success_markdown
 from a3d_bench.tasks.config import ConfigError
 from a3d_bench.results.cell import seal
 
+from helpers import alive
+
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
 
 
@@ -224,13 +226,6 @@ def test_a_killed_benchmark_resumes_where_it_stopped(tmp_path):
     assert {f: f.stat().st_mtime_ns for f in stored} == stored, "stored episodes are kept, not re-run"
     assert all(cell_state(BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1), c) == "done"
                for c in BenchmarkConfig(str(out), ("none", "heuristic"), ("push",), ("train",), 2, 1).cells())
-
-
-def alive(pid: int) -> bool:
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie has exited
-    except FileNotFoundError:
-        return False
 
 
 def children(pid: int) -> list[int]:

@@ -23,7 +23,7 @@ ARGS = ["generate", "--task", "screw", "--split", "train", "--samples", "6", "--
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def reference_dataset(tmp_path_factory):
     """An uninterrupted run (2 workers): the reference for round trip and resume."""
     root = tmp_path_factory.mktemp("ref")
     return generate(GenerateConfig("screw", "train", samples=6, seed=4, workers=2, out=str(root)), progress=False)
@@ -34,12 +34,12 @@ def arrays(d: Path) -> dict:
         return {k: f[k][...] for k in f}
 
 
-def test_round_trip_fields_context_and_rewards(reference):
-    man = read_manifest(reference)
+def test_round_trip_fields_context_and_rewards(reference_dataset):
+    man = read_manifest(reference_dataset)
     assert man["samples"] == 6 and man["schema_version"] == "1.2" and len(man["sha256"]) == 64
     assert man["benchmark_version"] == "0.3" and len(man["catalog_digest"]) == 16
-    assert validate(reference) == []
-    with h5py.File(reference / "data.h5", "r") as f:
+    assert validate(reference_dataset) == []
+    with h5py.File(reference_dataset / "data.h5", "r") as f:
         for fld in FIELDS:
             assert f[fld.name].shape == (6,) + sample_shape(fld, man["points_per_part"]), fld.name
             if fld.dtype != STR:
@@ -60,16 +60,17 @@ def test_round_trip_fields_context_and_rewards(reference):
         r = f["reward"][...]
         assert np.all((r >= 0) & (r <= 1))
         assert set(f["sampler"][...].astype(str)) <= {"random", "heuristic"}
-    card = (reference / "README.md").read_text()
+    card = (reference_dataset / "README.md").read_text()
     assert card.startswith("# a3d-screw-train 1.0.0")
     assert ("`a3d-bench generate --task screw --split train --samples 6 --sampler hybrid --random-weight 0.5 "
             "--seed 4 --version 1.0.0`") in card
     from importlib.metadata import version
 
-    manifest = json.loads((reference / "manifest.json").read_text())  # the install that made it, to trace a rebuild
+    # the install that made it, to trace a rebuild
+    manifest = json.loads((reference_dataset / "manifest.json").read_text())
     assert manifest["environment"]["sapien"] == version("sapien") and manifest["environment"]["numpy"] == version("numpy")
     assert f"sapien {version('sapien')}" in card and "bit for bit" in card
-    ds = InteractionDataset(reference, horizon=3)
+    ds = InteractionDataset(reference_dataset, horizon=3)
     assert len(ds) == 6
     for i in range(len(ds)):
         item = ds[i]
@@ -96,7 +97,7 @@ def test_reproduce_command_carries_every_override():
     assert "--name mine " in reproduce_command({**cfg, "name": "mine"}, "mine", "2.0.0")
 
 
-def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):
+def test_kill_minus_9_then_resume_equals_uninterrupted(reference_dataset, tmp_path):
     from a3d_bench.faults import KILL_AFTER_ENV
 
     cmd = CLI + ARGS + ["--out", str(tmp_path), "--workers", "1"]
@@ -117,19 +118,19 @@ def test_kill_minus_9_then_resume_equals_uninterrupted(reference, tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     d = chunks.parent
     assert validate(d) == []
-    a, b = arrays(reference), arrays(d)
+    a, b = arrays(reference_dataset), arrays(d)
     assert a.keys() == b.keys()
     for k in a:
         assert np.array_equal(a[k], b[k]), k
 
 
-def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
+def test_corrupt_truncated_wrong_major_missing_manifest(reference_dataset, tmp_path):
     import shutil
 
     d = tmp_path / "copy"
-    shutil.copytree(reference, d)
+    shutil.copytree(reference_dataset, d)
     other = tmp_path / "other"
-    shutil.copytree(reference, other)
+    shutil.copytree(reference_dataset, other)
     # corrupted bytes -> hash mismatch named
     data = bytearray((d / "data.h5").read_bytes())
     data[len(data) // 2] ^= 0xFF
@@ -154,44 +155,44 @@ def test_corrupt_truncated_wrong_major_missing_manifest(reference, tmp_path):
         validate(other)
     # a NaN written into a field is named
     nan = tmp_path / "nan"
-    shutil.copytree(reference, nan)
+    shutil.copytree(reference_dataset, nan)
     with h5py.File(nan / "data.h5", "r+") as f:
         f["reward"][0] = np.nan
     assert any("reward: contains NaN" in p for p in validate(nan))
     # nothing else was touched
-    assert validate(reference) == []
+    assert validate(reference_dataset) == []
 
 
-def test_validator_names_broken_context_and_a_wrong_success_count(reference, tmp_path):
+def test_validator_names_broken_context_and_a_wrong_success_count(reference_dataset, tmp_path):
     import shutil
 
-    with h5py.File(reference / "data.h5", "r") as f:
+    with h5py.File(reference_dataset / "data.h5", "r") as f:
         ep, at = f["episode_id"][...], f["attempt"][...]
     # the hybrid sampler writes multi-attempt episodes: later attempts carry context
     later = np.nonzero(at > 0)[0]
     assert len(later) and all(ep[i] == ep[i - 1] and at[i] == at[i - 1] + 1 for i in later)
     broken = tmp_path / "broken"
-    shutil.copytree(reference, broken)
+    shutil.copytree(reference_dataset, broken)
     i = int(later[-1])
     with h5py.File(broken / "data.h5", "r+") as f:
         f["attempt"][i] = at[i] + 1  # attempt k without its attempt k-1 before it
     problems = validate(broken)
     assert any(f"context references broken at samples [{i}]" in p for p in problems), problems
     count = tmp_path / "count"
-    shutil.copytree(reference, count)
+    shutil.copytree(reference_dataset, count)
     with h5py.File(count / "data.h5", "r+") as f:
         f["success"][0] = not f["success"][0]
     assert any("success count differs from the manifest" in p for p in validate(count))
-    assert validate(reference) == []
+    assert validate(reference_dataset) == []
 
 
-def test_resume_with_another_config_is_refused(reference):
+def test_resume_with_another_config_is_refused(reference_dataset):
     with pytest.raises(DatasetError, match="different config.*samples"):
-        generate(GenerateConfig("screw", "train", samples=7, seed=4, out=str(reference.parent.parent)),
+        generate(GenerateConfig("screw", "train", samples=7, seed=4, out=str(reference_dataset.parent.parent)),
                  progress=False)
     # another scene (a task default or override) is another dataset, never a mixed resume
     with pytest.raises(DatasetError, match="different config.*task_config"):
-        generate(GenerateConfig("screw", "train", samples=6, seed=4, out=str(reference.parent.parent),
+        generate(GenerateConfig("screw", "train", samples=6, seed=4, out=str(reference_dataset.parent.parent),
                                 task_overrides={"tool_arm": "parked"}), progress=False)
 
 

@@ -29,7 +29,7 @@ def tables(d: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def reference_run(tmp_path_factory):
     d = tmp_path_factory.mktemp("ref") / "run"
     done = subprocess.run(CLI + ARGS + ["--out", str(d)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-2000:]
@@ -48,7 +48,7 @@ def start_and_wait(out: Path, min_episodes: int) -> subprocess.Popen:
     return proc
 
 
-def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path):
+def test_sigkill_then_resume_equals_uninterrupted(reference_run, tmp_path):
     from a3d_bench.faults import KILL_AFTER_ENV
 
     out = tmp_path / "run"
@@ -66,7 +66,7 @@ def test_sigkill_then_resume_equals_uninterrupted(reference, tmp_path):
     after = {p.name: p.stat().st_mtime_ns for p in (out / "episodes").glob("*.json")}
     assert all(after[n] == t for n, t in before.items()), "finished episodes are skipped, not re-run"
     assert len(after) == 12
-    for x, y in zip(tables(reference), tables(out)):
+    for x, y in zip(tables(reference_run), tables(out)):
         pd.testing.assert_frame_equal(x, y)
 
 
@@ -81,7 +81,7 @@ def test_sigint_says_what_is_stored_and_how_to_resume(tmp_path):
     assert "Traceback" not in err
 
 
-def test_another_config_is_refused_and_overwrite_replaces(reference, tmp_path):
+def test_another_config_is_refused_and_overwrite_replaces(reference_run, tmp_path):
     out = tmp_path / "run"
     cfg = EvalConfig("push", "none", "train", episodes=1, rounds=1, seed=5)
     evaluate(cfg, out=out, progress=False)

@@ -64,15 +64,15 @@ REFERENCE = EvalConfig("push", "heuristic", "train", episodes=3, rounds=2, seed=
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
-    """REFERENCE evaluated on the local backend (out: the folder it was written to)."""
+def reference_pair(tmp_path_factory):
+    """REFERENCE evaluated on the local backend: (its result, the folder it was written to)."""
     out = tmp_path_factory.mktemp("reference") / "local"
     return evaluate(REFERENCE, out=out, progress=False), out
 
 
-def test_evaluation_tables_are_identical_on_either_backend(head, reference, tmp_path):
+def test_evaluation_tables_are_identical_on_either_backend(head, reference_pair, tmp_path):
     cfg = REFERENCE
-    local, local_out = reference
+    local, local_out = reference_pair
     remote = evaluate(cfg, out=tmp_path / "ray", progress=False, backend="ray",
                       ray_options=RayOptions(address=head, workers=2))
     assert _strip(local["episodes"]).equals(_strip(remote["episodes"]))
@@ -100,7 +100,7 @@ def test_a_dataset_has_the_same_sha256_on_either_backend(head, tmp_path):
     assert sha[0] == sha[1]
 
 
-def test_a_killed_worker_is_restarted_and_its_units_rerun(head, reference):
+def test_a_killed_worker_is_restarted_and_its_units_rerun(head, reference_pair):
     """SIGKILL one actor's process after the first result: Ray restarts it and re-runs what it held;
     every unit comes back exactly once with the result of an undisturbed run."""
     from a3d_bench.eval.runner import ray_evaluation_unit
@@ -119,7 +119,7 @@ def test_a_killed_worker_is_restarted_and_its_units_rerun(head, reference):
         after = pool.pids()
     assert killed not in after, "the killed worker was replaced by a new process"
     assert sorted(got) == keys
-    ref = reference[0]["episodes"].set_index(["round", "episode"])
+    ref = reference_pair[0]["episodes"].set_index(["round", "episode"])
     for key in keys:
         ours = got[key]["episode"]
         theirs = ref.loc[key].to_dict()

@@ -82,7 +82,7 @@ def _run(args, **kw) -> subprocess.CompletedProcess:
 
 
 @pytest.fixture(scope="module")
-def installed():
+def installed_wheel():
     """(the wheel, the --target folder it is installed into, an empty folder outside the checkout,
     the environment that sees the install and not the checkout); removed afterwards."""
     with tempfile.TemporaryDirectory(prefix="a3d-wheel-") as tmp:
@@ -110,8 +110,8 @@ def installed():
 
 
 @pytest.mark.timeout(300)
-def test_the_wheel_carries_the_package_and_the_assets(installed):
-    wheel, *_ = installed
+def test_the_wheel_carries_the_package_and_the_assets(installed_wheel):
+    wheel, *_ = installed_wheel
     names = set(zipfile.ZipFile(wheel).namelist())
     assert set(PY_FILES) <= names, sorted(set(PY_FILES) - names)[:5]
     shipped = {f"a3d_bench_assets/{f}" for f in ASSET_FILES}
@@ -121,8 +121,8 @@ def test_the_wheel_carries_the_package_and_the_assets(installed):
 
 
 @pytest.mark.timeout(300)
-def test_installed_wheel_runs_from_an_empty_folder_outside_the_checkout(installed):
-    _, site, elsewhere, env = installed
+def test_installed_wheel_runs_from_an_empty_folder_outside_the_checkout(installed_wheel):
+    _, site, elsewhere, env = installed_wheel
     r = _run([sys.executable, "-c", PROBE], cwd=elsewhere, env=env)
     assert r.returncode == 0, r.stderr[-3000:]
     out = json.loads(r.stdout.strip().splitlines()[-1])
@@ -149,8 +149,8 @@ def test_installed_wheel_runs_from_an_empty_folder_outside_the_checkout(installe
 
 
 @pytest.mark.timeout(300)
-def test_installed_command_line_lists_and_verifies_the_catalog(installed):
-    _, site, elsewhere, env = installed
+def test_installed_command_line_lists_and_verifies_the_catalog(installed_wheel):
+    _, site, elsewhere, env = installed_wheel
     cli = [sys.executable, "-m", "a3d_bench.cli"]
     r = _run(cli + ["assets", "verify"], cwd=elsewhere, env=env)
     assert r.returncode == 0 and "match catalog 1.1.0" in r.stdout, r.stdout + r.stderr[-2000:]

@@ -19,7 +19,7 @@ EXAMPLE = ROOT / "docs" / "examples" / "my-support-method"
 CLI = [sys.executable, "-m", "a3d_bench.cli"]
 
 
-ENV: dict[str, str] = {}  # what the commands run with besides this process's environment (`installed`)
+ENV: dict[str, str] = {}  # what the commands run with besides this process's environment (`installed_example`)
 
 
 def _run(args, cwd, ok=True):
@@ -30,7 +30,7 @@ def _run(args, cwd, ok=True):
 
 
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory):
+def installed_example(tmp_path_factory):
     """The example package installed with pip into a folder of this test's own (not into the venv: two
     test workers installing and uninstalling one package in one venv would pull it from under each
     other); every command below runs with that folder on PYTHONPATH, entry points included."""
@@ -51,7 +51,7 @@ def _episodes(folder: Path) -> pd.DataFrame:
     return pd.read_parquet(folder / "episodes.parquet")[["seed", "success", "attempts", "max_translation"]]
 
 
-def test_an_outside_method_runs_by_path_by_entry_point_and_in_benchmark_workers(installed, tmp_path):
+def test_an_outside_method_runs_by_path_by_entry_point_and_in_benchmark_workers(installed_example, tmp_path):
     args = ["--task", "push", "--split", "train", "--episodes", "2", "--rounds", "1", "--seed", "0", "--quiet"]
     _run(["evaluate", "--method", "my_support_method:FarFaceSupport", "--out", str(tmp_path / "by-path"), *args],
          tmp_path)
@@ -100,7 +100,7 @@ def test_bad_method_paths_exit_2_with_the_reason(method, reason, tmp_path):
     assert reason in r.stdout + r.stderr
 
 
-def test_an_example_submission_passes_the_check_and_a_tampered_one_does_not(installed, tmp_path):
+def test_an_example_submission_passes_the_check_and_a_tampered_one_does_not(installed_example, tmp_path):
     """`a3d-bench submit --check` (eval/submission.py) on the example method's cells: passes, with a
     bit-for-bit re-run of its first episode; refused for an edited summary and for a cell of another
     protocol, each named. (The protocol is shrunk to the cells' 2 episodes x 1 round here.)"""

@@ -24,15 +24,15 @@ from sizes import SMALL_A3D as SMALL
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset(tmp_path_factory) -> Path:
+def tiny_screw_dataset(tmp_path_factory) -> Path:
     root = tmp_path_factory.mktemp("data")
     return generate(GenerateConfig("screw", samples=20, workers=1, seed=3, out=str(root)), progress=False)
 
 
 @pytest.fixture(scope="module")
-def trained(tiny_dataset, tmp_path_factory) -> Path:
+def trained_screw_a3d(tiny_screw_dataset, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("run")
-    cfg = TrainConfig(str(tiny_dataset), str(out), steps=(40, 40, 40), batch_size=16, val_fraction=0.0,
+    cfg = TrainConfig(str(tiny_screw_dataset), str(out), steps=(40, 40, 40), batch_size=16, val_fraction=0.0,
                       val_every=20, checkpoint_every=10)
     train(A3DConfig.from_dict(SMALL), cfg, progress=False)
     return out
@@ -52,26 +52,26 @@ def test_context_arrays_hold_the_earlier_attempts_oldest_first():
     assert cmo[2, 0].tolist() == motion[0].tolist() and cmo[2, 1].tolist() == motion[1].tolist()
 
 
-def test_each_loss_falls_in_a_few_steps(trained):
-    hist = read_checkpoint(trained / "last.pt")["history"]
+def test_each_loss_falls_in_a_few_steps(trained_screw_a3d):
+    hist = read_checkpoint(trained_screw_a3d / "last.pt")["history"]
     for stage in ("scoring", "proposal", "affordance"):
         losses = [r["loss"] for r in hist[stage]]
         first, last = sum(losses[:8]) / 8, sum(losses[-8:]) / 8
         assert last < 0.8 * first, f"{stage}: loss {first:.4f} -> {last:.4f}"
-    assert (trained / "curves.png").stat().st_size > 1000
-    assert (trained / "training.rrd").exists()
+    assert (trained_screw_a3d / "curves.png").stat().st_size > 1000
+    assert (trained_screw_a3d / "training.rrd").exists()
 
 
-def test_checkpoint_round_trip_gives_identical_predictions(trained, tiny_dataset):
+def test_checkpoint_round_trip_gives_identical_predictions(trained_screw_a3d, tiny_screw_dataset):
     from a3d_bench.models.networks import A3DModel
 
-    model, ck = load_model(trained / "model.pt", task="screw")
+    model, ck = load_model(trained_screw_a3d / "model.pt", task="screw")
     assert ck["dataset"]["sha256"] and ck["dataset"]["schema_version"].startswith("1.")
-    assert os.path.getsize(trained / "model.pt") < 50e6
-    data = prepare(tiny_dataset, model.cfg, cache_dir=trained, progress=False)
+    assert os.path.getsize(trained_screw_a3d / "model.pt") < 50e6
+    data = prepare(tiny_screw_dataset, model.cfg, cache_dir=trained_screw_a3d, progress=False)
     x = index_inputs(data.inputs, [0])
     # the weights on disk, read without load_model, in a freshly initialised network
-    raw = torch.load(trained / "model.pt", weights_only=True)["model"]
+    raw = torch.load(trained_screw_a3d / "model.pt", weights_only=True)["model"]
     torch.manual_seed(123)
     fresh = A3DModel(model.cfg).eval()
     decide = lambda m: m.decide(x, generator=torch.Generator().manual_seed(5))  # noqa: E731
@@ -84,7 +84,7 @@ def test_checkpoint_round_trip_gives_identical_predictions(trained, tiny_dataset
     assert not torch.allclose(untrained["affordance"], a["affordance"], atol=1e-4)
 
 
-def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
+def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained_screw_a3d):
     import numpy as np
 
     from a3d_bench.eval.runner import make_env
@@ -94,7 +94,7 @@ def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
     env = make_env("screw", "train", {"max_attempts": 1})
     try:
         obs, _ = env.reset(seed=2)
-        method = make_method("a3d", checkpoint=str(trained / "model.pt"))
+        method = make_method("a3d", checkpoint=str(trained_screw_a3d / "model.pt"))
         method.reset(2)
         d = method.act(obs, [])
         # the support point is a point of the base part's observed cloud, in world coordinates
@@ -117,12 +117,12 @@ def test_a3d_support_is_a_base_point_and_top_k_are_the_k_best(trained):
         env.close()
 
 
-def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
+def test_mismatches_are_named(trained_screw_a3d, tiny_screw_dataset, tmp_path):
     with pytest.raises(CheckpointError, match="trained for task 'screw', not 'push'"):
-        load_model(trained / "model.pt", task="push")
+        load_model(trained_screw_a3d / "model.pt", task="push")
     with pytest.raises(CheckpointError, match="n_points"):
-        load_model(trained / "model.pt", expect=A3DConfig.from_dict({**SMALL, "n_points": 512}))
-    ck = read_checkpoint(trained / "model.pt")
+        load_model(trained_screw_a3d / "model.pt", expect=A3DConfig.from_dict({**SMALL, "n_points": 512}))
+    ck = read_checkpoint(trained_screw_a3d / "model.pt")
     ck["dataset"] = {**ck["dataset"], "schema_version": "2.0"}
     save_checkpoint(tmp_path / "future.pt", {k: v for k, v in ck.items() if k not in ("format", "format_version")})
     with pytest.raises(CheckpointError, match="schema '2.0'"):
@@ -135,28 +135,29 @@ def test_mismatches_are_named(trained, tiny_dataset, tmp_path):
         load_model(tmp_path / "noise.pt")
     assert "weights_only" not in str(err.value), "never suggest unpickling an untrusted file"
     with pytest.raises(DatasetError, match="for task 'screw'"):
-        prepare(tiny_dataset, A3DConfig(task="push"))
+        prepare(tiny_screw_dataset, A3DConfig(task="push"))
     with pytest.raises(CheckpointError, match="different model config"):  # resume with another architecture
-        train(A3DConfig.from_dict({**SMALL, "n_points": 128}), TrainConfig(str(tiny_dataset), str(trained)), progress=False)
+        train(A3DConfig.from_dict({**SMALL, "n_points": 128}),
+              TrainConfig(str(tiny_screw_dataset), str(trained_screw_a3d)), progress=False)
 
 
-def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
+def test_killed_training_resumes_from_its_checkpoint(tiny_screw_dataset, tmp_path):
     from a3d_bench.faults import KILL_AFTER_ENV
 
     steps, mcfg = (6, 12, 6), A3DConfig.from_dict(SMALL)
     ref = tmp_path / "ref"
-    train(mcfg, TrainConfig(str(tiny_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
+    train(mcfg, TrainConfig(str(tiny_screw_dataset), str(ref), steps=steps, batch_size=8, checkpoint_every=3), False)
     run = tmp_path / "run"
     code = (f"from a3d_bench.training.train import TrainConfig, train; from a3d_bench.models.config import A3DConfig; "
-            f"train(A3DConfig.from_dict({SMALL!r}), TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, steps={steps!r}, "
-            f"batch_size=8, checkpoint_every=3), False)")
+            f"train(A3DConfig.from_dict({SMALL!r}), TrainConfig({str(tiny_screw_dataset)!r}, {str(run)!r}, "
+            f"steps={steps!r}, batch_size=8, checkpoint_every=3), False)")
     # checkpoints of this run: scoring step 3, then proposal steps 3 and 6: killed right after the third
     p = subprocess.run([sys.executable, "-c", code], start_new_session=True, env={**os.environ, KILL_AFTER_ENV: "3"})
     assert p.returncode == -signal.SIGKILL
     assert not (run / "model.pt").exists()
     killed_at = torch.load(run / "last.pt", weights_only=True)
     assert (killed_at["stage"], killed_at["step"]) == (1, 6)
-    train(mcfg, TrainConfig(str(tiny_dataset), str(run), steps=steps, batch_size=8, checkpoint_every=3), False)
+    train(mcfg, TrainConfig(str(tiny_screw_dataset), str(run), steps=steps, batch_size=8, checkpoint_every=3), False)
     # finished steps are not run again: each stage's history holds every step exactly once
     hist = read_checkpoint(run / "last.pt")["history"]
     for stage, n in zip(("scoring", "proposal", "affordance"), steps):
@@ -169,13 +170,13 @@ def test_killed_training_resumes_from_its_checkpoint(tiny_dataset, tmp_path):
         assert torch.allclose(a[k].float(), b[k].float(), atol=1e-5), k
 
 
-def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_path):
+def test_adapt_collects_fresh_attempts_and_resumes(trained_screw_a3d, tiny_screw_dataset, tmp_path):
     from a3d_bench.workflows.adapt import AdaptConfig, adapt
 
     out = tmp_path / "adapt"
-    cfg = AdaptConfig(str(trained / "model.pt"), str(tiny_dataset), str(out), rounds=1, episodes=1, updates=2,
-                      fresh_batch=4, offline_batch=4)
-    before = torch.load(trained / "model.pt", weights_only=True)["model"]
+    cfg = AdaptConfig(str(trained_screw_a3d / "model.pt"), str(tiny_screw_dataset), str(out), rounds=1, episodes=1,
+                      updates=2, fresh_batch=4, offline_batch=4)
+    before = torch.load(trained_screw_a3d / "model.pt", weights_only=True)["model"]
     adapt(cfg, progress=False)
     log = json.loads((out / "adapt.json").read_text())["rounds"]
     assert len(log) == 1 and log[0]["fresh_rows"] >= 1 and "scoring_loss" in log[0]
@@ -192,10 +193,10 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
         adapt(AdaptConfig(**{**cfg.__dict__, "updates": 5}), progress=False)
     # the adapted checkpoint's card: the training record of the adapted model's card + the online phase
     card_script = Path(__file__).parents[2] / "scripts" / "checkpoint_card.py"
-    for pt, run in ((trained / "model.pt", trained), (out / "model.pt", out)):
+    for pt, run in ((trained_screw_a3d / "model.pt", trained_screw_a3d), (out / "model.pt", out)):
         done = subprocess.run([sys.executable, str(card_script), str(pt), str(run)], capture_output=True, text=True)
         assert done.returncode == 0, done.stderr[-2000:]
-    base, card = (json.loads(p.read_text()) for p in (trained / "model.json", out / "model.json"))
+    base, card = (json.loads(p.read_text()) for p in (trained_screw_a3d / "model.json", out / "model.json"))
     assert card["core_hours"] == base["core_hours"] and card["steps_run"] == base["steps_run"]
     online = card["online_adaptation"]
     assert online["adapted_from"] == {"file": "model.pt", "sha256": base["sha256"]} != card["sha256"]
@@ -230,27 +231,29 @@ def test_adapt_collects_fresh_attempts_and_resumes(trained, tiny_dataset, tmp_pa
         assert [e["rounds_run"] for e in shipped["earlier_online_adaptations"]] == [2]
 
     other = tmp_path / "other" / "a3d-screw-train" / "1.0.0"  # another dataset (its manifest names another file)
-    shutil.copytree(tiny_dataset, other)
+    shutil.copytree(tiny_screw_dataset, other)
     man = json.loads((other / "manifest.json").read_text())
     (other / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64}))
     fresh_out = tmp_path / "adapt-other"
     with pytest.raises(CheckpointError, match="not the file the checkpoint was trained on .*--rebuilt-data"):
-        adapt(AdaptConfig(str(trained / "model.pt"), str(other), str(fresh_out), rounds=1, episodes=1), progress=False)
+        adapt(AdaptConfig(str(trained_screw_a3d / "model.pt"), str(other), str(fresh_out), rounds=1, episodes=1),
+              progress=False)
     renamed = tmp_path / "other" / "a3d-screw-train" / "9.0.0"  # another version: named as such
     shutil.copytree(other, renamed)
     (renamed / "manifest.json").write_text(json.dumps({**man, "sha256": "0" * 64, "config": {**man["config"],
                                                                                             "version": "9.0.0"}}))
     with pytest.raises(CheckpointError, match="trained on dataset a3d-screw-train 1.0.0, not on a3d-screw-train 9.0.0"):
-        adapt(AdaptConfig(str(trained / "model.pt"), str(renamed), str(fresh_out), rounds=1, episodes=1), progress=False)
+        adapt(AdaptConfig(str(trained_screw_a3d / "model.pt"), str(renamed), str(fresh_out), rounds=1, episodes=1),
+              progress=False)
     assert not fresh_out.exists() or not any(fresh_out.iterdir()), "a refused dataset leaves nothing in --out"
 
 
-def test_a3d_evaluates_and_logs_affordance_to_rerun(trained, tmp_path):
+def test_a3d_evaluates_and_logs_affordance_to_rerun(trained_screw_a3d, tmp_path):
     from a3d_bench.eval.runner import EvalConfig, evaluate
 
     rrd = tmp_path / "a3d.rrd"
     res = evaluate(EvalConfig("screw", "a3d", episodes=1, rounds=1,
-                              method_kwargs={"checkpoint": str(trained / "model.pt")}), out=tmp_path / "ev",
+                              method_kwargs={"checkpoint": str(trained_screw_a3d / "model.pt")}), out=tmp_path / "ev",
                    rerun=rrd, progress=False)
     assert res["summary"]["episodes"] == 1
     assert json.loads((tmp_path / "ev" / "config.json").read_text())["method_config"]["use_context"] is True
@@ -299,21 +302,21 @@ def test_a_rebuilt_offline_dataset_is_accepted_only_when_asked_and_only_if_it_is
         check_offline_dataset({**rebuilt, "version": "3.2.0"}, trained_on, True, "D")
 
 
-def test_the_card_counts_each_steps_threads_into_core_hours(trained, tmp_path):
+def test_the_card_counts_each_steps_threads_into_core_hours(trained_screw_a3d, tmp_path):
     """Every step records its seconds and torch threads; the checkpoint card sums seconds x threads,
     so a run resumed with another --threads is costed right."""
     import shutil
 
-    hist = read_checkpoint(trained / "last.pt")["history"]
+    hist = read_checkpoint(trained_screw_a3d / "last.pt")["history"]
     rows = [r for stage in ("scoring", "proposal", "affordance") for r in hist[stage]]
     assert rows and all(r["threads"] == torch.get_num_threads() and r["seconds"] > 0 for r in rows)
     run = tmp_path / "run"
     run.mkdir()
-    ck = read_checkpoint(trained / "last.pt")
+    ck = read_checkpoint(trained_screw_a3d / "last.pt")
     for r in ck["history"]["scoring"][:10]:  # as the part of a run that ran before a resume with --threads 4
         r["threads"] = 4
     save_checkpoint(run / "last.pt", ck)
-    shutil.copy(trained / "model.pt", run / "model.pt")
+    shutil.copy(trained_screw_a3d / "model.pt", run / "model.pt")
     card_script = Path(__file__).parents[2] / "scripts" / "checkpoint_card.py"
     done = subprocess.run([sys.executable, str(card_script), str(run / "model.pt"), str(run)],
                           capture_output=True, text=True)
@@ -369,27 +372,27 @@ def test_a_task_without_a_shipped_checkpoint_is_named(tmp_path, monkeypatch):
         make_method("a3d").bind("push")
 
 
-def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_dataset, tmp_path):
+def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_screw_dataset, tmp_path):
     import shutil
 
     from a3d_bench.models.config import ConfigError
 
     flipped = tmp_path / "flipped" / "a3d-screw-train" / "1.0.0"
-    shutil.copytree(tiny_dataset, flipped)
+    shutil.copytree(tiny_screw_dataset, flipped)
     raw = bytearray((flipped / "data.h5").read_bytes())
     raw[len(raw) // 2] ^= 0xFF
     (flipped / "data.h5").write_bytes(bytes(raw))
     with pytest.raises(DatasetError, match="failed verification: .*sha256"):
         train(A3DConfig.from_dict(SMALL), TrainConfig(str(flipped), str(tmp_path / "run1"), steps=(1, 1, 1)), progress=False)
     card_only = tmp_path / "card" / "a3d-screw-train" / "1.0.0"
-    shutil.copytree(tiny_dataset, card_only)
+    shutil.copytree(tiny_screw_dataset, card_only)
     (card_only / "data.h5").unlink()
     with pytest.raises(DatasetError, match="no data.h5 .*rebuild it with the command"):
         train(A3DConfig.from_dict(SMALL), TrainConfig(str(card_only), str(tmp_path / "run2"), steps=(1, 1, 1)), progress=False)
     with pytest.raises(ConfigError, match="untrained model"):
-        TrainConfig(str(tiny_dataset), str(tmp_path / "run3"), steps=(0, 0, 0))
+        TrainConfig(str(tiny_screw_dataset), str(tmp_path / "run3"), steps=(0, 0, 0))
     with pytest.raises(ConfigError, match="leaves no validation rows"):
-        train(A3DConfig.from_dict(SMALL), TrainConfig(str(tiny_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
+        train(A3DConfig.from_dict(SMALL), TrainConfig(str(tiny_screw_dataset), str(tmp_path / "run4"), steps=(1, 1, 1),
                                               val_fraction=0.01), progress=False)
 
 
@@ -411,7 +414,7 @@ def test_shipped_screw_checkpoint_beats_random():
     assert wins["a3d"] >= wins["random"] + 2, wins
 
 
-def test_the_trained_model_acts_on_the_context(trained, tiny_dataset):
+def test_the_trained_model_acts_on_the_context(trained_screw_a3d, tiny_screw_dataset):
     """Two contexts whose displacements point opposite ways (the same failed support; the base pushed
     toward +x and turned one way vs toward -x and turned the other) move the context feature f_I of
     each network by more than 1 % of its size and change the scores of the same candidates (with
@@ -425,8 +428,8 @@ def test_the_trained_model_acts_on_the_context(trained, tiny_dataset):
     from a3d_bench.tasks.observation import Observation
     from a3d_bench.tasks.support import make_action
 
-    model, _ = load_model(trained / "model.pt", task="screw", allow_other_benchmark=True)
-    with h5py.File(tiny_dataset / "data.h5") as f:
+    model, _ = load_model(trained_screw_a3d / "model.pt", task="screw", allow_other_benchmark=True)
+    with h5py.File(tiny_screw_dataset / "data.h5") as f:
         obs = Observation(f["points"][0][: int(f["n_parts"][0])], f["p_op"][0], f["tool_state"][0],
                           f["tool_grasp"][0], ("base", "leg"), "screw")
         tried = make_action(f["points"][0, 0, 5, :3].astype(float), np.array([0.3, 0.0, 1.0]))

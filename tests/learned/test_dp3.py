@@ -23,15 +23,15 @@ SMALL = dict(n_points=256, hidden_dim=64, n_blocks=2)
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset(tmp_path_factory):
+def tiny_push_dataset(tmp_path_factory):
     root = tmp_path_factory.mktemp("data")
     return generate(GenerateConfig("push", samples=24, workers=1, seed=1, out=str(root)), progress=False)
 
 
 @pytest.fixture(scope="module")
-def trained(tiny_dataset, tmp_path_factory):
+def trained_push_dp3(tiny_push_dataset, tmp_path_factory):
     out = tmp_path_factory.mktemp("dp3")
-    train_dp3(DP3Config("push", **SMALL), DP3TrainConfig(str(tiny_dataset), str(out), steps=120, batch_size=16,
+    train_dp3(DP3Config("push", **SMALL), DP3TrainConfig(str(tiny_push_dataset), str(out), steps=120, batch_size=16,
                                                          lr=1e-3, warmup=10, checkpoint_every=40), progress=False)
     return out
 
@@ -55,22 +55,22 @@ def test_encoder_and_scheduler_follow_the_dp3_authors():
         DP3Config.from_dict({"task": "push", "horizon": 4})
 
 
-def test_examples_are_the_successful_supported_attempts(tiny_dataset):
+def test_examples_are_the_successful_supported_attempts(tiny_push_dataset):
     import h5py
 
-    data, ident = load_examples(tiny_dataset, DP3Config(task="push", n_points=256))
-    with h5py.File(tiny_dataset / "data.h5", "r") as f:
+    data, ident = load_examples(tiny_push_dataset, DP3Config(task="push", n_points=256))
+    with h5py.File(tiny_push_dataset / "data.h5", "r") as f:
         n = int((f["success"][...] & f["has_support"][...]).sum())
     assert len(data["action"]) == n > 0
     assert torch.allclose(data["xyz"].mean(1), torch.zeros(n, 3), atol=1e-5)  # centred clouds
     assert torch.allclose(data["action"][:, 3:].norm(dim=1), torch.ones(n), atol=1e-4)  # unit directions
 
 
-def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
-    ck = torch.load(trained / "last.pt", weights_only=True)
+def test_training_lowers_the_loss_and_saves_the_ema(trained_push_dp3, tiny_push_dataset):
+    ck = torch.load(trained_push_dp3 / "last.pt", weights_only=True)
     assert len(ck["history"]) == 120
-    model, meta = load_dp3(trained / "model.pt", "push")
-    data, _ = load_examples(tiny_dataset, DP3Config(task="push", n_points=256))
+    model, meta = load_dp3(trained_push_dp3 / "model.pt", "push")
+    data, _ = load_examples(tiny_push_dataset, DP3Config(task="push", n_points=256))
     torch.manual_seed(0)  # the trainer's initialisation (seed 0)
     init = DP3Policy(DP3Config("push", **SMALL))
     init.fit_normaliser(data["action"])
@@ -87,7 +87,7 @@ def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
     assert torch.allclose(model.act_lo, data["action"].min(0).values - 1e-3)
     assert torch.allclose(model.act_hi, data["action"].max(0).values + 1e-3)
     with pytest.raises(CheckpointError, match="not 'screw'"):
-        load_dp3(trained / "model.pt", "screw")
+        load_dp3(trained_push_dp3 / "model.pt", "screw")
     # the sampler: 10 DDIM steps, actions inside the normaliser's limits, seeded
     a = model.sample(data["xyz"][:3], data["state"][:3], torch.Generator().manual_seed(1))
     b = model.sample(data["xyz"][:3], data["state"][:3], torch.Generator().manual_seed(1))
@@ -95,31 +95,31 @@ def test_training_lowers_the_loss_and_saves_the_ema(trained, tiny_dataset):
     assert (a >= model.act_lo - 1e-6).all() and (a <= model.act_hi + 1e-6).all()
 
 
-def test_killed_dp3_training_resumes_to_the_same_weights(tiny_dataset, trained, tmp_path):
+def test_killed_dp3_training_resumes_to_the_same_weights(tiny_push_dataset, trained_push_dp3, tmp_path):
     from a3d_bench.faults import KILL_AFTER_ENV
 
     run = tmp_path / "run"
     code = ("from a3d_bench.training.dp3_train import DP3TrainConfig, train_dp3; "
             "from a3d_bench.models.dp3 import DP3Config; "
-            f"train_dp3(DP3Config('push', **{SMALL!r}), DP3TrainConfig({str(tiny_dataset)!r}, {str(run)!r}, "
+            f"train_dp3(DP3Config('push', **{SMALL!r}), DP3TrainConfig({str(tiny_push_dataset)!r}, {str(run)!r}, "
             "steps=120, batch_size=16, lr=1e-3, warmup=10, checkpoint_every=40), False)")
     p = subprocess.run([sys.executable, "-c", code], start_new_session=True, env={**os.environ, KILL_AFTER_ENV: "2"})
     assert p.returncode == -signal.SIGKILL
     assert torch.load(run / "last.pt", weights_only=True)["step"] == 80 and not (run / "model.pt").exists()
-    train_dp3(DP3Config("push", **SMALL), DP3TrainConfig(str(tiny_dataset), str(run), steps=120, batch_size=16,
+    train_dp3(DP3Config("push", **SMALL), DP3TrainConfig(str(tiny_push_dataset), str(run), steps=120, batch_size=16,
                                                          lr=1e-3, warmup=10, checkpoint_every=40), progress=False)
     hist = torch.load(run / "last.pt", weights_only=True)["history"]
     assert [h["step"] for h in hist] == list(range(1, 121))  # the first 80 steps were not run again
-    a = torch.load(trained / "model.pt", weights_only=True)["model"]
+    a = torch.load(trained_push_dp3 / "model.pt", weights_only=True)["model"]
     b = torch.load(run / "model.pt", weights_only=True)["model"]
     for k in a:
         assert torch.allclose(a[k].float(), b[k].float(), atol=1e-5), k
     with pytest.raises(CheckpointError, match="another DP3 run"):
         train_dp3(DP3Config("push", **{**SMALL, "n_blocks": 3}),
-                  DP3TrainConfig(str(tiny_dataset), str(run), steps=120, batch_size=16), progress=False)
+                  DP3TrainConfig(str(tiny_push_dataset), str(run), steps=120, batch_size=16), progress=False)
 
 
-def test_dp3_method_supports_on_the_base_part(trained, tmp_path):
+def test_dp3_method_supports_on_the_base_part(trained_push_dp3, tmp_path):
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.eval.runner import make_env
     from a3d_bench.methods import make_method
@@ -127,14 +127,15 @@ def test_dp3_method_supports_on_the_base_part(trained, tmp_path):
     env = make_env("push", "train", {"max_attempts": 2})
     try:
         obs, _ = env.reset(seed=3)
-        m = make_method("dp3", checkpoint=str(trained / "model.pt"))
+        m = make_method("dp3", checkpoint=str(trained_push_dp3 / "model.pt"))
         m.reset(3)
         d = m.act(obs, [])
         assert np.linalg.norm(obs.base_points[:, :3] - d.action.point, axis=1).min() < 1e-6
         assert abs(np.linalg.norm(d.action.direction) - 1) < 1e-6 and d.action.direction[2] >= 0
-        rec = run_episode(env, make_method("dp3", checkpoint=str(trained / "model.pt")), 3)
+        rec = run_episode(env, make_method("dp3", checkpoint=str(trained_push_dp3 / "model.pt")), 3)
         assert all(a.result.valid or a.result.reason in ("collision", "unreachable") for a in rec.attempts)
-        assert make_method("dp3", checkpoint=str(trained / "model.pt")).config()["checkpoint"].endswith("model.pt")
+        assert (make_method("dp3", checkpoint=str(trained_push_dp3 / "model.pt")).config()["checkpoint"]
+                .endswith("model.pt"))
     finally:
         env.close()
     with pytest.raises(CheckpointError, match="no DP3 checkpoint for task 'pickup'.*train --method dp3"):

@@ -187,3 +187,26 @@ def test_moving_parts_clear_their_bodies_along_the_whole_travel(published):
                         assert penetration(poly, bpoly) < 5e-4, (a.id, k)
         checked += 1
     assert checked >= 40
+
+
+def test_a_run_records_its_catalog_and_refuses_to_continue_on_another(tmp_path):
+    """A cell made on one catalog (here: fresh variants, seed 3) records its version, variant seed
+    and digest; resuming it on another catalog (the published seed 0) is refused, naming the field;
+    the cell is left as it was."""
+    from a3d_bench.eval.results_store import ResultsError
+    from a3d_bench.eval.runner import EvalConfig, evaluate
+
+    fresh = tmp_path / "catalog-3"
+    build_catalog(fresh, "2.0.0", variant_seed=3)
+    mine, published = Catalog.load(fresh), Catalog.load(PUBLISHED_ROOTS["2.0.0"])
+    cfg = EvalConfig("push", "none", "validation", episodes=1, rounds=1, seed=5)
+    out = tmp_path / "cell"
+    evaluate(cfg, out=out, progress=False, catalog=mine)
+    config = json.loads((out / "config.json").read_text())
+    ident = config["identity"]
+    assert ident["catalog_version"] == "2.0.0" and ident["catalog_digest"] == mine.task_digest("push")
+    assert config["catalog_variant_seed"] == 3
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    with pytest.raises(ResultsError, match="catalog_digest"):
+        evaluate(cfg, out=out, progress=False, catalog=published, resume=True)
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before

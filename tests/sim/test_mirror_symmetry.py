@@ -22,7 +22,7 @@ def probe():
 
 
 @pytest.fixture(scope="module")
-def screw_env():
+def one_attempt_screw_env():
     from a3d_bench.tasks.make import make_env
 
     env = make_env("screw", "train", {"max_attempts": 1})
@@ -30,18 +30,18 @@ def screw_env():
     env.close()
 
 
-def test_every_train_desk_has_its_mirror_pairs(probe, screw_env):
-    pairs = probe.mirror_pairs(screw_env.unwrapped.catalog, "train")
-    assert len(pairs) == len(screw_env.unwrapped.catalog.split_assemblies("screw", "train"))
+def test_every_train_desk_has_its_mirror_pairs(probe, one_attempt_screw_env):
+    pairs = probe.mirror_pairs(one_attempt_screw_env.unwrapped.catalog, "train")
+    assert len(pairs) == len(one_attempt_screw_env.unwrapped.catalog.split_assemblies("screw", "train"))
 
 
-def test_mirrored_attempts_give_the_same_verdict_and_mirrored_motion(probe, screw_env):
+def test_mirrored_attempts_give_the_same_verdict_and_mirrored_motion(probe, one_attempt_screw_env):
     from a3d_bench.methods import make_method
 
     method = make_method("random")
     method.bind("screw")
-    pairs = probe.mirror_pairs(screw_env.unwrapped.catalog, "train")
-    rows = [probe.pair(screw_env, method, seed, *pairs[seed % len(pairs)]) for seed in range(12)]
+    pairs = probe.mirror_pairs(one_attempt_screw_env.unwrapped.catalog, "train")
+    rows = [probe.pair(one_attempt_screw_env, method, seed, *pairs[seed % len(pairs)]) for seed in range(12)]
     same = sum(r["success"][0] == r["success"][1] for r in rows)
     opposite = sum(np.sign(r["yaw"][0]) == -np.sign(r["yaw"][1]) for r in rows if abs(r["yaw"][0]) > 0.5)
     moved = sum(abs(r["yaw"][0]) > 0.5 for r in rows)
@@ -51,26 +51,26 @@ def test_mirrored_attempts_give_the_same_verdict_and_mirrored_motion(probe, scre
     assert rel < 0.1, rel                          # by the same amount, within 10 % (median)
 
 
-def test_a_mirror_without_the_thread_hand_swapped_is_not_the_same_attempt(probe, screw_env):
+def test_a_mirror_without_the_thread_hand_swapped_is_not_the_same_attempt(probe, one_attempt_screw_env):
     """The negative control: reflecting the scene and the support but keeping the thread's hand drags
     the base the same way round as the original, so the comparison above measures the symmetry, not
     a tolerance that anything would pass."""
     from a3d_bench.methods import make_method
     from a3d_bench.tasks.support import SupportAction
 
-    u = screw_env.unwrapped
+    u = one_attempt_screw_env.unwrapped
     method = make_method("random")
     method.bind("screw")
     pairs = probe.mirror_pairs(u.catalog, "train")
     kept = []
     for seed in range(4):
         a, b, m = pairs[seed % len(pairs)]
-        screw_env.reset(seed=seed, options={"assembly": a})
+        one_attempt_screw_env.reset(seed=seed, options={"assembly": a})
         hidden, start = dict(u.hidden), u.base_start
         method.reset(seed)
         act = method.act(u.observe(), [], env=None).action
         first = u.run_attempt(act)
-        screw_env.reset(seed=seed, options={"assembly": b})
+        one_attempt_screw_env.reset(seed=seed, options={"assembly": b})
         probe.place(u, probe.mirrored_pose(start, m))
         u.set_hidden(hidden)  # the hand not swapped
         u.observe()

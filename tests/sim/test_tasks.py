@@ -14,7 +14,7 @@ from a3d_bench.parts.spec import CatalogError
 from a3d_bench.tasks import TASKS, ConfigError
 from a3d_bench.tasks.support import make_action
 
-from conftest import nominal_overrides
+from helpers import nominal_overrides
 
 SEEDS = [11, 12, 13, 14, 15, 16]
 

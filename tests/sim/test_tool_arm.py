@@ -14,7 +14,7 @@ from a3d_bench.tasks import ConfigError, TaskConfig
 from a3d_bench.tasks.base_env import TOOL_BASE
 from a3d_bench.tasks.support import make_action
 
-from conftest import nominal_overrides
+from helpers import nominal_overrides
 
 
 def tcp_error(u, target: sapien.Pose) -> tuple[float, float]:

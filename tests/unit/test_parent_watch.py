@@ -8,7 +8,8 @@ import subprocess
 import sys
 import textwrap
 import time
-from pathlib import Path
+
+from helpers import alive
 
 DRIVER = textwrap.dedent("""
     import multiprocessing as mp, sys, time
@@ -27,14 +28,6 @@ DRIVER = textwrap.dedent("""
         print(procs[0].pid, procs[1].pid, flush=True)
         time.sleep(120)
 """)
-
-
-def alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except FileNotFoundError:
-        return False
-    return state != "Z"  # an unreaped zombie has exited
 
 
 def test_a_worker_ends_with_its_killed_driver(tmp_path):

@@ -1,5 +1,6 @@
-"""Fast unit tests of the seed module for `make mutation` (the seeds' derivation without an env):
-every formula of a3d_bench/seeds.py pinned to its documented value."""
+"""Fast unit tests for `make mutation` of three rules without an env: every seed formula of
+a3d_bench/seeds.py pinned to its documented value, the results store's resume rule
+(a3d_bench/eval/results_store.py) and the privilege rule (a3d_bench/methods/env_access.py)."""
 from __future__ import annotations
 
 from a3d_bench import seeds
