@@ -13,7 +13,9 @@ privileged labels: never shown to the method). Writes a CSV of every first attem
 figure of both angles over the failed lifts.
 
 Usage: python probes/probe_pickup_tilt.py [--split train] [--seeds 0:120] [--method heuristic]
-       [--out runs/probes/pickup-tilt]
+       [--out runs/probes/pickup-tilt] [--world 1.0]
+`--world 1.0`: benchmark 1.0's pick-up before the bump (catalog 2.0.0, the Franka Hand, the load
+drawn from `--load` kg, default 1.5:3.5), as probes/probe_pickup_world.py builds it.
 """
 from __future__ import annotations
 
@@ -47,8 +49,25 @@ def load_world(u) -> tuple[np.ndarray, np.ndarray]:
     return (R @ com + np.asarray(u.base_start.p))[:2], (R @ ((lo + hi) / 2) + np.asarray(u.base_start.p))[:2]
 
 
-def probe(split: str, seeds: range, method: str) -> pd.DataFrame:
-    env = make_env("pickup", split, {"max_attempts": 1})
+def make_pickup(split: str, world: str, load: str):
+    """The pick-up env of benchmark 0.4 (the task as registered) or 1.0's world before the bump."""
+    if world == "0.4":
+        return make_env("pickup", split, {"max_attempts": 1})
+    from dataclasses import replace
+
+    from a3d_bench.parts.catalog import PUBLISHED_ROOTS, Catalog
+    from a3d_bench.sim.hands import FRANKA_HAND
+    from a3d_bench.tasks.pickup import PickUpEnv
+
+    lo, hi = (float(x) for x in load.split(":"))
+    PickUpEnv.hidden_prior = tuple(replace(p, lo=lo, hi=hi) if p.name == "load_mass" else p
+                                   for p in PickUpEnv.hidden_prior)  # this process only
+    return make_env("pickup", split, {"max_attempts": 1}, catalog=Catalog.load(PUBLISHED_ROOTS["2.0.0"]),
+                    support_hand=FRANKA_HAND)
+
+
+def probe(split: str, seeds: range, method: str, world: str = "0.4", load: str = "1.5:3.5") -> pd.DataFrame:
+    env = make_pickup(split, world, load)
     u = env.unwrapped
     m = make_method(method)
     m.bind("pickup")
@@ -106,22 +125,25 @@ def main() -> None:
     ap.add_argument("--seeds", default="0:120", help="first:last (exclusive)")
     ap.add_argument("--method", default="heuristic")
     ap.add_argument("--out", default="runs/probes/pickup-tilt")
+    ap.add_argument("--world", default="0.4", choices=("0.4", "1.0"))
+    ap.add_argument("--load", default="1.5:3.5", help="with --world 1.0: the load mass range, kg")
     args = ap.parse_args()
     refuse_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
-    df = probe(args.split, range(lo, hi), args.method)
+    df = probe(args.split, range(lo, hi), args.method, args.world, args.load)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    df.to_csv(out / f"{args.method}-{args.split}.csv", index=False)
+    stem = f"{args.method}-{args.split}" + ("" if args.world == "0.4" else f"-world{args.world}")
+    df.to_csv(out / f"{stem}.csv", index=False)
     failed = df.dropna(subset=["side_angle"])
-    title = (f"pick-up {args.split}, {args.method}'s first lift, seeds {lo}-{hi - 1}: "
+    title = (f"pick-up {args.world} {args.split}, {args.method}'s first lift, seeds {lo}-{hi - 1}: "
              f"{len(failed)} failed by tilting of {len(df)}")
-    figure(df, out / f"{args.method}-{args.split}.png", title)
+    figure(df, out / f"{stem}.png", title)
     print(title)
     print(f"side of the grasp line: {(failed.side_angle < 90).mean():.1%} within 90 deg, median "
           f"{failed.side_angle.median():.1f} deg; load's direction from the centre: "
           f"{(failed.centre_angle < 90).mean():.1%} within 90 deg, median {failed.centre_angle.median():.1f} deg")
-    print(f"wrote {out / f'{args.method}-{args.split}.csv'} and .png")
+    print(f"wrote {out / f'{stem}.csv'} and .png")
 
 
 if __name__ == "__main__":
