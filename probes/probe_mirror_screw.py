@@ -71,7 +71,9 @@ def place(u, pose: sapien.Pose) -> None:
     u._cached_obs = None
 
 
-def pair(env, method, seed: int, a: str, b: str, m_part: np.ndarray) -> dict:
+def pair(env, method, seed: int, a: str, b: str, m_part: np.ndarray, swap_hand: bool = True) -> dict:
+    """The attempt and its mirror image; `swap_hand=False` keeps the thread's hand (not a mirror
+    image: the negative control of tests/sim/test_mirror_symmetry.py)."""
     from a3d_bench.tasks.support import SupportAction
 
     u = env.unwrapped
@@ -84,7 +86,7 @@ def pair(env, method, seed: int, a: str, b: str, m_part: np.ndarray) -> dict:
     first = u.run_attempt(act)
     env.reset(seed=seed, options={"assembly": b})
     place(u, mirrored_pose(start, m_part))
-    u.set_hidden({**hidden, "thread_hand": -hidden["thread_hand"]})
+    u.set_hidden({**hidden, "thread_hand": -hidden["thread_hand"] if swap_hand else hidden["thread_hand"]})
     u.observe()
     twin = SupportAction(M_WORLD @ act.point, M_WORLD @ act.rotation @ M_HAND)
     second = u.run_attempt(twin)

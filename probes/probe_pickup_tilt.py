@@ -53,17 +53,9 @@ def make_pickup(split: str, world: str, load: str):
     """The pick-up env of benchmark 0.4 (the task as registered) or 1.0's world before the bump."""
     if world == "0.4":
         return make_env("pickup", split, {"max_attempts": 1})
-    from dataclasses import replace
+    from probe_pickup_world import world_env  # probes/ is on the path when a probe runs
 
-    from a3d_bench.parts.catalog import PUBLISHED_ROOTS, Catalog
-    from a3d_bench.sim.hands import FRANKA_HAND
-    from a3d_bench.tasks.pickup import PickUpEnv
-
-    lo, hi = (float(x) for x in load.split(":"))
-    PickUpEnv.hidden_prior = tuple(replace(p, lo=lo, hi=hi) if p.name == "load_mass" else p
-                                   for p in PickUpEnv.hidden_prior)  # this process only
-    return make_env("pickup", split, {"max_attempts": 1}, catalog=Catalog.load(PUBLISHED_ROOTS["2.0.0"]),
-                    support_hand=FRANKA_HAND)
+    return world_env(split, load, "franka", {"max_attempts": 1})
 
 
 def probe(split: str, seeds: range, method: str, world: str = "0.4", load: str = "1.5:3.5") -> pd.DataFrame:

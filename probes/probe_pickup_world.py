@@ -16,6 +16,21 @@ import numpy as np
 from a3d_bench.eval.locked_tier import refuse_test_tier
 
 
+def world_env(split: str, load: str = "1.5:3.5", hand: str = "franka", overrides: dict | None = None):
+    """Pick-up as benchmark 1.0 will run it, before the bump: catalog 2.0.0, the hand (sim/hands.py)
+    and the load mass drawn from `load` kg (MIN:MAX; this process's pick-up prior only)."""
+    from a3d_bench.parts.catalog import PUBLISHED_ROOTS, Catalog
+    from a3d_bench.sim.hands import HANDS
+    from a3d_bench.tasks.make import make_env
+    from a3d_bench.tasks.pickup import PickUpEnv
+
+    lo, hi = (float(x) for x in load.split(":"))
+    PickUpEnv.hidden_prior = tuple(replace(p, lo=lo, hi=hi) if p.name == "load_mass" else p
+                                   for p in PickUpEnv.hidden_prior)
+    return make_env("pickup", split, overrides or {}, catalog=Catalog.load(PUBLISHED_ROOTS["2.0.0"]),
+                    support_hand=HANDS[hand])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--split", default="train")
@@ -28,17 +43,9 @@ def main() -> None:
     refuse_test_tier(args.split, "the pick-up world probe")
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.methods import make_method
-    from a3d_bench.methods.env_access import env_for  # noqa: F401  (the oracle gets the env from run_episode)
-    from a3d_bench.parts.catalog import PUBLISHED_ROOTS, Catalog
-    from a3d_bench.sim.hands import HANDS
-    from a3d_bench.tasks.make import make_env
-    from a3d_bench.tasks.pickup import PickUpEnv
 
     lo, hi = (float(x) for x in args.load.split(":"))
-    PickUpEnv.hidden_prior = tuple(replace(p, lo=lo, hi=hi) if p.name == "load_mass" else p
-                                   for p in PickUpEnv.hidden_prior)  # this process only
-    cat = Catalog.load(PUBLISHED_ROOTS["2.0.0"])
-    env = make_env("pickup", args.split, {}, catalog=cat, support_hand=HANDS[args.hand])
+    env = world_env(args.split, args.load, args.hand)
     try:
         for name in args.methods.split(","):
             method = make_method(name)

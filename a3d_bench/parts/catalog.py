@@ -61,10 +61,7 @@ def generate_specs(version: str = CATALOG_VERSION, variant_seed: int | None = No
     """Parts and assemblies of catalog `version`: its types' listed variants, or (catalog 2) n
     variants per type drawn with `variant_seed` (default: the edition's published seed)."""
     edition = get_edition(version)
-    if edition.draws is None and variant_seed is not None:
-        raise CatalogError(f"catalog {version} is made of listed variants; --variant-seed needs a catalog that "
-                           f"draws its variants: {', '.join(v for v in ('2.0.0',))}")
-    seed = edition.default_seed if variant_seed is None else int(variant_seed)
+    seed = edition.seed(variant_seed)
     parts, assemblies = [], []
     for name in edition.types():
         ftype = get_furniture_type(name)
@@ -107,20 +104,29 @@ def build_catalog(root: Path | None = None, version: str = CATALOG_VERSION, vari
     header = {"schema_version": edition.schema_version, "catalog_version": version, "splits": edition.splits()}
     if edition.draws is None:
         return write_catalog(root, parts, assemblies, header)
-    seed = edition.default_seed if variant_seed is None else int(variant_seed)
     stale = _stale_files(root, parts)
     for f in stale:  # a rebuild with another seed: the other seed's files go, nothing else is touched
         f.unlink()
 
     def tier(a: AssemblySpec) -> dict[str, str]:
         return {"tier": edition.tier_of(a.tasks[0], a.furniture_type)}
-    return write_catalog(root, parts, assemblies, header | {"variant_seed": seed}, tier)
+    return write_catalog(root, parts, assemblies, header | {"variant_seed": edition.seed(variant_seed)}, tier)
+
+
+def mesh_rel(part_id: str) -> str:
+    """A part's visual mesh, relative to the catalog root."""
+    return f"meshes/{part_id}.obj"
+
+
+def collision_rel(part_id: str, index: int) -> str:
+    """The convex hull of a part's prism primitive `index`, relative to the catalog root."""
+    return f"collision/{part_id}-{index}.obj"
 
 
 def _stale_files(root: Path, parts: list[PartSpec]) -> list[Path]:
     """Mesh files under root that the parts being written will not write (left from another build)."""
-    keep = {f"meshes/{p.id}.obj" for p in parts} | {
-        f"collision/{p.id}-{i}.obj" for p in parts for i, q in enumerate(p.primitives) if q.kind == "prism"}
+    keep = {mesh_rel(p.id) for p in parts} | {
+        collision_rel(p.id, i) for p in parts for i, q in enumerate(p.primitives) if q.kind == "prism"}
     return [f for sub in ("meshes", "collision") if (root / sub).exists()
             for f in sorted((root / sub).glob("*.obj")) if f"{sub}/{f.name}" not in keep]
 
@@ -135,12 +141,12 @@ def write_catalog(root: Path, parts: list[PartSpec], assemblies: list[AssemblySp
     part_entries = []
     for part in parts:
         files = {}
-        rel = f"meshes/{part.id}.obj"
+        rel = mesh_rel(part.id)
         (root / rel).write_bytes(obj_bytes(part_mesh(part)))
         files[rel] = sha256_file(root / rel)
         for i, prim in enumerate(part.primitives):
             if prim.kind == "prism":
-                rel = f"collision/{part.id}-{i}.obj"
+                rel = collision_rel(part.id, i)
                 (root / rel).write_bytes(obj_bytes(prism_mesh(prim.polygon, prim.size[0], prim.pos)))
                 files[rel] = sha256_file(root / rel)
         part_entries.append(_part_json(part, files))
@@ -204,10 +210,10 @@ class Catalog:
         return self.assemblies[assembly_id]
 
     def mesh_path(self, part_id: str) -> Path:
-        return self.root / f"meshes/{self.part(part_id).id}.obj"
+        return self.root / mesh_rel(self.part(part_id).id)
 
     def collision_path(self, part_id: str, index: int) -> Path:
-        return self.root / f"collision/{part_id}-{index}.obj"
+        return self.root / collision_rel(part_id, index)
 
     def furniture_types(self) -> list[str]:
         return sorted({p.furniture_type for p in self.parts.values()})

@@ -48,6 +48,17 @@ class Edition:
     def tier_of(self, task: str, ftype: str) -> str | None:
         return next((tier for tier, ts in self.tiers[task].items() if ftype in ts), None)
 
+    def seed(self, variant_seed: int | None) -> int | None:
+        """The variant seed a build uses: the one asked for, else the published one; refused for a
+        catalog of listed variants."""
+        if self.draws is None:
+            if variant_seed is not None:
+                drawn = ", ".join(v for v, e in EDITIONS.items() if e.draws is not None)
+                raise CatalogError(f"catalog {self.version} is made of listed variants; --variant-seed needs a "
+                                   f"catalog that draws its variants: {drawn}")
+            return None
+        return self.default_seed if variant_seed is None else int(variant_seed)
+
     def splits(self) -> dict[str, dict[str, list[str]]]:
         """catalog.json's `splits`: task -> tier -> furniture types (in the listed order)."""
         return {task: {tier: list(ts) for tier, ts in tiers.items()} for task, tiers in self.tiers.items()}

@@ -56,25 +56,11 @@ def test_a_mirror_without_the_thread_hand_swapped_is_not_the_same_attempt(probe,
     the base the same way round as the original, so the comparison above measures the symmetry, not
     a tolerance that anything would pass."""
     from a3d_bench.methods import make_method
-    from a3d_bench.tasks.support import SupportAction
 
-    u = one_attempt_screw_env.unwrapped
     method = make_method("random")
     method.bind("screw")
-    pairs = probe.mirror_pairs(u.catalog, "train")
-    kept = []
-    for seed in range(4):
-        a, b, m = pairs[seed % len(pairs)]
-        one_attempt_screw_env.reset(seed=seed, options={"assembly": a})
-        hidden, start = dict(u.hidden), u.base_start
-        method.reset(seed)
-        act = method.act(u.observe(), [], env=None).action
-        first = u.run_attempt(act)
-        one_attempt_screw_env.reset(seed=seed, options={"assembly": b})
-        probe.place(u, probe.mirrored_pose(start, m))
-        u.set_hidden(hidden)  # the hand not swapped
-        u.observe()
-        second = u.run_attempt(SupportAction(probe.M_WORLD @ act.point, probe.M_WORLD @ act.rotation @ probe.M_HAND))
-        kept.append((first.yaw, second.yaw))
+    pairs = probe.mirror_pairs(one_attempt_screw_env.unwrapped.catalog, "train")
+    kept = [probe.pair(one_attempt_screw_env, method, seed, *pairs[seed % len(pairs)], swap_hand=False)["yaw"]
+            for seed in range(4)]
     moved = [(y0, y1) for y0, y1 in kept if abs(y0) > 0.5 and abs(y1) > 0.5]
     assert len(moved) >= 3 and all(np.sign(y0) == np.sign(y1) for y0, y1 in moved), kept
