@@ -22,10 +22,10 @@ demo: setup
 		--out $(DEMO_OUT)/eval/screw-train-random --rerun $(DEMO_OUT)/screw-random.rrd
 	$(BIN)/a3d-bench evaluate --method heuristic --task screw --split train --episodes 5 --rounds 1 --overwrite \
 		--out $(DEMO_OUT)/eval/screw-train-heuristic --rerun $(DEMO_OUT)/screw-heuristic.rrd
-	$(BIN)/a3d-bench evaluate --method a3d --task screw --split train --episodes 5 --rounds 1 --overwrite \
-		--out $(DEMO_OUT)/eval/screw-train-a3d --rerun $(DEMO_OUT)/screw-a3d.rrd
+	$(BIN)/a3d-bench evaluate --method heuristic-adaptive --task screw --split train --episodes 5 --rounds 1 --overwrite \
+		--out $(DEMO_OUT)/eval/screw-train-heuristic-adaptive --rerun $(DEMO_OUT)/screw-heuristic-adaptive.rrd
 	$(BIN)/a3d-bench report --runs $(DEMO_OUT)/eval
-	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-a3d.rrd (open with: $(BIN)/rerun FILE)"
+	@echo "Rerun recordings: $(DEMO_OUT)/screw-random.rrd $(DEMO_OUT)/screw-heuristic.rrd $(DEMO_OUT)/screw-heuristic-adaptive.rrd (open with: $(BIN)/rerun FILE)"
 
 # speed figures (docs/results.md); AGAINST=REV also measures git revision REV side by side
 speed: setup

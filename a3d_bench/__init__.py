@@ -1,14 +1,16 @@
 """a3d-bench: benchmark and dataset toolkit for dual-arm assembly with adaptive support (A3D)."""
 
-__version__ = "0.3.0.dev0"
+__version__ = "1.0.0.dev0"
 # the task semantics (physics, observation, hidden parameters, scoring): results, datasets and
 # checkpoints of different benchmark versions are not comparable. 0.1: a3d-bench 0.1.x; 0.2:
 # 0.2.x (nothing hidden); 0.3: hidden kinematics and dynamics, env ids A3D-*-v2; 0.4: pick-up's
-# hidden load decides where the support must grasp (A3D-PickUp-v3; the other tasks as in 0.3).
-BENCHMARK_VERSION = "0.4"
+# hidden load decides where the support must grasp (A3D-PickUp-v3; the other tasks as in 0.3);
+# 1.0: one version for the four tasks (A3D-*-v4): catalog 2.0.0's train / validation / test tiers,
+# the Franka Hand on pick-up's support, a liftable pick-up load, one start-pose rule for every method.
+BENCHMARK_VERSION = "1.0"
 # each task's own version: the newest benchmark version that changed it. A result, dataset or
 # checkpoint of a task is comparable with another of the same task version (docs/design.md).
-TASK_VERSIONS = {"screw": "0.3", "push": "0.3", "pull": "0.3", "pickup": "0.4"}
+TASK_VERSIONS = {"screw": "1.0", "push": "1.0", "pull": "1.0", "pickup": "1.0"}
 
 
 def benchmark_version(task: str | None = None) -> str:

@@ -13,9 +13,9 @@ from .common import ROOT_OPT, catalog, fail
 
 def assets_build(root: Optional[Path] = ROOT_OPT,
                  out: Optional[Path] = typer.Option(None, "--out", help="folder to write (same as --root)"),
-                 catalog_version: str = typer.Option("1.1.0", "--catalog-version",
-                                                     help="which catalog: 1.1.0 (benchmark 0.3/0.4) or 2.0.0 "
-                                                          "(benchmark 1.0: train / validation / test tiers)"),
+                 catalog_version: str = typer.Option("2.0.0", "--catalog-version",
+                                                     help="which catalog: 2.0.0 (benchmark 1.0: train / validation "
+                                                          "/ test tiers) or 1.1.0 (benchmark 0.3/0.4's)"),
                  variant_seed: Optional[int] = typer.Option(
                      None, "--variant-seed", help="catalog 2: draw fresh variants of the same types and tiers "
                                                   "with this seed (the published catalog is seed 0)")) -> None:

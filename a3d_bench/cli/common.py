@@ -9,7 +9,7 @@ import typer
 
 from ..parts.spec import CatalogError
 
-ROOT_OPT = typer.Option(None, "--root", help="assets folder (default: the repository's assets/)")
+ROOT_OPT = typer.Option(None, "--root", help="catalog folder (default: the shipped catalog, assets/catalogs/2.0.0)")
 
 
 def backend_opt():

@@ -1,11 +1,13 @@
 """`a3d-bench evaluate`, `view` and `benchmark`: the protocol for one cell, its recording, the whole table."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Optional
 
 import typer
 
+from .. import BENCHMARK_VERSION
 from ..parts.spec import CatalogError
 from .common import address_opt, backend_opt, cpus_opt, fail, parse_pairs, ray_options, threads_opt
 
@@ -222,6 +224,14 @@ def replay(
     registered: each recorded step is one support attempt, replayed from the episode's seed."""
     if not traj.is_file() or traj.suffix != ".h5":
         fail(f"{traj} is not a trajectory file (.h5) written by RecordEpisode")
+    meta_path = traj.with_suffix(".json")
+    if meta_path.is_file():
+        from ..tasks.registration import RETIRED_IDS
+
+        env_id = json.loads(meta_path.read_text()).get("env_info", {}).get("env_id")
+        if env_id in RETIRED_IDS:
+            fail(f"{traj} was recorded on {env_id}, an env of benchmark {RETIRED_IDS[env_id]}, which this a3d-bench "
+                 f"(benchmark {BENCHMARK_VERSION}) no longer has: replay it at the git tag benchmark-0.4")
     import a3d_bench.envs  # noqa: F401  (registers the envs the trajectory names)
     from mani_skill.trajectory import replay_trajectory
 

@@ -10,8 +10,8 @@ from .common import fail
 
 
 def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your evaluation result folders"),
-            against: Path = typer.Option(Path("leaderboard/v0.3/cells"), "--against",
-                                         help="the published cells to compare with"),
+            against: Path = typer.Option(Path("leaderboard/v1.0/cells"), "--against",
+                                         help="the published cells to compare with (benchmark 1.0's)"),
             methods: Optional[str] = typer.Option(None, help="published methods to compare with, comma list "
                                                   "(default: every published method of the same task and split)"),
             out: Optional[Path] = typer.Option(None, help="also write the comparison as Markdown here"),
@@ -22,6 +22,10 @@ def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your e
     from ..results.compare import CompareError, compare as run_compare, to_markdown as compare_markdown
     from ..results.significance import PairingError
 
+    if not against.is_dir():
+        fail(f"--against {against}: no such folder of published cells (benchmark 1.0's are in "
+             f"leaderboard/v1.0/cells of a checkout as its table is measured; 0.3/0.4's, leaderboard/v0.3/cells, "
+             f"compare only with cells made at the git tag benchmark-0.4)")
     try:
         table = run_compare(runs, against, tuple(m.strip() for m in methods.split(",")) if methods else None)
     except (CompareError, PairingError, CellIntegrityError) as e:

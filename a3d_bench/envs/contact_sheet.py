@@ -10,21 +10,29 @@ from PIL import Image, ImageDraw
 from ..parts.catalog import Catalog
 
 
+RENDER_BATCH = 64  # parts per scene: SAPIEN's CPU renderer (lavapipe) crashed on one scene of catalog 2.0's 300
+
+
 def render_parts(catalog: Catalog, part_ids: list[str], size: int = 160) -> list[np.ndarray]:
     """One RGB image (size x size x 3, uint8) per part, rendered in a ManiSkill scene with the
-    other parts hidden, on a table wide enough to fill every view (no background wedges)."""
+    other parts hidden, on a table wide enough to fill every view (no background wedges); at most
+    RENDER_BATCH parts share a scene (a part alone in its view looks the same in any batch)."""
     import gymnasium as gym
 
     from .part_drop import ENV_ID  # importing it registers the env
 
-    env = gym.make(ENV_ID, part_ids=part_ids, catalog=catalog, camera_size=size, drop_height=0.0,
-                   table_margin=6.0, obs_mode="none", render_mode=None, sim_backend="physx_cpu",
-                   render_backend="cpu")
-    try:
-        env.reset(seed=0)
-        return [env.unwrapped.render_alone(i) for i in range(len(part_ids))]
-    finally:
-        env.close()
+    images: list[np.ndarray] = []
+    for start in range(0, len(part_ids), RENDER_BATCH):
+        batch = part_ids[start:start + RENDER_BATCH]
+        env = gym.make(ENV_ID, part_ids=batch, catalog=catalog, camera_size=size, drop_height=0.0,
+                       table_margin=6.0, obs_mode="none", render_mode=None, sim_backend="physx_cpu",
+                       render_backend="cpu")
+        try:
+            env.reset(seed=0)
+            images += [env.unwrapped.render_alone(i) for i in range(len(batch))]
+        finally:
+            env.close()
+    return images
 
 
 def tier_parts(catalog: Catalog, tier: str) -> list[str]:

@@ -48,6 +48,7 @@ def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kw
                      method_kwargs=kwargs, task_overrides=ev.get("task_overrides") or {})
     if method is not None:  # another method's (or other settings') episodes: a new measurement
         refuse_test_tier(ev["split"], f"adopting a cell for {method}")
+    check_same_benchmark(cell, config)
     access = None
     if method is None:  # the cell's own method and settings: on the test tier, only the same model
         if ev["split"] == LOCKED_SPLIT:
@@ -58,6 +59,23 @@ def _rerun_first(cell: Path, episodes: int, method: str | None = None, method_kw
         identity = json.loads((Path(tmp) / "run" / "config.json").read_text())["identity"]
     now = run["episodes"].sort_values("episode").reset_index(drop=True)
     return first, attempts, config, now, run["attempts"], identity
+
+
+ARCHIVE_TAGS = {"0.3": "benchmark-0.4", "0.4": "benchmark-0.4"}  # where each earlier version's cells re-run
+
+
+def check_same_benchmark(cell: Path, config: dict) -> None:
+    """Refuse re-running a cell of another benchmark version than its task's now: its episodes are of
+    other physics, furniture or rules, so a re-run would measure something else; say where it re-runs."""
+    from .. import benchmark_version
+
+    ev = config["identity"]["eval"]
+    stored, now = config["identity"].get("benchmark_version"), benchmark_version(ev["task"])
+    if stored != now:
+        tag = ARCHIVE_TAGS.get(str(stored))
+        raise ValueError(f"{cell}: a cell of benchmark {stored or 'unknown'} ({ev['task']}), and {ev['task']} is "
+                         f"benchmark {now} in this install: it re-runs only where it was made"
+                         + (f" (git tag {tag})" if tag else ""))
 
 
 def _check_same_model(cfg: EvalConfig, stored: dict) -> None:

@@ -5,15 +5,15 @@
                  interaction context conditions all three networks at every new attempt.
     a3d-no-topk  the affordance argmax point only, with 100 cVAE proposals there (the paper's w/o Top-K).
     a3d-no-adapt the same checkpoint with the interaction context removed (always empty).
-    a3d-world-frame the checkpoints trained before the operation frame (assets/checkpoints/world-frame/):
-                 what the frame is worth.
 
-The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt);
-pass `--method-arg checkpoint=PATH` for your own. The orientation is completed from the chosen
+The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt; benchmark
+1.0 ships none until its training lands: docs/versions.md); pass `--method-arg checkpoint=PATH` for
+your own (`a3d-bench train`). The orientation is completed from the chosen
 direction as the protocol defines (roll 0; pick-up: fingers across the wall, as the heuristic).
 Candidates whose gripper start pose would hold an observed point or go below the table are
-dropped before the argmax (methods/start_pose.py: the executor refuses those and the attempt is
-spent); `--method-arg start_check=0` ranks all of them, as the paper's pipeline does.
+dropped before the argmax (the start-pose rule every proposing method follows, methods/start_pose.py:
+the executor refuses those and the attempt is spent); `--method-arg start_check=false` ranks all of
+them, as the paper's pipeline does.
 """
 from __future__ import annotations
 
@@ -25,19 +25,17 @@ import torch
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
 from .base import Decision, protocol_action
-from .checkpointed import CHECKPOINT_DIR, SCALE_TO_RANGE, CheckpointedMethod
+from .checkpointed import SCALE_TO_RANGE, CheckpointedMethod
 from .registry import register_method
 from .start_pose import startable
 
-# the v0.3 checkpoints trained before the operation frame (world-frame inputs), kept measurable as
-# the `a3d-world-frame` row: what the frame is worth
-WORLD_FRAME_DIR = CHECKPOINT_DIR / "world-frame"
 # The height (m) every base is shown at where the task's training bases are of one size class:
-# push and pull train on drawers alone (0.12-0.30 m tall, median 0.20 m, catalog 1.1; checked by
-# tests/learned/test_operation_frame.py) and are tested on furniture up to 0.6 m tall, which the
-# absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry (its selection:
-# docs/results.md, "Push and pull bases shown at the training drawers' height"); screw and pick-up
-# are shown as observed.
+# push and pull train on drawers alone and meet taller furniture on validation and test, which the
+# absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry. 0.20 m is
+# the median of catalog 1.1's training drawers (benchmark 0.3 chose it while looking at its test
+# furniture: docs/results.md); catalog 2.0's are 0.14-0.29 m, median 0.218 m (within 2 cm: checked
+# by tests/learned/test_operation_frame.py). For 1.0, whether and at what height it is used is
+# decided on validation with the 1.0 checkpoints. Screw and pick-up are shown as observed.
 TRAINING_BASE_HEIGHT = {"push": 0.2, "pull": 0.2}
 
 
@@ -134,13 +132,3 @@ class A3DNoTopK(A3DSupport):
 class A3DNoAdapt(A3DSupport):
     name = "a3d-no-adapt"
     use_context = False
-
-
-@register_method("a3d-world-frame")
-class A3DWorldFrame(A3DSupport):
-    """A3D as shipped before the operation frame (inputs in the world's axes, no E_rel): the ablation
-    row that says what the frame is worth. Its checkpoints lie in assets/checkpoints/world-frame/."""
-    name = "a3d-world-frame"
-    checkpoint_dir = WORLD_FRAME_DIR
-    revisions = {"screw": 2, "push": 2, "pull": 2, "pickup": 2}
-    training_base_height = {}  # as it was shipped: every base as observed

@@ -22,6 +22,7 @@ lands there in proportion to area, so the data said little about *where on the f
 holds (A3D's first supports gathered on the top face on push, low on the face on pull) or which
 side of the rim works. Geometry only, like the heuristic: never the hidden state.
 Points within `avoid_radius` of an earlier failed support are skipped (the next try goes elsewhere).
+Of up to START_CANDIDATES draws the first whose start pose is clear is executed (the start-pose rule).
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ from .base import Decision, SupportMethod, clear_of_failed, protocol_action
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
+from .start_pose import START_CANDIDATES, first_startable
 
 
 def horizontal_motion_axis(obs) -> np.ndarray:
@@ -73,7 +75,8 @@ class FaceSampler(SupportMethod):
                   "max_tilt": (0.0, 90.0), "avoid_radius": (0.0, None), "top_band": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, min_facing: float = 0.7, rim_band: float = 0.1, max_elevation: float = 60.0,
-                 max_tilt: float = 15.0, avoid_radius: float = 0.05, top_band: float = 0.0):
+                 max_tilt: float = 15.0, avoid_radius: float = 0.05, top_band: float = 0.0, start_check: bool = True):
+        self.start_check = bool(start_check)
         self.seed, self.min_facing, self.rim_band = seed, min_facing, rim_band
         self.max_elevation, self.max_tilt, self.avoid_radius = max_elevation, max_tilt, avoid_radius
         self.top_band = float(top_band)
@@ -92,18 +95,22 @@ class FaceSampler(SupportMethod):
         allowed = face & clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # the whole face tried (or no such face seen): the face, then any point
             allowed = face if face.any() else np.ones(len(pts), bool)
-        i = int(self.rng.choice(np.flatnonzero(allowed)))
-        if axis is not None:  # push / pull, a block on a side face: from straight on to steeply above
-            toward = axis[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
-            base_dir = tilt_up(toward, float(self.rng.uniform(0.0, self.max_elevation)))[0]
-        else:  # a press on the top, a grasp of the rim: from above
-            base_dir = np.array([0.0, 0.0, 1.0])
-        d = perturb_direction(base_dir, self.max_tilt, self.rng)
-        return Decision(protocol_action(obs, xyz[i], d), candidates=xyz[allowed][:10])
+        actions = []
+        for _ in range(START_CANDIDATES if self.start_check else 1):
+            i = int(self.rng.choice(np.flatnonzero(allowed)))
+            if axis is not None:  # push / pull, a block on a side face: from straight on to steeply above
+                toward = axis[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
+                base_dir = tilt_up(toward, float(self.rng.uniform(0.0, self.max_elevation)))[0]
+            else:  # a press on the top, a grasp of the rim: from above
+                base_dir = np.array([0.0, 0.0, 1.0])
+            d = perturb_direction(base_dir, self.max_tilt, self.rng)
+            actions.append(protocol_action(obs, xyz[i], d))
+        return Decision(actions[first_startable(obs, actions)], candidates=xyz[allowed][:10])
 
     def config(self) -> dict:
         out = {"seed": self.seed, "min_facing": self.min_facing, "rim_band": self.rim_band,
-               "max_elevation": self.max_elevation, "max_tilt": self.max_tilt, "avoid_radius": self.avoid_radius}
+               "max_elevation": self.max_elevation, "max_tilt": self.max_tilt, "avoid_radius": self.avoid_radius,
+               "start_check": self.start_check}
         if self.top_band:  # the configs before it stay as they were
             out["top_band"] = self.top_band
         return out

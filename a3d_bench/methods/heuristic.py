@@ -7,6 +7,8 @@ push/pull: block the base on the face it is dragged toward (outward normal along
 pickup : grasp from above in the top 10 % of the object's height, farthest from the tool's grasp,
          fingers opening along the radial direction (across the wall).
 Points within `avoid_radius` of an earlier failed support are skipped (simple use of context).
+Of the best-scored points the first whose start pose is clear is executed (`start_check`, the
+start-pose rule of methods/start_pose.py, which every proposing method follows).
 The axes come from what the robot knows about its own tool (the observation's tool grasp pose,
 whose approach axis is the screw axis / the rail axis): never the hidden state (the thread's
 hand, a rail's asymmetry, a load's centre of mass), which a static rule cannot know.
@@ -18,6 +20,7 @@ import numpy as np
 from ..operation_frame import tool_motion_axes
 from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
+from .start_pose import START_CANDIDATES, first_startable
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -79,8 +82,9 @@ class HeuristicSupport(SupportMethod):
     arg_ranges = {"avoid_radius": (0.0, None)}  # m
     revisions = {"pickup": 2}  # 2: the fingers open along the radial (R[:, 1]), across the wall as meant
 
-    def __init__(self, seed: int = 0, avoid_radius: float = 0.05):
+    def __init__(self, seed: int = 0, avoid_radius: float = 0.05, start_check: bool = True):
         self.avoid_radius = avoid_radius
+        self.start_check = bool(start_check)
 
     def act(self, obs, context, env=None) -> Decision:
         score, dirs = heuristic_scores(obs)
@@ -92,8 +96,7 @@ class HeuristicSupport(SupportMethod):
             score, dirs = heuristic_scores(obs)  # everything excluded: fall back to the plain rule
         if not np.isfinite(score).any():
             return Decision(None)
-        i = int(np.argmax(score))
-        action = protocol_action(obs, xyz[i], dirs[i])  # pick-up: fingers across the wall
+        i, action = best_startable(obs, score, dirs, self.start_check)  # pick-up: fingers across the wall
         finite = np.isfinite(score)
         vis = np.zeros(len(score))
         if finite.any():
@@ -102,4 +105,17 @@ class HeuristicSupport(SupportMethod):
         return Decision(action, scores=vis, candidates=xyz[np.argsort(-score)[:10]])
 
     def config(self) -> dict:
-        return {"avoid_radius": self.avoid_radius}
+        return {"avoid_radius": self.avoid_radius, "start_check": self.start_check}
+
+
+def best_startable(obs, score: np.ndarray, dirs: np.ndarray, start_check: bool):
+    """(index, action): of the START_CANDIDATES best-scored base points (finite scores, highest
+    first), the first whose start pose is clear (the start-pose rule), or the best one when
+    `start_check` is off or none is clear. The heuristics' one way to turn scores into a support."""
+    xyz = obs.base_points[:, :3]
+    n = START_CANDIDATES if start_check else 1
+    order = np.argsort(-score, kind="stable")[:n]
+    order = order[np.isfinite(score[order])]
+    actions = [protocol_action(obs, xyz[i], dirs[i]) for i in order]
+    k = first_startable(obs, actions)
+    return int(order[k]), actions[k]

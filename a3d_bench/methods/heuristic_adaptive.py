@@ -16,7 +16,8 @@ pickup    the lift tilted toward the load's side of the grasp line: the rim poin
 
 It is the baseline for whether learning is needed to adapt: A3D's retries are compared with a rule
 that uses the same context. A failed attempt that did not move the base (invalid, unreachable)
-shows nothing: the next one is the heuristic's, away from the earlier supports. Not privileged:
+shows nothing: the next one is the heuristic's, away from the earlier supports. Of the best-scored
+points the first with a clear start pose is executed (the start-pose rule). Not privileged:
 it sees what every method sees (tests/sim/test_heuristic_adaptive.py).
 """
 from __future__ import annotations
@@ -24,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import tilt_direction
-from .base import ContextEntry, Decision, SupportMethod, clear_of_failed, protocol_action
-from .heuristic import UP, heuristic_scores, tilt_up, tool_motion_axis, top_of_cloud
+from .base import ContextEntry, Decision, SupportMethod, clear_of_failed
+from .heuristic import UP, best_startable, heuristic_scores, tilt_up, tool_motion_axis, top_of_cloud
 from .registry import register_method
 
 MIN_MOTION = 1e-4  # m: below this an attempt showed no motion to place the next support against
@@ -112,8 +113,9 @@ class AdaptiveHeuristicSupport(SupportMethod):
                   "turn": (0.0, 90.0)}  # m, deg, m, deg
 
     def __init__(self, seed: int = 0, avoid_radius: float = 0.05, elevation: float = 45.0, shift: float = 0.05,
-                 turn: float = 10.0):
+                 turn: float = 10.0, start_check: bool = True):
         self.avoid_radius = avoid_radius
+        self.start_check = bool(start_check)
         self.elevation = elevation
         self.shift = shift
         self.turn = turn
@@ -155,13 +157,13 @@ class AdaptiveHeuristicSupport(SupportMethod):
         if not np.isfinite(score).any():
             return Decision(None)
         self.last_source = f"{self.name} ({source})"
-        i = int(np.argmax(score))
+        _, action = best_startable(obs, score, dirs, self.start_check)
         finite = np.isfinite(score)
         vis = np.zeros(len(score))
         s = score[finite]
         vis[finite] = (s - s.min()) / max(float(s.max() - s.min()), 1e-9)
-        return Decision(protocol_action(obs, xyz[i], dirs[i]), scores=vis, candidates=xyz[np.argsort(-score)[:10]])
+        return Decision(action, scores=vis, candidates=xyz[np.argsort(-score)[:10]])
 
     def config(self) -> dict:
         return {"avoid_radius": self.avoid_radius, "elevation": self.elevation, "shift": self.shift,
-                "turn": self.turn}
+                "turn": self.turn, "start_check": self.start_check}

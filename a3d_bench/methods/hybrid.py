@@ -2,9 +2,10 @@
 sampler with probability `random_weight`, from the side sampler (methods/side.py: blocks from the
 side, the paper's "designated regions" beyond the heuristic's) with probability `side_weight`, from
 the face sampler (methods/face.py: anywhere on the face the operation loads) with probability
-`face_weight`, else from the heuristic. `last_source` says which. With `side_weight` 0 (the default)
-the draws are those of the two-source sampler of datasets <= 3.0.0, bit for bit; with `face_weight` 0
-(the default) those of datasets <= 3.2.0.
+`face_weight`, else from the heuristic. `last_source` says which. Within benchmark 0.3 a zero
+`side_weight` gave the two-source sampler's draws of datasets <= 3.0.0 bit for bit, and a zero
+`face_weight` those of datasets <= 3.2.0; benchmark 1.0's start-pose rule (every source offers up to
+32 candidates, `start_check`) draws otherwise.
 
 `random_max_tilt` is the random source's largest angle between a support's direction and the
 surface normal at its point (the random baseline's 30 deg by default). A wider one decorrelates the
@@ -43,14 +44,18 @@ class HybridSampler(SupportMethod):
                   "random_max_tilt": (0.0, 90.0), "face_top_band": (0.0, 1.0)}
 
     def __init__(self, seed: int = 0, random_weight: float = 0.5, side_weight: float = 0.0,
-                 random_max_tilt: float = DEFAULT_MAX_TILT, face_weight: float = 0.0, face_top_band: float = 0.0):
+                 random_max_tilt: float = DEFAULT_MAX_TILT, face_weight: float = 0.0, face_top_band: float = 0.0,
+                 start_check: bool = True):
         check_weights(random_weight, side_weight, face_weight)
         self.seed, self.random_weight, self.side_weight = seed, random_weight, side_weight
         self.face_weight = float(face_weight)
         self.face_top_band = float(face_top_band)  # the face sampler's top band behind the edge (methods/face.py)
         self.random_max_tilt = float(random_max_tilt)
-        self.random = RandomSupport(seed, max_tilt=self.random_max_tilt)
-        self.heuristic, self.side, self.face = HeuristicSupport(seed), SideSampler(seed), FaceSampler(seed, top_band=self.face_top_band)
+        self.start_check = bool(start_check)  # the start-pose rule, passed to every source
+        self.random = RandomSupport(seed, max_tilt=self.random_max_tilt, start_check=self.start_check)
+        self.heuristic = HeuristicSupport(seed, start_check=self.start_check)
+        self.side = SideSampler(seed, start_check=self.start_check)
+        self.face = FaceSampler(seed, top_band=self.face_top_band, start_check=self.start_check)
         self.rng = np.random.default_rng(seed)
         self.last_source = ""
 
@@ -83,4 +88,5 @@ class HybridSampler(SupportMethod):
             out["face_top_band"] = self.face_top_band
         if self.random_max_tilt != DEFAULT_MAX_TILT:
             out["random_max_tilt"] = self.random_max_tilt
+        out["start_check"] = self.start_check
         return out

@@ -1,4 +1,6 @@
-"""`random`: a uniform base point; direction = its normal tilted by up to `max_tilt` deg, kept upward."""
+"""`random`: a uniform base point; direction = its normal tilted by up to `max_tilt` deg, kept upward.
+Of up to START_CANDIDATES such draws the first whose start pose is clear is executed (the start-pose
+rule of methods/start_pose.py; `start_check=False`: the first draw)."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,6 +8,7 @@ import numpy as np
 from ..tasks.support import make_action
 from .base import Decision, SupportMethod
 from .registry import register_method
+from .start_pose import START_CANDIDATES, first_startable
 
 
 DEFAULT_MAX_TILT = 30.0  # deg: the random baseline's and the data sampler's default
@@ -31,18 +34,24 @@ class RandomSupport(SupportMethod):
     name = "random"
     arg_ranges = {"max_tilt": (0.0, 90.0)}  # deg from the normal
 
-    def __init__(self, seed: int = 0, max_tilt: float = DEFAULT_MAX_TILT):
+    def __init__(self, seed: int = 0, max_tilt: float = DEFAULT_MAX_TILT, start_check: bool = True):
         self.seed, self.max_tilt = seed, max_tilt
+        self.start_check = bool(start_check)
         self.rng = np.random.default_rng(seed)
 
     def reset(self, episode_seed: int) -> None:
         self.rng = np.random.default_rng([self.seed, episode_seed])
 
-    def act(self, obs, context, env=None) -> Decision:
+    def draw(self, obs):
+        """One uniform draw: a base point, its tilted normal and a roll."""
         pts = obs.base_points
         i = int(self.rng.integers(len(pts)))
         d = perturb_direction(pts[i, 3:6].astype(np.float64), self.max_tilt, self.rng)
-        return Decision(make_action(pts[i, :3], d, roll=float(self.rng.uniform(-np.pi, np.pi))))
+        return make_action(pts[i, :3], d, roll=float(self.rng.uniform(-np.pi, np.pi)))
+
+    def act(self, obs, context, env=None) -> Decision:
+        actions = [self.draw(obs) for _ in range(START_CANDIDATES if self.start_check else 1)]
+        return Decision(actions[first_startable(obs, actions)])
 
     def config(self) -> dict:
-        return {"seed": self.seed, "max_tilt": self.max_tilt}
+        return {"seed": self.seed, "max_tilt": self.max_tilt, "start_check": self.start_check}

@@ -27,7 +27,7 @@ _PRIVILEGED: set[str] = set()  # methods registered as privileged: only they are
 
 
 # the results table's rows, in order: the references, the baselines, A3D's ablations and A3D, the oracles
-METHOD_ORDER = ["none", "random", "heuristic", "heuristic-adaptive", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d", "a3d-world-frame",
+METHOD_ORDER = ["none", "random", "heuristic", "heuristic-adaptive", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d",
                 "oracle-blind", "oracle"]
 PAPER_ROWS = ["random", "heuristic", "dp3", "llm", "a3d-no-topk", "a3d-no-adapt", "a3d"]  # the paper's Table 1
 ENTRY_POINT_GROUP = "a3d_bench.methods"

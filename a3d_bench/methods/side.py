@@ -10,6 +10,7 @@ the heuristic presses straight down, so a dataset of those two holds few side bl
 evidence of how the side that works depends on the motion seen.
 Like the heuristic it is geometry only: both sides are drawn alike, never the hidden state.
 Points within `avoid_radius` of an earlier failed support are skipped (the next try goes elsewhere).
+Of up to START_CANDIDATES draws the first whose start pose is clear is executed (the start-pose rule).
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from .base import Decision, SupportMethod, clear_of_failed
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
+from .start_pose import START_CANDIDATES, first_startable
 
 
 @register_method("side")
@@ -29,7 +31,8 @@ class SideSampler(SupportMethod):
                   "avoid_radius": (0.0, None)}
 
     def __init__(self, seed: int = 0, elevation: float = 45.0, max_tilt: float = 20.0, max_normal_z: float = 0.5,
-                 avoid_radius: float = 0.05):
+                 avoid_radius: float = 0.05, start_check: bool = True):
+        self.start_check = bool(start_check)
         self.seed, self.elevation, self.max_tilt = seed, elevation, max_tilt
         self.max_normal_z, self.avoid_radius = max_normal_z, avoid_radius
         self.rng = np.random.default_rng([seed, 5])
@@ -46,11 +49,13 @@ class SideSampler(SupportMethod):
             allowed = np.abs(nrm[:, 2]) <= self.max_normal_z
             if not allowed.any():
                 allowed = np.ones(len(pts), bool)
-        i = int(self.rng.choice(np.flatnonzero(allowed)))
-        d = perturb_direction(tilt_up(nrm[i:i + 1], self.elevation)[0], self.max_tilt, self.rng)
-        return Decision(make_action(xyz[i], d, roll=float(self.rng.uniform(-np.pi, np.pi))),
-                        candidates=xyz[allowed][:10])
+        actions = []
+        for _ in range(START_CANDIDATES if self.start_check else 1):
+            i = int(self.rng.choice(np.flatnonzero(allowed)))
+            d = perturb_direction(tilt_up(nrm[i:i + 1], self.elevation)[0], self.max_tilt, self.rng)
+            actions.append(make_action(xyz[i], d, roll=float(self.rng.uniform(-np.pi, np.pi))))
+        return Decision(actions[first_startable(obs, actions)], candidates=xyz[allowed][:10])
 
     def config(self) -> dict:
         return {"seed": self.seed, "elevation": self.elevation, "max_tilt": self.max_tilt,
-                "max_normal_z": self.max_normal_z, "avoid_radius": self.avoid_radius}
+                "max_normal_z": self.max_normal_z, "avoid_radius": self.avoid_radius, "start_check": self.start_check}

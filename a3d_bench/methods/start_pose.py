@@ -1,8 +1,12 @@
-"""Which support candidates would start with the gripper inside the observed scene.
+"""Which support candidates would start with the gripper inside the observed scene, and the one
+start-pose rule every built-in method that proposes supports follows.
 
 The executor refuses a start pose in contact ("collision", tasks/support_execution.py) and the
-attempt is spent. A method that ranks many candidates can drop those first, from what it sees
-(`startable`, the one rule every method that uses the check calls):
+attempt is spent. The rule (docs/protocol.md, "The start-pose rule"): a method offers its
+candidates in its own order of preference (A3D and DP3 their proposals or samples, the heuristics
+their ranked points, random and the samplers up to START_CANDIDATES independent draws) and executes
+the first whose start pose holds no observed point (`first_startable`); when none is clear, its
+first. The check, from what the method sees:
 the gripper's collision pieces (sim/gripper_shape.py) placed at each candidate's start pose
 (`support_clearance` off p_sp along d, hand `TCP_OFFSET` further) against the observed cloud of
 every part and the table top. The cloud is partial (cameras), so this finds the collisions the
@@ -18,6 +22,7 @@ import torch
 from ..sim.gripper_shape import TCP_OFFSET, gripper_pieces
 
 TABLE_TOP_Z = 0.0  # the table's top face (world z), where every part rests
+START_CANDIDATES = 32  # how many candidates a ranking or drawing method offers the check per attempt
 
 
 @lru_cache(maxsize=8)
@@ -57,16 +62,33 @@ def start_pose_clear(cloud_xyz: np.ndarray, points: np.ndarray, rotations: np.nd
     return clear
 
 
-def startable(obs, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
-    """(C,) bool: the candidates (p_sp, approach direction d) whose start pose, with the orientation
-    the protocol completes (methods/base.protocol_rotations) and the task's start distance and
-    finger opening, holds no observed point; all of them if none is clear (the best one is then
-    tried and refused, as without the check)."""
+def clear_start(obs, points: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """(C,) bool: the candidates (p_sp (C, 3), hand orientation R (C, 3, 3)) whose start pose, at
+    the task's start distance and finger opening, holds no observed point and stays above the table."""
     from ..tasks.defaults import task_defaults
-    from .base import protocol_rotations
 
     facts = task_defaults(obs.task)
+    return start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), np.asarray(points, dtype=np.float64),
+                            np.asarray(rotations, dtype=np.float64), facts.config.support_clearance,
+                            facts.finger_start)
+
+
+def first_startable(obs, actions) -> int:
+    """The index of the first of `actions` (SupportActions, in the method's order of preference) whose
+    start pose is clear (`clear_start`); 0 when none is (the first is then tried and refused, as
+    without the check). The one rule of the methods that propose supports (module docstring)."""
+    if len(actions) <= 1:
+        return 0
+    clear = clear_start(obs, np.stack([a.point for a in actions]), np.stack([a.rotation for a in actions]))
+    return int(np.argmax(clear)) if clear.any() else 0
+
+
+def startable(obs, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(C,) bool: the candidates (p_sp, approach direction d) whose start pose, with the orientation
+    the protocol completes (methods/base.protocol_rotations), is clear (`clear_start`); all of them if
+    none is clear (the best one is then tried and refused, as without the check)."""
+    from .base import protocol_rotations
+
     p = np.asarray(points, dtype=np.float64)
-    clear = start_pose_clear(obs.points[:, :, :3].reshape(-1, 3), p, protocol_rotations(obs, p, directions),
-                             facts.config.support_clearance, facts.finger_start)
+    clear = clear_start(obs, p, protocol_rotations(obs, p, directions))
     return clear if clear.any() else np.ones_like(clear)

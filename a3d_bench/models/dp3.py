@@ -235,12 +235,17 @@ class DP3Policy(nn.Module):
         return nn.functional.mse_loss(self.denoise(xt, t, self.condition(xyz, state)), x0)
 
     @torch.no_grad()
-    def sample(self, xyz, state, generator: torch.Generator | None = None, steps: int | None = None) -> torch.Tensor:
-        """(B, 6) actions in metric units: DDIM from noise in `steps` (default inference_steps)."""
+    def sample(self, xyz, state, generator: torch.Generator | None = None, steps: int | None = None,
+               samples: int = 1) -> torch.Tensor:
+        """(B * samples, 6) actions in metric units (input b's samples together): DDIM from noise in
+        `steps` (default inference_steps). The conditioning is computed once per input; the first
+        sample of each input is the one a single draw (samples=1) gives."""
         sched = self.scheduler()
         sched.set_timesteps(steps or self.cfg.inference_steps)
         cond = self.condition(xyz, state)
-        x = torch.randn((len(xyz), ACTION_DIM), generator=generator)
+        if samples > 1:
+            cond = cond.repeat_interleave(samples, dim=0)
+        x = torch.randn((len(cond), ACTION_DIM), generator=generator)
         for t in sched.timesteps:
             pred = self.denoise(x, t.expand(len(x)), cond)
             x = sched.step(pred, t, x, generator=generator).prev_sample

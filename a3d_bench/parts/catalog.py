@@ -20,19 +20,19 @@ from typing import Any
 
 from ..digest import sha256_file
 from ..repo_paths import CHECKOUT_ROOT, assets_root
-from .editions import CATALOG_1_1, TIER_NAMES, get_edition
+from .editions import TIER_NAMES, get_edition
 from .furniture import get_furniture_type
 from .meshes import obj_bytes, part_mesh, prism_mesh
 from .spec import TASK_CATEGORIES, AssemblySpec, CatalogError, PartSpec, Primitive
 
 SCHEMA_VERSION = "1.0"  # catalog 1.1.0's; catalog 2.0.0 writes 1.1 (adds variant_seed and each assembly's tier)
-CATALOG_VERSION = "1.1.0"  # the default catalog's version (benchmark 0.3/0.4)
-# the shipped catalog: the checkout's assets/, or the installed wheel's copy of it (repo_paths.py)
-DEFAULT_ROOT = assets_root()
-# where each published catalog lives (`a3d-bench assets build --catalog-version V` rebuilds it in a checkout)
-PUBLISHED_ROOTS = {"1.1.0": DEFAULT_ROOT, "2.0.0": DEFAULT_ROOT / "catalogs" / "2.0.0"}
+CATALOG_VERSION = "2.0.0"  # the default catalog's version (benchmark 1.0; 1.1.0 was benchmark 0.3/0.4's)
+# where each published catalog lives (`a3d-bench assets build --catalog-version V` rebuilds it in a
+# checkout): the checkout's assets/catalogs/V, or the installed wheel's copy of it (repo_paths.py)
+PUBLISHED_ROOTS = {v: assets_root() / "catalogs" / v for v in ("1.1.0", "2.0.0")}
+DEFAULT_ROOT = PUBLISHED_ROOTS[CATALOG_VERSION]  # the shipped default catalog
 CATALOG_ENV = "A3D_CATALOG"
-SPLITS: dict[str, dict[str, list[str]]] = CATALOG_1_1.splits()
+SPLITS: dict[str, dict[str, list[str]]] = get_edition(CATALOG_VERSION).splits()
 # the tiers: train (data and training), validation (every selection and diagnosis; catalog 2.0.0
 # has it), test (the locked tier: eval/locked_tier.py)
 SPLIT_NAMES = TIER_NAMES

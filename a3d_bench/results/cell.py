@@ -155,6 +155,20 @@ def read_cell(folder: str | Path) -> Cell:
     if isinstance(ident, dict) and "eval" in ident and config.get("eval") != ident["eval"]:
         raise CellIntegrityError(f"{d / 'config.json'}: its eval settings and its identity's differ (task, method or "
                                  f"split would read one way in the table and another in a re-run)")
+    check_locked_tier(d, config)
     derived = cell_summary(episodes, attempts, config)
     check_summary(d, derived)
     return Cell(d, episodes, attempts, config, derived)
+
+
+def check_locked_tier(folder: Path, config: dict) -> None:
+    """A test-tier cell of benchmark 1.0 or later is read only if a final run made it (its config
+    names the run: eval/locked_tier.py); the test cells of earlier versions (made before the lock,
+    leaderboard/v0.3/) are read as they are."""
+    ident = config.get("identity") if isinstance(config.get("identity"), dict) else {}
+    split = (config.get("eval") or {}).get("split") or ident.get("eval", {}).get("split")
+    version = str(ident.get("benchmark_version") or config.get("benchmark_version") or "")
+    if split == "test" and version and version.split(".")[0] not in ("", "0") and not config.get("final_run"):
+        raise CellIntegrityError(f"{folder / 'config.json'}: a benchmark-{version} cell on the locked test tier that "
+                                 f"names no final run; test cells are made only by `a3d-bench benchmark --final` "
+                                 f"(docs/protocol.md, \"Tiers and the locked test tier\")")

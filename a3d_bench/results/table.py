@@ -170,7 +170,7 @@ def results_table(root: Path, metric: str = "success", warnings: list[str] | Non
     _label_rows(df, warnings, stale)
     df["cell"] = [c + STALE_MARK if why and c else c for c, why in zip(df["cell"], df["stale"])]
     table = df.pivot_table(index="row", columns=["split", "task"], values="cell", aggfunc="last")
-    cols = [(sp, t) for sp in ("train", "test") for t in TASK_ORDER if (sp, t) in table.columns]
+    cols = [(sp, t) for sp in SPLIT_ORDER for t in TASK_ORDER if (sp, t) in table.columns]
     order = {m: i for i, m in enumerate(METHOD_ORDER)}
     rows = sorted(table.index, key=lambda r: (order.get(r.split(" @")[0], len(order)), r))
     table = table.reindex(index=rows, columns=pd.MultiIndex.from_tuples(cols, names=["split", "task"]))
@@ -210,6 +210,10 @@ def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None
 
 COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split
 STALE_MARK = " †"  # a cell made with another revision or config of its method than would run now
+
+
+SPLIT_ORDER = ("train", "validation", "test")  # the plain table's column groups (the paper's layout: train, test)
+SPLIT_MARKS = {"validation": "†", "test": "*"}
 
 
 def column_of(split: str, task: str) -> str:
@@ -363,7 +367,7 @@ def _paper_layout(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def to_markdown(table: pd.DataFrame, metric: str = "success") -> str:
-    head = "| method | " + " | ".join(f"{t}{'*' if sp == 'test' else ''}" for sp, t in table.columns) + " |"
+    head = "| method | " + " | ".join(f"{t}{SPLIT_MARKS.get(sp, '')}" for sp, t in table.columns) + " |"
     sep = "|---|" + "---|" * len(table.columns)
     lines = [head, sep]
     for m, row in table.iterrows():
@@ -378,4 +382,4 @@ def _legend(metric: str) -> str:
             "median_max_translation_cm": "median over attempts of the base's largest translation, cm (n=episodes)",
             "median_max_rotation_deg": "median over attempts of the base's largest rotation, deg (n=episodes)"}
     unit = what.get(metric, f"{metric.replace('_', ' ')} % (n=episodes)")
-    return f"(* = test split: furniture types unseen in training; {unit})"
+    return f"(† = validation tier, * = test tier: furniture types unseen in training; {unit})"

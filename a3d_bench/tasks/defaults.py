@@ -12,7 +12,7 @@ from .config import TaskConfig
 from .hidden import BASE_HIDDEN, HiddenParam
 
 PICKUP_FINGERS_OPEN = 0.04  # m: the support approaches a rim with open fingers and closes them on it
-LOAD_MASS = (2.0, 4.0)      # kg: pick-up's hidden load (benchmark 0.4)
+LOAD_MASS = (1.5, 3.5)      # kg: pick-up's hidden load (benchmark 1.0; 0.4: 2-4 kg with the spring hand)
 LOAD_OFFSET = (0.3, 0.9)    # where it sits, as a fraction of the object's half-extent
 
 

@@ -47,6 +47,14 @@ def _op_speeds() -> dict[str, float]:
     return {t: _env_class(t).default_op_speed for t in TASK_DEFAULTS}
 
 
+def _hands() -> dict[str, str]:
+    """Each task's support hand (sim/hands.py): its name, force limit per finger and pad friction."""
+    from . import _env_class
+
+    hands = {t: _env_class(t).support_hand for t in TASK_DEFAULTS}
+    return {t: f"{h.name} ({_fmt(h.finger_force_limit)} N, µ {_fmt(h.pad_friction)})" for t, h in hands.items()}
+
+
 def parameter_table() -> str:
     """Markdown: the task parameters (one column per task) and the hidden priors."""
     tasks = list(TASK_DEFAULTS)
@@ -63,6 +71,8 @@ def parameter_table() -> str:
                  + " | ".join(_fmt(TASK_DEFAULTS[t].finger_start) for t in tasks) + " | m |")
     lines.append("| fingers open across a wall (rim grasp) | "
                  + " | ".join(_fmt(TASK_DEFAULTS[t].fingers_radial) for t in tasks) + " | |")
+    hands = _hands()
+    lines.append("| support hand (finger force limit, pad friction) | " + " | ".join(hands[t] for t in tasks) + " | |")
     lines += ["", "| task | hidden parameter | distribution | nominal |", "|---|---|---|---:|"]
     for t in tasks:
         for p in TASK_DEFAULTS[t].hidden_prior:

@@ -1,7 +1,14 @@
-"""`A3D-PickUp-v3`: the tool grasps one side of an object and lifts; the support gripper must grasp
-another point and lift with it so the object rises level.
+"""`A3D-PickUp-v4`: the tool grasps one side of an open container and lifts; the support gripper, a
+Franka Hand (sim/hands.py: 70 N per finger, 80 mm stroke), must pinch another point of its rim or
+handle and lift with it so the object rises level.
 
-Hidden (benchmark 0.4, per episode, never observed; docs/protocol.md): a load inside the object,
+Task description: as above; the containers are catalog 2.0.0's open bodies (train: baskets;
+validation: buckets, crates; test: pans with a handle loop, planters, tubs), every rim or handle
+thin enough for the 80 mm hand. The lifted total stays within the two arms' rated payload (3 kg
+each).
+
+Randomizations. Visible: the assembly of the split's tier, its pose on the table, the tool's grasp
+point. Hidden (benchmark 1.0, per episode, never observed; docs/protocol.md): a load inside the object,
   load_mass    its mass (kg),
   load_offset  how far from the centre it sits (fraction of the half-extent),
   load_angle   in which direction (deg, base frame);
@@ -19,7 +26,8 @@ open fingers, closes them on the object (real finger contact and friction) and f
 same lift. Alone, the object swings about the tool's grasp and tilts past the threshold.
 Motion is judged relative to the lift: horizontal drift of the object's centre and its tilt.
 
-Success: the object rises by the lift (12 cm at 0.1 m/s) within 3 cm of drift and 8 deg of tilt.
+Success conditions: the object rises by the lift (12 cm at 0.1 m/s) within 3 cm of drift and 8 deg
+of tilt.
 """
 from __future__ import annotations
 
@@ -33,6 +41,7 @@ from .base_env import A3DSupportEnv
 from .registration import register_task
 from ..sim.builders import rigid_component
 from .coupling import ball_joint, remove_joint, set_kinematic_target
+from ..sim.hands import FRANKA_HAND
 from .defaults import PICKUP_FINGERS_OPEN, TASK_DEFAULTS
 
 
@@ -46,6 +55,7 @@ class PickUpEnv(A3DSupportEnv):
     support_finger_start = TASK_DEFAULTS["pickup"].finger_start  # open fingers, closed on the object
     support_fingers_radial = TASK_DEFAULTS["pickup"].fingers_radial  # a rim grasp: one finger inside the wall
     hidden_prior = TASK_DEFAULTS["pickup"].hidden_prior
+    support_hand = FRANKA_HAND  # benchmark 1.0: where fingers close, a Franka Hand (0.4: the spring)
 
     def _apply_task_hidden(self, hidden: dict) -> None:
         """The load as a point mass at its place, at the empty object's centre-of-mass height: the

@@ -7,11 +7,16 @@ on first use of ENV_CLASSES).
 """
 from __future__ import annotations
 
+# benchmark 1.0 (one suffix for the four); the ids of earlier versions, refused by name (tag benchmark-0.4)
+RETIRED_IDS: dict[str, str] = {
+    "A3D-Screw-v2": "0.3", "A3D-Push-v2": "0.3", "A3D-Pull-v2": "0.3", "A3D-PickUp-v2": "0.3", "A3D-PickUp-v3": "0.4",
+}
+
 TASKS: dict[str, str] = {
-    "screw": "A3D-Screw-v2",
-    "push": "A3D-Push-v2",
-    "pull": "A3D-Pull-v2",
-    "pickup": "A3D-PickUp-v3",
+    "screw": "A3D-Screw-v4",
+    "push": "A3D-Push-v4",
+    "pull": "A3D-Pull-v4",
+    "pickup": "A3D-PickUp-v4",
 }
 
 

@@ -113,7 +113,7 @@ def test_a_cell_made_with_another_method_config_is_stale_and_rerun_on_request(be
 def test_a_cell_of_another_version_of_its_task_is_stale_even_if_its_method_cannot_run(bench, tmp_path,
                                                                                         no_llm_endpoint):
     """The stored benchmark version is told without building the method: a cell of an older
-    version of its task (pick-up 0.3 under 0.4, its checkpoint refused) is stale, not left as
+    version of its task (a 0.x cell under 1.0, its checkpoint refused) is stale, not left as
     current because nothing could be compared with it."""
     import shutil
 
@@ -125,7 +125,7 @@ def test_a_cell_of_another_version_of_its_task_is_stale_even_if_its_method_canno
     config.write_text(json.dumps(stored))
     cfg = BenchmarkConfig(str(out), ("random",), ("screw",), ("train",), 2, 2, workers=1)
     df = run_benchmark(cfg, progress=False)
-    assert df["state"].tolist() == ["stale"] and "benchmark_version: stored 0.2, now 0.3" in df["reason"][0]
+    assert df["state"].tolist() == ["stale"] and "benchmark_version: stored 0.2, now 1.0" in df["reason"][0]
     # a method that cannot be built here (no LLM endpoint): still judged by its version
     shutil.copytree(out / "screw-train-random", out / "screw-train-llm")
     stored["identity"]["eval"]["method"] = "llm"

@@ -37,7 +37,7 @@ def arrays(d: Path) -> dict:
 def test_round_trip_fields_context_and_rewards(reference_dataset):
     man = read_manifest(reference_dataset)
     assert man["samples"] == 6 and man["schema_version"] == "1.2" and len(man["sha256"]) == 64
-    assert man["benchmark_version"] == "0.3" and len(man["catalog_digest"]) == 16
+    assert man["benchmark_version"] == "1.0" and len(man["catalog_digest"]) == 16
     assert validate(reference_dataset) == []
     with h5py.File(reference_dataset / "data.h5", "r") as f:
         for fld in FIELDS:

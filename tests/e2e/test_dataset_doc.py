@@ -78,8 +78,8 @@ OPTION_FIELDS = {"--task": "task", "--split": "split", "--samples": "samples", "
 def test_the_official_training_sets_build_as_their_cards_say():
     """datasets/README.md's generate commands: each is its card's Reproduce line plus `--workers 2
     --out runs/official`, its config is the committed generate-config.json (so the command runs
-    under the same identity, not a refused or a different dataset), and the four are the datasets
-    the shipped A3D checkpoints name."""
+    under the same identity, not a refused or a different dataset), one per task (benchmark 0.3/0.4's
+    sets, built at the git tag benchmark-0.4; benchmark 1.0's come with its training)."""
     root = DOC.parents[1]
     text = README.read_text()
     section = text.split("## The official training sets", 1)[1]
@@ -98,14 +98,20 @@ def test_the_official_training_sets_build_as_their_cards_say():
                 fields[k] = float(fields[k])
         cfg = GenerateConfig(**fields)
         folder = root / "datasets" / cfg.dataset_name / cfg.version
-        assert json.loads(json.dumps(cfg.identity())) == json.loads((folder / "generate-config.json").read_text()), line
+        stored = json.loads((folder / "generate-config.json").read_text())
+        if stored.get("benchmark_version", "0.3") == cfg.identity().get("benchmark_version"):
+            assert json.loads(json.dumps(cfg.identity())) == stored, line
+        else:  # a set of an earlier benchmark: the same generator settings, built at its git tag
+            assert {k: v for k, v in json.loads(json.dumps(cfg.identity())).items() if k in stored and k not in
+                    ("catalog_digest", "catalog_version", "benchmark_version")} == \
+                {k: v for k, v in stored.items() if k not in ("catalog_digest", "catalog_version", "benchmark_version")
+                 and k in cfg.identity()}, line
+            assert "benchmark-0.4" in text
         card = (folder / "README.md").read_text()
         reproduce = re.search(r"Reproduce \([^)]*\): `([^`]*)`", card).group(1)
         assert line == f"{reproduce} --workers 2 --out runs/official", line
         built[cfg.task] = (cfg.dataset_name, cfg.version)
     for task, (name, version) in built.items():
-        record = json.loads((root / "assets" / "checkpoints" / f"a3d-{task}.json").read_text())["dataset"]
-        assert (record["name"], record["version"]) == (name, version), task
         assert f"{name} {version}" in text and f"{name} {version}" in (root / "README.md").read_text()
     assert set(built) == {"screw", "push", "pull", "pickup"}
 

@@ -20,11 +20,14 @@ def test_the_rule_and_its_ties():
     assert decide(b, b)["chosen"] == "incumbent" and "tie on both" in decide(b, b)["decided_by"]
 
 
-def test_refusals(tmp_path):
+def test_refusals(tmp_path, monkeypatch):
+    from a3d_bench.parts.catalog import CATALOG_ENV, PUBLISHED_ROOTS
+
     with pytest.raises(TestTierLocked, match="model selection on the test tier"):
         SelectionConfig(str(tmp_path), ("push",), Contender("random"), Contender("none"), "test")
     with pytest.raises(ConfigError, match="same method"):
         SelectionConfig(str(tmp_path), ("push",), Contender("none"), Contender("none"), "train")
+    monkeypatch.setenv(CATALOG_ENV, str(PUBLISHED_ROOTS["1.1.0"]))  # benchmark 0.3's catalog: train and test only
     with pytest.raises(ConfigError, match="no validation furniture"):
         run_selection(SelectionConfig(str(tmp_path / "s"), ("push",), Contender("random"), Contender("none")),
                       progress=False)

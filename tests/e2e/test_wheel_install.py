@@ -56,12 +56,14 @@ out = {"package": a3d_bench.__file__, "checkout": repo_paths.CHECKOUT_ROOT and s
 cat = Catalog.load()
 out["default"] = {"root": str(cat.root), "version": cat.catalog_version, "parts": len(cat.parts),
                   "problems": cat.verify()}
-cat2 = Catalog.load(PUBLISHED_ROOTS["2.0.0"])
-out["2.0.0"] = {"root": str(cat2.root), "version": cat2.catalog_version, "parts": len(cat2.parts),
-                "problems": cat2.verify()}
-m = A3DSupport()
-m.bind("screw")
-out["checkpoint"] = {"file": str(m.path), "config": m.checkpoint_config()}
+cat1 = Catalog.load(PUBLISHED_ROOTS["1.1.0"])
+out["1.1.0"] = {"root": str(cat1.root), "version": cat1.catalog_version, "parts": len(cat1.parts),
+                "problems": cat1.verify()}
+try:
+    A3DSupport().bind("screw")
+    out["checkpoint"] = "bound"
+except Exception as e:  # benchmark 1.0 ships no A3D checkpoint yet: the error names the install's folder
+    out["checkpoint"] = str(e)
 try:
     build_catalog()
     out["rebuild"] = "wrote into the install"
@@ -117,7 +119,8 @@ def test_the_wheel_carries_the_package_and_the_assets(installed_wheel):
     shipped = {f"a3d_bench_assets/{f}" for f in ASSET_FILES}
     assert shipped <= names, sorted(shipped - names)[:5]
     assert not {n for n in names if n.startswith("assets/")}, "assets/ must be installed as a3d_bench_assets"
-    assert wheel.stat().st_size > 50e6  # the checkpoints (~119 MB before compression) are in it
+    # the two catalogs (and, once benchmark 1.0's training lands, its checkpoints: assets/checkpoints/*.pt)
+    assert {"a3d_bench_assets/catalogs/2.0.0/catalog.json", "a3d_bench_assets/catalogs/1.1.0/catalog.json"} <= names
 
 
 @pytest.mark.timeout(300)
@@ -132,20 +135,18 @@ def test_installed_wheel_runs_from_an_empty_folder_outside_the_checkout(installe
     assets = site / "a3d_bench_assets"
     assert Path(out["assets"]) == assets and Path(out["checkpoint_dir"]) == assets / "checkpoints"
 
-    assert out["default"]["root"] == str(assets) and out["default"]["version"] == "1.1.0"
+    assert out["default"]["root"] == str(assets / "catalogs" / "2.0.0") and out["default"]["version"] == "2.0.0"
     assert out["default"]["parts"] > 0 and out["default"]["problems"] == []
-    assert out["2.0.0"]["root"] == str(assets / "catalogs" / "2.0.0") and out["2.0.0"]["version"] == "2.0.0"
-    assert out["2.0.0"]["parts"] > 0 and out["2.0.0"]["problems"] == []
+    assert out["1.1.0"]["root"] == str(assets / "catalogs" / "1.1.0") and out["1.1.0"]["version"] == "1.1.0"
+    assert out["1.1.0"]["parts"] > 0 and out["1.1.0"]["problems"] == []
 
-    assert out["checkpoint"]["file"] == str(assets / "checkpoints" / "a3d-screw.pt")
-    # a shipped checkpoint is named as in a checkout (the table treats it as the shipped one)
-    assert out["checkpoint"]["config"]["checkpoint"] == "assets/checkpoints/a3d-screw.pt"
+    # no checkpoint is shipped for benchmark 1.0 yet: the error names where one would lie and how to make one
+    assert str(assets / "checkpoints" / "a3d-screw.pt") in out["checkpoint"] and "a3d-bench train" in out["checkpoint"]
 
     # what is about a checkout asks for a path instead of writing into the install
     assert "--out DIR" in out["rebuild"], out["rebuild"]
     assert out["default_ledger"] is None and "--ledger PATH" in out["ledger"], out["ledger"]
-    assert sorted(p.name for p in assets.iterdir()) == ["catalog.json", "catalogs", "checkpoints", "collision",
-                                                        "meshes"]
+    assert sorted(p.name for p in assets.iterdir() if p.name != "__pycache__") == ["catalogs"]
 
 
 @pytest.mark.timeout(300)
@@ -153,10 +154,10 @@ def test_installed_command_line_lists_and_verifies_the_catalog(installed_wheel):
     _, site, elsewhere, env = installed_wheel
     cli = [sys.executable, "-m", "a3d_bench.cli"]
     r = _run(cli + ["assets", "verify"], cwd=elsewhere, env=env)
-    assert r.returncode == 0 and "match catalog 1.1.0" in r.stdout, r.stdout + r.stderr[-2000:]
-    r = _run(cli + ["--catalog", str(site / "a3d_bench_assets" / "catalogs" / "2.0.0"), "assets", "list"],
+    assert r.returncode == 0 and "match catalog 2.0.0" in r.stdout, r.stdout + r.stderr[-2000:]
+    r = _run(cli + ["--catalog", str(site / "a3d_bench_assets" / "catalogs" / "1.1.0"), "assets", "list"],
              cwd=elsewhere, env=env)
-    assert r.returncode == 0 and r.stdout.startswith("catalog 2.0.0"), r.stdout[:500] + r.stderr[-2000:]
+    assert r.returncode == 0 and r.stdout.startswith("catalog 1.1.0"), r.stdout[:500] + r.stderr[-2000:]
     r = _run(cli + ["benchmark", "--final", "--methods", "heuristic", "--requested-by", "me", "--reason", "why"],
              cwd=elsewhere, env=env)
     assert r.returncode != 0 and "--ledger PATH" in r.stdout + r.stderr, r.stdout + r.stderr[-2000:]

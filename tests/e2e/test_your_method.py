@@ -72,8 +72,13 @@ def test_an_outside_method_runs_by_path_by_entry_point_and_in_benchmark_workers(
     pd.testing.assert_frame_equal(_episodes(tmp_path / "by-entry-point"), _episodes(tmp_path / "by-path"))
     # and it compares with the published heuristic episode by episode (a 2-episode run of the same seeds
     # is another protocol: refused, naming the fields)
-    refused = _run(["compare", "--runs", str(tmp_path / "by-path"), "--methods", "heuristic"], ROOT, ok=False)
-    assert refused.returncode == 2 and "eval.episodes: 2 vs 100" in refused.stderr + refused.stdout
+    refused = _run(["compare", "--runs", str(tmp_path / "by-path"), "--methods", "heuristic", "--against",
+                    "leaderboard/v0.3/cells"], ROOT, ok=False)
+    said = refused.stderr + refused.stdout
+    assert refused.returncode == 2 and "eval.episodes: 2 vs 100" in said and "benchmark_version" in said, said
+    missing = _run(["compare", "--runs", str(tmp_path / "by-path"), "--against", str(tmp_path / "none")], ROOT,
+                   ok=False)
+    assert missing.returncode == 2 and "no such folder of published cells" in missing.stderr + missing.stdout
 
 
 @pytest.mark.parametrize("method, reason", [

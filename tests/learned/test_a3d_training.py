@@ -329,10 +329,6 @@ def test_the_card_counts_each_steps_threads_into_core_hours(trained_screw_a3d, t
     assert card["steps_without_timing"] == 0 and card["steps_run"] == {"scoring": 40, "proposal": 40, "affordance": 40}
 
 
-def test_screw_checkpoint_is_shipped():
-    assert "screw" in SHIPPED_TASKS, SHIPPED_TASKS
-
-
 @pytest.mark.parametrize("task", SHIPPED_TASKS)
 def test_shipped_checkpoint_matches_its_card(task):
     from a3d_bench.methods import make_method
@@ -346,7 +342,7 @@ def test_shipped_checkpoint_matches_its_card(task):
     assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
     from a3d_bench import benchmark_version
 
-    # every shipped A3D is of its task's benchmark version (pick-up: retrained on pick-up 0.4 data)
+    # every shipped A3D is of its task's benchmark version (1.0 ships none until its training lands)
     assert card["benchmark_version"] == benchmark_version(task)
     model, ck = load_model(path, task=task)
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
@@ -396,30 +392,11 @@ def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_screw_dataset, 
                                               val_fraction=0.01), progress=False)
 
 
-def test_shipped_screw_checkpoint_beats_random():
-    """The shipped checkpoint's first attempts on 10 fixed seeds of the protocol's episodes (hidden
-    parameters drawn), against random. Not hidden=none: that fixes every thread right-handed, and the
-    operation-frame screw model's first attempt bets on the other hand (selection cells, base seed
-    1000: first attempts 85 % on left-hand threads, 30 % on right-hand; docs/results.md)."""
-    from a3d_bench.eval.protocol import run_episode
-    from a3d_bench.eval.runner import make_env
-    from a3d_bench.methods import make_method
-
-    env = make_env("screw", "train", {"max_attempts": 1})
-    try:
-        wins = {m: sum(run_episode(env, make_method(m, **kw), s).success for s in range(700, 710))
-                for m, kw in (("a3d", {}), ("random", {}))}
-    finally:
-        env.close()
-    assert wins["a3d"] >= wins["random"] + 2, wins
-
-
 def test_the_trained_model_acts_on_the_context(trained_screw_a3d, tiny_screw_dataset):
     """Two contexts whose displacements point opposite ways (the same failed support; the base pushed
     toward +x and turned one way vs toward -x and turned the other) move the context feature f_I of
     each network by more than 1 % of its size and change the scores of the same candidates (with
-    the raw start-frame m, f_I moved by ~1e-4 relative and no decision changed). The decisions of
-    the shipped checkpoint: test_shipped_checkpoint_decides_otherwise_after_a_failure."""
+    the raw start-frame m, f_I moved by ~1e-4 relative and no decision changed)."""
     import h5py
     import numpy as np
 
@@ -449,57 +426,3 @@ def test_the_trained_model_acts_on_the_context(trained_screw_a3d, tiny_screw_dat
     change = float((s_a - s_b).abs().mean())
     print(f"mean score change {change:.4f}")
     assert change > 1e-3, f"the candidates' scores barely depend on the context ({change:.2e})"
-
-
-def _shipped_screw_decisions(n_episodes: int = 6):
-    """Per real screw episode: the shipped checkpoint's (point index, direction) with no context,
-    after a failed support at the top point that moved the base +x (and turned it +z), and -x / -z."""
-    import numpy as np
-
-    from a3d_bench.eval.runner import make_env
-    from a3d_bench.methods import make_method
-    from a3d_bench.methods.base import ContextEntry
-    from a3d_bench.models.inputs import observation_inputs
-    from a3d_bench.tasks.support import make_action
-
-    model, _ = load_model(make_method("a3d").default_checkpoint("screw"), task="screw")
-    env = make_env("screw", "train")
-    out = []
-    try:
-        for seed in range(900, 900 + n_episodes):
-            obs, _ = env.reset(seed=seed)
-            base = obs.base_points
-            tried = make_action(base[int(np.argmax(base[:, 2])), :3].astype(float), np.array([0.0, 0.0, 1.0]))
-            contexts = {"none": []}
-            for name, sign in (("plus", 1.0), ("minus", -1.0)):
-                motion = sign * np.array([0.03, 0.0, 0.0, 0.0, 0.0, np.radians(8.0)])
-                contexts[name] = [ContextEntry(obs, tried, np.eye(4)[:3], 0.03, 8.0, "displaced", motion)]
-            picks = {}
-            for name, ctx in contexts.items():
-                d = model.decide(observation_inputs(obs, ctx, model.cfg), generator=torch.Generator().manual_seed(seed))
-                picks[name] = (int(d["point_idx"][0]), d["direction"][0])
-            out.append(picks)
-    finally:
-        env.close()
-    return out
-
-
-def _differ(a, b) -> bool:
-    return a[0] != b[0] or float(a[1] @ b[1]) < 0.999
-
-
-def test_shipped_checkpoint_decides_otherwise_after_a_failure():
-    """After a failed attempt that moved the base, the shipped screw checkpoint chooses another
-    support than with no context, in at least 4 of 6 real episodes (the v0.1 checkpoint, whose
-    context was the raw m: 0 of 64 decisions changed; probes/probe_a3d.py)."""
-    changed = sum(_differ(p["none"], p["plus"]) for p in _shipped_screw_decisions())
-    assert changed >= 4, f"the context changed the decision in only {changed} of 6 episodes"
-
-
-def test_shipped_checkpoints_decisions_follow_the_direction_of_the_displacement():
-    """Two contexts whose displacements point opposite ways (the base slid and turned one way or the
-    other) give different supports in at least 4 of 6 episodes: the shipped screw checkpoint reads
-    which way the base moved, not only that it moved (the v0.3 checkpoint without the motion field
-    gave the same support in 6 of 6; with it, trained on a3d-screw-train 3.1.0: 6 of 6 differ)."""
-    changed = sum(_differ(p["plus"], p["minus"]) for p in _shipped_screw_decisions())
-    assert changed >= 4, f"the decision followed the displacement's direction in only {changed} of 6 episodes"

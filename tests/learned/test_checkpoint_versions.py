@@ -1,34 +1,56 @@
-"""A checkpoint trained on another benchmark version of its task refuses to load (the pick-up
-checkpoints of benchmark 0.3 under pick-up 0.4), with the way out in the message; a task whose
-version did not change keeps its checkpoints."""
+"""A checkpoint trained on another benchmark version of its task refuses to load, by name and with
+the way out in the message (benchmark 1.0: every 0.x checkpoint); one of this version loads. The
+checkpoints are written here from freshly initialised networks with the records a training run
+writes (what is tested is the version rule, not what a network learned)."""
 from __future__ import annotations
-
-from pathlib import Path
 
 import pytest
 import torch
 
-from a3d_bench.models.checkpoint import CheckpointError, load_dp3, load_model
+from a3d_bench import benchmark_version
+from a3d_bench.data.schema import SCHEMA_VERSION
+from a3d_bench.models.networks import A3DModel
+from a3d_bench.models.checkpoint import DP3_KIND, CheckpointError, load_dp3, load_model, save_checkpoint
+from a3d_bench.models.config import A3DConfig
+from a3d_bench.models.dp3 import DP3Config, DP3Policy
+from a3d_bench.parts.catalog import Catalog
+from sizes import SMALL_A3D
 
-CKPT = Path(__file__).resolve().parents[2] / "assets" / "checkpoints"
+
+def _a3d_checkpoint(path, task: str, version: str):
+    cat = Catalog.load()
+    cfg = A3DConfig.from_dict({**SMALL_A3D, "task": task})
+    ds = {"name": f"a3d-{task}-train", "version": "1.0.0", "schema_version": SCHEMA_VERSION,
+          "benchmark_version": version, "catalog_version": cat.catalog_version,
+          "catalog_digest": cat.task_digest(task)}
+    save_checkpoint(path, {"model_config": cfg.to_dict(), "model": A3DModel(cfg).state_dict(), "dataset": ds})
+    return path
 
 
-def test_a_pickup_checkpoint_of_benchmark_03_refuses_and_says_how_to_go_on(tmp_path):
-    with pytest.raises(CheckpointError, match=r"trained on pickup data of benchmark version 0\.3, and pickup is "
-                                              r"benchmark 0\.4 now.*retrain.*allow_other_benchmark=true"):
-        load_model(CKPT / "world-frame" / "a3d-pickup.pt", "pickup")
-    model, meta = load_model(CKPT / "world-frame" / "a3d-pickup.pt", "pickup", allow_other_benchmark=True)
+def _dp3_checkpoint(path, task: str, version: str):
+    cfg = DP3Config(task)
+    ds = {"name": f"a3d-{task}-train", "version": "1.0.0", "schema_version": SCHEMA_VERSION,
+          "benchmark_version": version}
+    save_checkpoint(path, {"kind": DP3_KIND, "model_config": cfg.to_dict(), "model": DP3Policy(cfg).state_dict(),
+                           "dataset": ds, "benchmark_version": version})
+    return path
+
+
+@pytest.mark.parametrize("old", ["0.3", "0.4"])
+def test_a_checkpoint_of_benchmark_0x_refuses_and_says_how_to_go_on(tmp_path, old):
+    torch.manual_seed(0)
+    path = _a3d_checkpoint(tmp_path / "a3d.pt", "pickup", old)
+    with pytest.raises(CheckpointError, match=rf"trained on pickup data of benchmark version {old}, and pickup is "
+                                              rf"benchmark 1\.0 now.*retrain.*allow_other_benchmark=true"):
+        load_model(path, "pickup")
+    _, meta = load_model(path, "pickup", allow_other_benchmark=True)  # run anyway: not a benchmark number
     assert meta["model_config"]["task"] == "pickup"
-    # DP3 pick-up is retrained on pick-up 0.4 and loads; the same weights stamped 0.3 refuse
-    _, ck = load_dp3(CKPT / "dp3-pickup.pt", "pickup")
-    assert ck["benchmark_version"] == "0.4"
-    old = {**ck, "benchmark_version": "0.3", "dataset": {**ck["dataset"], "benchmark_version": "0.3"}}
-    torch.save(old, tmp_path / "dp3-pickup-0.3.pt")
-    with pytest.raises(CheckpointError, match=r"pickup is benchmark 0\.4 now.*retrain"):
-        load_dp3(tmp_path / "dp3-pickup-0.3.pt", "pickup")
+    with pytest.raises(CheckpointError, match=rf"benchmark version {old}, and screw is benchmark 1\.0 now.*retrain"):
+        load_dp3(_dp3_checkpoint(tmp_path / "dp3.pt", "screw", old), "screw")
 
 
-@pytest.mark.parametrize("task", ["screw", "push", "pull"])
-def test_the_other_tasks_checkpoints_still_load(task):
-    load_model(CKPT / f"a3d-{task}.pt", task)
-    load_dp3(CKPT / f"dp3-{task}.pt", task)
+@pytest.mark.parametrize("task", ["screw", "push", "pull", "pickup"])
+def test_a_checkpoint_of_this_benchmark_loads(tmp_path, task):
+    assert benchmark_version(task) == "1.0"
+    load_model(_a3d_checkpoint(tmp_path / "a3d.pt", task, "1.0"), task)
+    load_dp3(_dp3_checkpoint(tmp_path / "dp3.pt", task, "1.0"), task)

@@ -8,13 +8,14 @@ import os
 import signal
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
 from a3d_bench.workflows.generate import GenerateConfig, generate
-from a3d_bench.models.dp3 import PRE_OPERATION_FRAME, DP3Config, DP3ConfigError, DP3Policy, PointNetEncoderXYZ
+from a3d_bench.models.dp3 import DP3Config, DP3ConfigError, DP3Policy, PointNetEncoderXYZ
 from a3d_bench.models.checkpoint import CheckpointError
 from a3d_bench.models.checkpoint import load_dp3
 from a3d_bench.training.dp3_train import DP3TrainConfig, load_examples, train_dp3
@@ -142,21 +143,21 @@ def test_dp3_method_supports_on_the_base_part(trained_push_dp3, tmp_path):
         make_method("dp3", checkpoint=str(tmp_path / "missing.pt")).bind("pickup")
 
 
-def test_shipped_dp3_checkpoints_match_their_cards():
+SHIPPED_DP3 = sorted((Path(__file__).parents[2] / "assets" / "checkpoints").glob("dp3-*.pt"))
+
+
+@pytest.mark.parametrize("pt", SHIPPED_DP3, ids=[p.stem for p in SHIPPED_DP3])
+def test_shipped_dp3_checkpoints_match_their_cards(pt):
+    """Every shipped DP3 matches its card (benchmark 1.0 ships none until its training lands)."""
     import hashlib
     import json
 
     from a3d_bench import benchmark_version
-    from a3d_bench.methods.a3d import CHECKPOINT_DIR
 
-    shipped = sorted(CHECKPOINT_DIR.glob("dp3-*.pt"))
-    assert shipped, "no DP3 checkpoint shipped"
-    for pt in shipped:
-        card = json.loads(pt.with_suffix(".json").read_text())
-        assert card["sha256"] == hashlib.sha256(pt.read_bytes()).hexdigest() and pt.stat().st_size < 20e6
-        model, ck = load_dp3(pt, card["task"])
-        assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
-        assert ck["benchmark_version"] == card["benchmark_version"] == benchmark_version(card["task"])
-        assert ck["model_config"] == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
-        # a card from before the operation frame names no frame: the checkpoint loads in the world's axes
-        assert model.cfg == DP3Config.from_dict({**PRE_OPERATION_FRAME, **card["model_config"]})
+    card = json.loads(pt.with_suffix(".json").read_text())
+    assert card["sha256"] == hashlib.sha256(pt.read_bytes()).hexdigest() and pt.stat().st_size < 20e6
+    model, ck = load_dp3(pt, card["task"])
+    assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]
+    assert ck["benchmark_version"] == card["benchmark_version"] == benchmark_version(card["task"])
+    assert ck["model_config"] == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
+    assert model.cfg == DP3Config.from_dict(card["model_config"])

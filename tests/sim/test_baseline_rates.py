@@ -1,6 +1,7 @@
 """Measured baseline rates on real physics: a small version in the default run (6 seeds per task,
 train split), the larger one (20 seeds per task x split) under `make test-slow`. The 100-episode
-numbers are in docs/results.md; these pin the claims the benchmark is built on:
+numbers are in docs/results.md (the slow one on train and validation: no method runs on the locked test tier
+here); these pin the claims the benchmark is built on:
 - nothing holds the base by itself: `none` fails (displaced) in every task;
 - benchmark v0.3 hides the dynamics: the static heuristic is right on some draws and wrong on
   others (neither always succeeding nor always failing), so there is room to adapt.
@@ -34,7 +35,7 @@ def test_none_fails_and_the_heuristic_is_sometimes_right(task):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("task", sorted(TASKS))
-@pytest.mark.parametrize("split", ["train", "test"])
+@pytest.mark.parametrize("split", ["train", "validation"])  # never the locked test tier
 def test_rates_on_20_seeds(task, split):
     rates = _rates(task, split, range(500, 520))
     assert rates["none"][0] <= 0.1, rates["none"]

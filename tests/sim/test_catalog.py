@@ -1,4 +1,5 @@
-"""The part catalog: counts, splits, determinism, hash verification and input validation."""
+"""The part catalog: counts, tiers, determinism, hash verification and input validation (the default
+catalog 2.0.0; catalog 1.1.0, benchmark 0.3/0.4's, where a test is about its history)."""
 from __future__ import annotations
 
 import json
@@ -9,17 +10,27 @@ from typer.testing import CliRunner
 
 from a3d_bench.cli import app
 from a3d_bench.digest import sha256_file
-from a3d_bench.parts.catalog import SPLITS, Catalog, build_catalog
+from a3d_bench.parts.catalog import PUBLISHED_ROOTS, SPLITS, Catalog, build_catalog
 from a3d_bench.parts.furniture import furniture_types, get_furniture_type
 from a3d_bench.parts.spec import CatalogError
+
+
+@pytest.fixture(scope="module")
+def catalog_1_1() -> Catalog:
+    return Catalog.load(PUBLISHED_ROOTS["1.1.0"])
+
+
+def test_the_default_is_catalog_2(catalog):
+    assert catalog.catalog_version == "2.0.0" and catalog.variant_seed == 0
 
 
 def test_counts_and_roles(catalog):
     assert len(catalog.parts) >= 50
     assert len(catalog.furniture_types()) >= 8
     for need in ("desk", "square_table", "round_table", "stool", "chair", "lamp", "drawer", "cabinet",
-                 "dresser", "wardrobe", "peg_block", "basket", "bucket", "box", "cask"):
+                 "dresser", "wardrobe", "peg_block", "basket", "bucket", "crate", "bench", "corner_cabinet", "pan"):
         assert need in catalog.furniture_types()
+    assert not {"box", "cask"} & set(catalog.furniture_types())  # solid bodies no hand can pinch
     roles = {p.role for p in catalog.parts.values()}
     assert roles == {"base", "operated"}
     for a in catalog.assemblies.values():
@@ -40,14 +51,16 @@ def test_every_task_has_train_and_test_and_splits_are_disjoint(catalog):
 
 
 def test_every_task_has_enough_train_variants_and_unseen_test_types(catalog):
-    """Catalog 1.1: >= 15 training assemblies per task, >= 3 unseen test types of >= 3 assemblies each."""
+    """Catalog 2.0: >= 15 training assemblies per task; validation >= 15 over >= 2 unseen types; test
+    >= 30 over >= 3 types unseen in training and validation (issue 54 item 1)."""
     for task in SPLITS:
         train = catalog.split_assemblies(task, "train")
         assert len(train) >= 15, (task, len(train))
-        per_type = {}
-        for a in catalog.split_assemblies(task, "test"):
-            per_type[a.furniture_type] = per_type.get(a.furniture_type, 0) + 1
-        assert sum(n >= 3 for n in per_type.values()) >= 3, (task, per_type)
+        val, test = catalog.split_assemblies(task, "validation"), catalog.split_assemblies(task, "test")
+        val_types, test_types = {a.furniture_type for a in val}, {a.furniture_type for a in test}
+        assert len(val) >= 15 and len(val_types) >= 2, (task, len(val), val_types)
+        assert len(test) >= 30 and len(test_types) >= 3, (task, len(test), test_types)
+        assert not val_types & test_types and not {a.furniture_type for a in train} & (val_types | test_types)
 
 
 def test_training_variants_differ_in_shape_not_only_name(catalog):
@@ -59,20 +72,22 @@ def test_training_variants_differ_in_shape_not_only_name(catalog):
                         for q in catalog.part(pid).primitives) for a in asms}
         assert len(shapes) == len(asms) >= 15, ftype
     assert len({len(catalog.part(a.base_part).primitives) for a in catalog.assemblies.values()
-                if a.furniture_type == "basket"}) >= 4  # rims and 0-3 dividers
+                if a.furniture_type == "basket"}) >= 3  # rims and dividers
 
 
-def test_task_digest_tracks_task_content_only(catalog, built_catalog):
-    """Catalog 1.1.0 left screw as in 1.0.0 (same digest) and changed the others; a geometry change
-    to one push part changes push's digest and not screw's."""
+def test_task_digest_tracks_task_content_only(catalog, catalog_1_1, built_catalog):
+    """Catalog 1.1.0 left screw as in 1.0.0 (same digest) and changed the others; 2.0.0 changed all
+    four; a geometry change to one push part changes push's digest and not screw's."""
     from a3d_bench.parts.catalog import CATALOG_HISTORY
 
-    assert catalog.task_digest("screw") == CATALOG_HISTORY["1.0.0"]["screw"]
+    assert catalog_1_1.task_digest("screw") == CATALOG_HISTORY["1.0.0"]["screw"]
     for task in ("push", "pull", "pickup"):
-        assert catalog.task_digest(task) != CATALOG_HISTORY["1.0.0"][task]
+        assert catalog_1_1.task_digest(task) != CATALOG_HISTORY["1.0.0"][task]
+    for task in SPLITS:
+        assert catalog.task_digest(task) != catalog_1_1.task_digest(task)
     path = built_catalog.root / "catalog.json"
     doc = json.loads(path.read_text())
-    part = next(p for p in doc["parts"] if p["id"] == "drawer-std-centre-body")
+    part = next(p for p in doc["parts"] if p["id"] == "drawer-v00-body")
     part["primitives"][0]["size"][0] += 0.001
     path.write_text(json.dumps(doc))
     changed = Catalog.load(built_catalog.root)
@@ -80,14 +95,16 @@ def test_task_digest_tracks_task_content_only(catalog, built_catalog):
     assert changed.task_digest("screw") == catalog.task_digest("screw")
 
 
-def test_records_of_another_catalog_are_refused(catalog):
+def test_records_of_another_catalog_are_refused(catalog, catalog_1_1):
     from a3d_bench.parts.catalog import CatalogMismatch
 
-    catalog.check_record("screw", "1.0.0", None, "dataset x")  # same screw content: accepted
+    catalog_1_1.check_record("screw", "1.0.0", None, "dataset x")  # same screw content: accepted
     catalog.check_record("push", catalog.catalog_version, catalog.task_digest("push"), "dataset x")
     with pytest.raises(CatalogMismatch, match=r"dataset x was made on catalog 1.0.0 whose push furniture differs "
                                               r"from this catalog 1.1.0"):
-        catalog.check_record("push", "1.0.0", None, "dataset x")
+        catalog_1_1.check_record("push", "1.0.0", None, "dataset x")
+    with pytest.raises(CatalogMismatch, match=r"catalog 1.1.0 .*this catalog 2.0.0"):
+        catalog.check_record("screw", "1.1.0", catalog_1_1.task_digest("screw"), "dataset x")
     with pytest.raises(CatalogMismatch, match="records catalog '0.9' and no digest"):
         catalog.check_record("pull", "0.9", None, "run y")
 
@@ -119,16 +136,16 @@ def test_build_twice_identical_hashes(tmp_path):
 
 
 def test_verify_names_changed_file(built_catalog):
-    target = built_catalog.root / "meshes" / "desk-triangle-top.obj"
+    target = built_catalog.root / "meshes" / "desk-v03-top.obj"
     target.write_bytes(target.read_bytes() + b"# tampered\n")
     problems = built_catalog.verify()
-    assert len(problems) == 1 and "meshes/desk-triangle-top.obj" in problems[0]
+    assert len(problems) == 1 and "meshes/desk-v03-top.obj" in problems[0]
     res = CliRunner().invoke(app, ["assets", "verify", "--root", str(built_catalog.root)])
-    assert res.exit_code == 1 and "desk-triangle-top.obj" in res.output
+    assert res.exit_code == 1 and "desk-v03-top.obj" in res.output
 
 
 def test_unknown_part_lists_valid(catalog):
-    with pytest.raises(CatalogError, match="unknown part id 'desk-nope'.*desk-hexagon-top"):
+    with pytest.raises(CatalogError, match="unknown part id 'desk-nope'.*desk-v00-top"):
         catalog.part("desk-nope")
     res = CliRunner().invoke(app, ["assets", "show", "desk-nope"])
     assert res.exit_code == 2 and "valid:" in res.output

@@ -1,6 +1,8 @@
-"""Catalog 1.1's new furniture in its tasks on real physics (CPU), one test per new type and for the
-new training variants: without support the base moves; the heuristic (a good geometric support)
-succeeds on at least one of a few episodes."""
+"""Catalog 2.0's furniture in its tasks on real physics (CPU), one test per type of the train and
+validation tiers that a method runs on here (the test tier's types are checked from geometry only,
+tests/sim/test_catalog_tiers.py: no method runs on the locked tier outside a final run): without
+support the base moves; the heuristic (a good geometric support) succeeds on at least one of a few
+episodes."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,14 +14,14 @@ from a3d_bench.eval.runner import make_env
 from a3d_bench.methods import make_method
 
 NEW = [  # (task, split, furniture type, assemblies or None for all of the type)
-    ("push", "test", "dresser", ["dresser-three-s2", "dresser-four-narrow-s0"]),
-    ("push", "test", "wardrobe", None),
-    ("pull", "test", "dresser", ["dresser-two-s1", "dresser-three-s0"]),
-    ("pull", "test", "wardrobe", None),
-    ("pull", "test", "peg_block", None),
-    ("push", "train", "drawer", ["drawer-deep-left", "drawer-thin-left", "drawer-square-high"]),
-    ("pull", "train", "drawer", ["drawer-narrow-high", "drawer-long-travel", "drawer-short-right"]),
-    ("pickup", "train", "basket", ["basket-split-three", "basket-organiser", "basket-tall-narrow"]),
+    ("push", "validation", "dresser", ["dresser-v00-s2", "dresser-v01-s0"]),
+    ("push", "validation", "wardrobe", None),
+    ("pull", "validation", "nightstand", None),
+    ("pull", "validation", "peg_block", None),
+    ("push", "train", "drawer", ["drawer-v00", "drawer-v05", "drawer-v10"]),
+    ("pull", "train", "drawer", ["drawer-v01", "drawer-v07", "drawer-v13"]),
+    ("pickup", "train", "basket", ["basket-v00", "basket-v05", "basket-v10"]),
+    ("pickup", "validation", "crate", ["crate-v00", "crate-v03", "crate-v06"]),
 ]
 
 
@@ -46,7 +48,7 @@ def test_contact_sheet_tiles_show_their_part_alone(catalog, tmp_path):
     same image as the part rendered as the only part in the scene; tiles are not blank."""
     from a3d_bench.envs.contact_sheet import contact_sheet, render_parts
 
-    ids = ["drawer-std-centre-body", "basket-organiser-body", "wardrobe-tall-frame"]
+    ids = ["drawer-v00-body", "basket-v00-body", "wardrobe-v00-frame"]
     among = render_parts(catalog, ids, size=64)
     alone = render_parts(catalog, ids[:1], size=64)[0]
     assert np.abs(among[0].astype(int) - alone.astype(int)).max() <= 2

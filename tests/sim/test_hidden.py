@@ -16,7 +16,7 @@ from a3d_bench.tasks.hidden import draw_hidden
 
 @pytest.mark.parametrize("task", sorted(TASKS))
 def test_the_current_ids_pass_the_gymnasium_checker(task):
-    assert TASKS[task].endswith("-v3" if task == "pickup" else "-v2")  # pick-up: benchmark 0.4
+    assert TASKS[task].endswith("-v4")  # benchmark 1.0: one suffix for the four tasks
     from a3d_bench.envs import A3DGymWrapper
 
     env = make_env(task, "train", {"max_attempts": 1})
@@ -155,7 +155,7 @@ def test_thread_hand_turns_an_unsupported_base_the_other_way():
 
 
 def test_rail_asymmetry_turns_a_supported_drawer_toward_its_side():
-    env = make_env("push", "train", assemblies=["drawer-std-centre"])
+    env = make_env("push", "train", assemblies=["drawer-v00"])
     try:
         u = env.unwrapped
         yaw = {}
@@ -190,7 +190,7 @@ def test_the_supports_side_against_the_rail_asymmetry_decides():
     """One rail binding (asymmetry +-0.8): a block on one side of the face holds the base, the same
     block on the other side lets it turn past the threshold, and flipping the asymmetry flips which
     side holds. A static rule cannot know the side; only interaction reveals it."""
-    env = make_env("push", "train", assemblies=["drawer-thick-centre"])
+    env = make_env("push", "train", assemblies=["drawer-v05"])
     try:
         u = env.unwrapped
         outcome = {}

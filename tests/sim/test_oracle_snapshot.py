@@ -30,7 +30,7 @@ def _same_attempt(a, b) -> None:
 
 
 def test_restore_undoes_an_attempt_that_moved_the_base():
-    env = make_env("push", "train", assemblies=["drawer-std-centre"])
+    env = make_env("push", "train", assemblies=["drawer-v00"])
     try:
         u = env.unwrapped
         obs, _ = env.reset(seed=2)

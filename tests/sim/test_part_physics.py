@@ -19,13 +19,13 @@ def test_parts_come_to_rest(catalog, ftype):
 
 
 def test_parametrisation_covers_catalog(catalog):
-    """The drop test runs on the 15 types of catalog 1.1 (a type added without parts would fail here)."""
-    assert set(TYPES) == {"basket", "box", "bucket", "cabinet", "cask", "chair", "desk", "drawer", "dresser",
-                          "lamp", "peg_block", "round_table", "square_table", "stool", "wardrobe"}
+    """The drop test runs on the 27 types of catalog 2.0 (a type added without parts would fail here)."""
+    tiers = {t for split in catalog.splits.values() for types in split.values() for t in types}
+    assert set(TYPES) == tiers and len(TYPES) == 27
 
 
 def test_a_dropped_part_really_falls(catalog):
     """The settle measurement is not vacuous: a part released 5 cm up moves ~5 cm."""
-    dt, _ = settle(["box-cube-body"], catalog, settle_s=0.0, measure_s=1.0, drop_height=0.05)["box-cube-body"]
+    dt, _ = settle(["crate-v00-body"], catalog, settle_s=0.0, measure_s=1.0, drop_height=0.05)["crate-v00-body"]
     assert 0.045 < dt < 0.055
 

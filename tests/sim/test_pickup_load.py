@@ -1,4 +1,5 @@
-"""Pick-up's hidden load (benchmark 0.4): where the load sits decides where the support must grasp,
+"""Pick-up's hidden load (benchmark 1.0, the Franka Hand): where the load sits decides where the
+support must grasp,
 and a failed lift shows which side it is on (issue 38). Real physics on one basket with the load
 set by hand: off the centre line (tool grasp -> object centre) on one side, then the other."""
 from __future__ import annotations
@@ -11,7 +12,7 @@ from a3d_bench.geometry import tilt_direction
 from a3d_bench.methods.base import protocol_action
 from a3d_bench.methods.heuristic import UP
 
-ASSEMBLY, SEED, LOAD = "basket-square", 5, 2.0  # LOAD: kg, within the prior (defaults.LOAD_MASS)
+ASSEMBLY, SEED, LOAD = "basket-v08", 5, 2.0  # LOAD: kg, within the prior (defaults.LOAD_MASS)
 
 
 def _rim_point(obs, target_xy) -> np.ndarray:

@@ -99,14 +99,23 @@ def test_the_validator_checks_labels_against_their_rows(tiny, tmp_path):
 def test_a3ds_context_reaches_the_model_through_the_method():
     """Rule: `a3d` conditions its decision on the episode's failed attempts when called as the
     evaluation loop calls it, and `a3d-no-adapt` does not (mutation: A3DSupport.act passing an empty
-    context, which would turn A3D into its own w/o Adaptation ablation)."""
-    from a3d_bench.eval.runner import make_env
-    from a3d_bench.methods import ContextEntry, make_method
+    context, which would turn A3D into its own w/o Adaptation ablation). The network is a freshly
+    initialised small one (what is tested is the path of the context, not what a network learned)."""
+    import torch
 
+    from a3d_bench.eval.runner import make_env
+    from a3d_bench.methods import ContextEntry
+    from a3d_bench.methods.a3d import A3DNoAdapt, A3DSupport
+    from a3d_bench.models.config import A3DConfig
+    from a3d_bench.models.networks import A3DModel
+    from sizes import SMALL_A3D
+
+    torch.manual_seed(0)
+    model = A3DModel(A3DConfig.from_dict({**SMALL_A3D, "task": "screw"})).eval()
     env = make_env("screw", "train", {"max_attempts": 2})
     try:
         obs, _ = env.reset(seed=7)
-        a3d, blind = make_method("a3d"), make_method("a3d-no-adapt")
+        a3d, blind = A3DSupport.from_model(model), A3DNoAdapt.from_model(model)
         a3d.reset(7)
         first = a3d.act(obs, []).action
         _, _, _, _, info = env.step(first)

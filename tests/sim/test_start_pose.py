@@ -24,6 +24,18 @@ def _probe(name: str):
     return module
 
 
+def untrained_model(task: str):
+    """A freshly initialised small A3D network (what is tested is how A3D ranks, not what it learned)."""
+    import torch
+
+    from a3d_bench.models.networks import A3DModel
+    from a3d_bench.models.config import A3DConfig
+    from sizes import SMALL_A3D
+
+    torch.manual_seed(0)
+    return A3DModel(A3DConfig.from_dict({**SMALL_A3D, "task": task})).eval()
+
+
 def finger_positions(u) -> dict[str, np.ndarray]:
     links = {l.name: l for l in u.support.robot.get_links()}
     return {n: np.asarray(links[n]._objs[0].entity.pose.p) for n in ("panda_leftfinger", "panda_rightfinger")}
@@ -84,28 +96,59 @@ def test_start_pose_check_agrees_with_the_executor(task):
     assert r["refused_caught"] >= 0.8 * r["refused"], r
 
 
-def test_a3d_start_check_picks_only_startable_supports():
-    """With the check the pick-up A3D's choices are never refused for their start pose;
-    without it some are (the unseen containers, where the learned pick collides most)."""
-    env = make_env("pickup", "test")
-    u = env.unwrapped
-    refused = {True: 0, False: 0}
-    for seed in range(1004, 1009):  # 1006 and 1007: the unchecked first choice collides (measured)
-        obs, _ = env.reset(seed=seed)
-        for check in (True, False):
-            # the pick-up 0.3 checkpoint (world frame) on pick-up 0.4 scenes: their first observations
-            # are the same (the hidden load acts after the parts settle), and this tests the check, not a result
-            m = make_method("a3d-world-frame", start_check=check, allow_other_benchmark=True)
-            m.reset(seed)
-            refused[check] += bool(u.start_pose_refusal(m.act(obs, []).action))
+RULE_METHODS = ("random", "side", "face", "heuristic", "heuristic-adaptive")
+
+
+@pytest.fixture(scope="module")
+def push_env():
+    env = make_env("push", "train")
+    yield env
     env.close()
-    assert refused[True] == 0
-    assert refused[False] >= 1, refused
+
+
+def test_every_proposing_method_follows_the_start_pose_rule(push_env):
+    """The start-pose rule (methods/start_pose.py), one for all: with the check every method's
+    supports start clear of the scene (the executor refuses none on 3 episodes x 4 decisions);
+    without it random and the face sampler lose some to `collision` (measured: 2 of 12 each)."""
+    from a3d_bench.methods.start_pose import clear_start
+
+    u = push_env.unwrapped
+    refused = {}
+    for name in RULE_METHODS:
+        for check in (True, False):
+            n = 0
+            for seed in range(3):
+                obs, _ = push_env.reset(seed=seed)
+                m = make_method(name, start_check=check)
+                m.reset(seed)
+                for _ in range(4):
+                    a = m.act(obs, []).action
+                    n += bool(u.start_pose_refusal(a))
+                    if check:
+                        assert clear_start(obs, a.point[None], a.rotation[None])[0], (name, seed)
+            refused[(name, check)] = n
+    assert all(refused[(n, True)] == 0 for n in RULE_METHODS), refused
+    assert refused[("random", False)] >= 1 and refused[("face", False)] >= 1, refused
+
+
+def test_with_the_check_off_the_first_candidate_is_executed(push_env):
+    """`start_check=False` is the method's first draw: the same support the checked method offers
+    first (random's first of its draws), so the check only ever skips candidates."""
+    from a3d_bench.methods.start_pose import START_CANDIDATES
+
+    obs, _ = push_env.reset(seed=1)
+    off = make_method("random", start_check=False)
+    on = make_method("random")
+    off.reset(1), on.reset(1)
+    first = off.act(obs, []).action
+    drawn = [on.draw(obs) for _ in range(START_CANDIDATES)]
+    np.testing.assert_allclose(drawn[0].point, first.point)
+    np.testing.assert_allclose(drawn[0].rotation, first.rotation)
 
 
 def test_a3d_ranks_its_candidates_by_the_candidate_scores_hook():
     """A3DSupport.act chooses by `candidate_scores` (the hook the decision-rule probe overrides):
-    ranking by the negated critic picks the critic's worst candidate, not the shipped choice."""
+    ranking by the negated critic picks the critic's worst candidate, not its best."""
     from a3d_bench.methods.a3d import A3DSupport
     from a3d_bench.models.inputs import to_world_points
 
@@ -117,7 +160,7 @@ def test_a3d_ranks_its_candidates_by_the_candidate_scores_hook():
     env = make_env("push", "train")
     obs, _ = env.reset(seed=1000)
     env.close()
-    best, worst = A3DSupport(start_check=False), Worst(start_check=False)
+    best, worst = (cls.from_model(untrained_model("push"), start_check=False) for cls in (A3DSupport, Worst))
     for m in (best, worst):
         m.reset(1000)
     a_best, a_worst = best.act(obs, []).action, worst.act(obs, []).action

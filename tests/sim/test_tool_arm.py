@@ -186,7 +186,7 @@ def test_mount_falls_back_to_the_next_candidate():
     finally:
         env.close()
     for seed in range(4):  # the cabinets' first candidate fails
-        test_env = make_env("push", "test")
+        test_env = make_env("push", "validation")
         try:
             _, info = test_env.reset(seed=seed)
             assert info["tool_mounted"]

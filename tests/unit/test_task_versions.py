@@ -1,5 +1,6 @@
-"""Rules: each task's benchmark version, the pick-up load prior of benchmark 0.4, and a checkpoint
-trained on another version of its task refusing to load (docs/design.md, "Versions per task")."""
+"""Rules: each task's benchmark version (benchmark 1.0: one for all four), the pick-up load prior,
+and a checkpoint trained on another version of its task refusing to load (docs/design.md,
+"Versions per task")."""
 from __future__ import annotations
 
 import numpy as np
@@ -15,10 +16,15 @@ def test_each_task_has_a_version_and_its_env_id_says_which():
     assert set(TASK_VERSIONS) == set(TASKS)
     assert BENCHMARK_VERSION == max(TASK_VERSIONS.values(), key=lambda v: tuple(map(int, v.split("."))))
     assert benchmark_version() == BENCHMARK_VERSION
-    # ManiSkill's convention: a task whose semantics change gets a new env id version
-    suffix = {"0.3": "-v2", "0.4": "-v3"}
+    # ManiSkill's convention: a task whose semantics change gets a new env id version; benchmark 1.0
+    # bumped the four together to one suffix that none of them had used
+    from a3d_bench.tasks.registration import RETIRED_IDS
+
+    assert BENCHMARK_VERSION == "1.0" and set(TASK_VERSIONS.values()) == {"1.0"}
     for task, env_id in TASKS.items():
-        assert env_id.endswith(suffix[benchmark_version(task)]), (task, env_id)
+        assert env_id.endswith("-v4"), (task, env_id)
+        assert not any(old.split("-v")[0] == env_id.split("-v")[0] and old.endswith("-v4") for old in RETIRED_IDS)
+    assert {i.split("-v")[0] for i in RETIRED_IDS} == {i.split("-v")[0] for i in TASKS.values()}
     with pytest.raises(KeyError, match="unknown task 'lift'; valid: screw, push, pull, pickup"):
         benchmark_version("lift")
 
@@ -31,6 +37,7 @@ def test_every_pickup_episode_carries_a_load_and_none_is_the_empty_object():
     assert off.min() >= LOAD_OFFSET[0] > 0 and off.max() <= LOAD_OFFSET[1]
     assert mass.min() >= LOAD_MASS[0] > 0 and mass.max() <= LOAD_MASS[1]
     assert off.max() - off.min() > 0.5 and mass.max() - mass.min() > 1.0  # the whole range is drawn
+    assert LOAD_MASS == (1.5, 3.5)  # benchmark 1.0: the heaviest lifted total stays within 2 x 3 kg
     assert "mass_scale" not in draws[0]  # the load is the mass: the empty object's is the catalog's
     empty = draw_hidden(prior, 7, "none")
     assert empty["load_mass"] == 0.0 and empty["load_offset"] == 0.0
