@@ -14,6 +14,13 @@ from .hidden import BASE_HIDDEN, HiddenParam
 PICKUP_FINGERS_OPEN = 0.04  # m: the support approaches a rim with open fingers and closes them on it
 LOAD_MASS = (1.5, 3.5)      # kg: pick-up's hidden load (benchmark 1.0; 0.4: 2-4 kg with the spring hand)
 LOAD_OFFSET = (0.3, 0.9)    # where it sits, as a fraction of the object's half-extent
+# screw's thread friction torque / the catalog's (as benchmark 0.3; the calibration of 1.0 measured
+# 0.35-0.8 as the lower end with both hands: docs/results.md, "Screw's floor and the static rule")
+TORQUE_SCALE = (0.5, 1.8)
+# the thread torque is at least this x the episode's table-friction torque (friction_scale x
+# mass_scale x the catalog's, which is a third of the catalog's thread torque): an unsupported base
+# always spins (0.3 drew low torque with high friction and mass, and `none` held 1 episode in 300)
+UNSUPPORTED_SPIN = 1.5
 
 
 @dataclass(frozen=True)
@@ -37,7 +44,7 @@ TASK_DEFAULTS: dict[str, TaskDefaults] = {
     "screw": TaskDefaults(TaskConfig(support_preload=8.0), (
         HiddenParam("thread_hand", 1.0, choices=(1.0, -1.0),
                     doc="+1 right-hand (tighten clockwise seen from above), -1 left-hand"),
-        HiddenParam("torque_scale", 1.0, 0.5, 1.8, doc="thread friction torque / the catalog's"),
+        HiddenParam("torque_scale", 1.0, TORQUE_SCALE[0], TORQUE_SCALE[1], doc="thread friction torque / the catalog's"),
     ) + BASE_HIDDEN),
     "push": TaskDefaults(RAIL_CONFIG, RAIL_PRIOR),
     "pull": TaskDefaults(RAIL_CONFIG, RAIL_PRIOR),

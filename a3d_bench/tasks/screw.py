@@ -1,4 +1,4 @@
-"""`A3D-Screw-v2`: the tool turns a leg (or bulb) in its hole; thread friction drags the base round.
+"""`A3D-Screw-v4`: the tool turns a leg (or bulb) in its hole; thread friction drags the base round.
 
 Task description: the operated part is kinematic (held by the tool) and turns about the screw
 axis at `op_speed` deg/s in the direction that tightens its thread. A D6 joint pins the base to
@@ -6,11 +6,12 @@ the axis; the twist has a velocity drive with force limit = thread torque, a sli
 unsupported base spins with the leg; a support must hold the base so the leg turns in the hole.
 
 Randomizations: visible: the assembly (desk/table/stool/... and hole), the base's yaw and position.
-Hidden (benchmark v0.3, drawn per episode, never observed; docs/protocol.md):
+Hidden (benchmark 1.0, drawn per episode, never observed; docs/protocol.md):
   thread_hand     +1 right-hand thread (tightening turns the leg clockwise seen from above) or -1
                   left-hand; the base is dragged the same way, so a hand that blocks the base from
                   the side holds only for one of the two;
-  torque_scale    the thread friction torque relative to the catalog's;
+  torque_scale    the thread friction torque relative to the catalog's (and never below 1.5 x the
+                  episode's table-friction torque: an unsupported base always spins);
   mass_scale      the base's mass (and inertia);
   friction_scale  the base's and the table's friction.
 
@@ -28,7 +29,10 @@ from ..sim.tool_arm import approach_pose
 from .base_env import A3DSupportEnv, Assembly
 from .registration import register_task
 from .coupling import screw_joint, set_kinematic_target, set_twist_friction
-from .defaults import TASK_DEFAULTS
+from .defaults import TASK_DEFAULTS, UNSUPPORTED_SPIN
+
+# the catalog's thread torque is 3 x the base's nominal table-friction torque (parts/furniture/)
+THREAD_OVER_TABLE = 3.0
 
 GRASP_BELOW_TOP = 0.02  # m: the tool hand holds the leg this far below its free end
 
@@ -47,9 +51,13 @@ class ScrewEnv(A3DSupportEnv):
                            c.strength * self.cfg.strength_scale, 1.0 / self.cfg.sim_freq)
 
     def _apply_task_hidden(self, hidden: dict) -> None:
+        """The thread torque: the catalog's x torque_scale, and at least UNSUPPORTED_SPIN x this
+        episode's table-friction torque (the catalog's / THREAD_OVER_TABLE, x friction_scale x
+        mass_scale), so that nothing holds an unsupported base."""
         c = self.active.spec.coupling
-        set_twist_friction(self.active.joint, c.strength * self.cfg.strength_scale * hidden["torque_scale"],
-                           1.0 / self.cfg.sim_freq)
+        table = hidden.get("friction_scale", 1.0) * hidden.get("mass_scale", 1.0) / THREAD_OVER_TABLE
+        scale = max(hidden["torque_scale"], UNSUPPORTED_SPIN * table)
+        set_twist_friction(self.active.joint, c.strength * self.cfg.strength_scale * scale, 1.0 / self.cfg.sim_freq)
 
     @property
     def hand(self) -> float:

@@ -43,7 +43,7 @@ def test_same_seed_same_draw_and_draws_cover_the_prior():
     draws = [draw_hidden(prior, s) for s in range(40)]
     assert {d["thread_hand"] for d in draws} == {1.0, -1.0}
     t = [d["torque_scale"] for d in draws]
-    assert min(t) < 0.8 and max(t) > 1.4
+    assert min(t) < 1.0 and max(t) > 1.5  # U[0.8, 1.8] (benchmark 1.0)
     one = [draw_hidden(prior, s, "torque_scale") for s in range(40)]
     assert all(d["thread_hand"] == 1.0 and d["mass_scale"] == 1.0 for d in one)
     assert [d["torque_scale"] for d in one] == t  # a selection never shifts the drawn values
