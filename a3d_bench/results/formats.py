@@ -226,16 +226,17 @@ def significance_markdown(values: PaperValues) -> str:
     from .significance import ALPHA
 
     by_assembly, by_episode = cell_intervals(values, "assemblies"), cell_intervals(values, "episodes")
+    cols = values.columns()  # the paper's, then the validation tier's (†) where it has cells
     lines = ["# How sure the table is", "",
              f"Success % with its {100 * CONFIDENCE:g} % interval over assemblies (a cluster bootstrap: the column's "
              f"assemblies resampled with all their episodes, {RESAMPLES:,} resamples, seed {SEED}, percentile), "
              f"then over episodes (Wilson, as if the episodes were independent):", "",
-             "| method | " + " | ".join(COLUMNS) + " |", "|---|" + "---:|" * len(COLUMNS)]
+             "| method | " + " | ".join(cols) + " |", "|---|" + "---:|" * len(cols)]
     for r in by_assembly.index:
         if by_assembly.loc[r].isna().all():
             continue
         cells = []
-        for c in COLUMNS:
+        for c in cols:
             a, e = by_assembly.loc[r, c], by_episode.loc[r, c]
             cells.append("" if not isinstance(a, tuple) else
                          f"{values.success.loc[r, c]:.1f} {_iv(a)} ({_iv(e).strip('[]')})")

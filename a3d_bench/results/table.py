@@ -209,6 +209,7 @@ def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None
 
 
 COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split
+VALIDATION_COLUMNS = [f"{t}†" for t in TASK_ORDER]  # benchmark 1.0's validation tier (not in the paper's table)
 STALE_MARK = " †"  # a cell made with another revision or config of its method than would run now
 
 
@@ -217,13 +218,16 @@ SPLIT_MARKS = {"validation": "†", "test": "*"}
 
 
 def column_of(split: str, task: str) -> str:
-    return f"{task}*" if split == "test" else task
+    """The table column of a cell: the task (train), task* (test) or task† (validation)."""
+    return task + SPLIT_MARKS.get(split, "")
 
 
 @dataclass
 class PaperValues:
     """The paper's table as numbers: rows = methods (the paper's seven first, then any other
-    measured method), columns = COLUMNS; NaN where a cell has no results."""
+    measured method), columns = COLUMNS then VALIDATION_COLUMNS; NaN where a cell has no results.
+    The paper's table shows COLUMNS; the intervals, comparisons and per-type tables also show the
+    validation columns that hold cells (`columns`)."""
 
     success: pd.DataFrame          # mean over rounds, %
     success_std: pd.DataFrame      # std over rounds, % (0 for one round)
@@ -237,6 +241,10 @@ class PaperValues:
 
     def paper_rows(self) -> list[str]:
         return [r for r in self.success.index if r.split(" @")[0] in PAPER_ROWS]
+
+    def columns(self) -> list[str]:
+        """The paper's columns, then the validation columns that hold a cell."""
+        return COLUMNS + [c for c in VALIDATION_COLUMNS if c in self.success.columns and self.success[c].notna().any()]
 
 
 def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | None = None) -> PaperValues:
@@ -272,7 +280,7 @@ def paper_values(root: Path, warnings: list[str] | None = None, stale: dict | No
 
     def shaped(key):
         f = frames.get(key, pd.DataFrame())
-        return f.reindex(index=rows, columns=COLUMNS).astype(float)
+        return f.reindex(index=rows, columns=COLUMNS + VALIDATION_COLUMNS).astype(float)
 
     return PaperValues(shaped("success_mean"), shaped("success_std"), shaped("first_attempt_success"),
                        shaped("mean_attempts"), shaped("episodes"), shaped("rounds"), not_run, stale_cells, folders)
@@ -291,7 +299,7 @@ def comparisons(values: PaperValues, method: str = "a3d", rivals: tuple[str, ...
 
     warnings = warnings if warnings is not None else []
     rows = []
-    for col in COLUMNS:
+    for col in values.columns():
         for rival in rivals:
             if (method, col) not in values.folders or (rival, col) not in values.folders:
                 continue
@@ -322,8 +330,10 @@ def cell_intervals(values: PaperValues, over: str = "assemblies") -> pd.DataFram
 
     if over not in ("assemblies", "episodes"):
         raise ReportError(f"unknown interval {over!r}; valid: assemblies, episodes")
-    out = pd.DataFrame(index=values.success.index, columns=COLUMNS, dtype=object)
+    out = pd.DataFrame(index=values.success.index, columns=values.columns(), dtype=object)
     for (row, col), folder in values.folders.items():
+        if col not in out.columns:
+            continue
         e = episodes_of(folder)
         if over == "episodes":
             lo, hi = wilson_interval(int(e["success"].sum()), len(e))
@@ -341,7 +351,7 @@ def per_type_table(values: PaperValues) -> dict[str, pd.DataFrame]:
     from .significance import episodes_of
 
     out = {}
-    for col in COLUMNS:
+    for col in values.columns():
         rows = {}
         for row in values.success.index:
             if (row, col) not in values.folders:

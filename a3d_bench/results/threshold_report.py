@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .table import COLUMNS, PaperValues
+from .table import PaperValues
 from .thresholds import SCALES, ranking_changes, threshold_curve
 
 
@@ -20,7 +20,7 @@ def curves(values: PaperValues, rows: list[str] | None = None,
 
     rows = rows or list(values.success.index)
     out: dict[str, dict[str, pd.DataFrame]] = {}
-    for col in COLUMNS:
+    for col in values.columns():
         for row in rows:
             folder = values.folders.get((row, col))
             if folder is None:
