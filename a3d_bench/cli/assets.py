@@ -100,7 +100,7 @@ def assets_show(part_id: str, root: Optional[Path] = ROOT_OPT) -> None:
     typer.echo(json.dumps(entries[part_id], indent=2, sort_keys=True))
 
 
-def assets_render(out: Path = typer.Option(Path("docs/catalog-contact-sheet.png"), help="PNG to write"),
+def assets_render(out: Path = typer.Option(Path("runs/catalog-contact-sheet.png"), help="PNG to write"),
                   size: int = typer.Option(160, help="pixels per part"), root: Optional[Path] = ROOT_OPT,
                   tier: Optional[str] = typer.Option(None, help="only the parts of this tier: train, validation "
                                                                "or test")) -> None:
