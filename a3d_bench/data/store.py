@@ -96,7 +96,7 @@ def write_manifest(d: Path) -> dict:
     return man
 
 
-def reproduce_command(config: dict, name: str, version: str) -> str:  # noqa: ARG001 - name kept for callers
+def reproduce_command(config: dict, version: str) -> str:
     """The `a3d-bench generate` command that rebuilds a dataset from its generate config, every
     setting that changes the data included (sampler, its weight, seed, task overrides)."""
     parts = ["a3d-bench generate", f"--task {config['task']}", f"--split {config['split']}",
@@ -140,7 +140,7 @@ def write_card(d: Path) -> None:
              f"- size: {man['bytes'] / 1e6:.2f} MB ({man['bytes_per_sample'] / 1e3:.1f} kB per sample); "
              f"sha256 {man['sha256']}", "",
              f"Format: docs/dataset.md. Reproduce (a3d-bench {man['code_version']}, any number of workers "
-             f"gives the same sha256): `{reproduce_command(c, d.parent.name, d.name)}`."]
+             f"gives the same sha256): `{reproduce_command(c, d.name)}`."]
     if "environment" in man:  # manifests before 0.3.0.dev0's last change do not record it
         env = man["environment"]
         lines += ["", "Made with " + ", ".join(f"{k} {v}" for k, v in env.items()) + ". A physics or numerics "

@@ -67,6 +67,10 @@ def load_examples(path, mcfg: DP3Config) -> tuple[dict, dict]:
     (models/dp3.policy_inputs)."""
     ident = dataset_identity(path)
     verify_dataset(ident)
+    from ..parts.catalog import Catalog  # as A3D's training (training/prepared.py): this catalog's furniture only
+
+    Catalog.load().check_record(ident["task"], ident["catalog_version"], ident["catalog_digest"],
+                                f"dataset {ident['name']} {ident['version']}")
     n_points = mcfg.n_points
     with h5py.File(Path(ident["path"]) / "data.h5", "r") as f:
         keep = np.nonzero(f["success"][...] & f["has_support"][...])[0]
@@ -171,7 +175,9 @@ def _dataset_record(ident: dict) -> dict:
 def _record(mcfg, cfg, ident, n) -> dict:
     """What both the resumable last.pt and the final model.pt say about the run."""
     return {"kind": KIND, "model_config": mcfg.to_dict(), "train_config": asdict(cfg),
-            "dataset": _dataset_record(ident), "examples": n, "benchmark_version": benchmark_version(mcfg.task)}
+            "dataset": _dataset_record(ident), "examples": n,
+            # the data's benchmark version (a checkpoint is of the version its data was made at), not this install's
+            "benchmark_version": ident.get("benchmark_version") or benchmark_version(mcfg.task)}
 
 
 def _save(path, model, ema, mcfg, cfg, ident, step, history, opt, sched, n) -> None:

@@ -90,11 +90,11 @@ def test_reproduce_command_carries_every_override():
 
     cfg = {"task": "push", "split": "test", "samples": 10, "sampler": "random", "random_weight": 0.5, "seed": 2,
            "name": "", "task_overrides": {"support_preload": 5.0, "tool_arm": "parked"}}
-    assert reproduce_command(cfg, "a3d-push-test", "2.0.0") == (
+    assert reproduce_command(cfg, "2.0.0") == (
         "a3d-bench generate --task push --split test --samples 10 --sampler random --seed 2 "
         "--version 2.0.0 --set support_preload=5.0 --set tool_arm=parked")
     # an explicit --name is recorded in the file, so it is part of the command; the default is not
-    assert "--name mine " in reproduce_command({**cfg, "name": "mine"}, "mine", "2.0.0")
+    assert "--name mine " in reproduce_command({**cfg, "name": "mine"}, "2.0.0")
 
 
 def test_kill_minus_9_then_resume_equals_uninterrupted(reference_dataset, tmp_path):

@@ -339,7 +339,7 @@ def test_generate_config_face_top_band_is_checked_recorded_and_absent_when_zero(
     cfg = GenerateConfig("pull", samples=4, random_weight=0.4, face_weight=0.2, face_top_band=0.3)
     assert cfg.identity()["face_top_band"] == 0.3 and cfg.sampler_kwargs["face_top_band"] == 0.3
     assert make_method("hybrid", **cfg.sampler_kwargs).face.top_band == 0.3
-    assert "--face-weight 0.2 --face-top-band 0.3 --seed 0" in reproduce_command(cfg.identity(), "", "4.1.0")
+    assert "--face-weight 0.2 --face-top-band 0.3 --seed 0" in reproduce_command(cfg.identity(), "4.1.0")
     with pytest.raises(DatasetError, match="give it a face_weight > 0"):
         GenerateConfig("pull", samples=4, face_top_band=0.3)
     with pytest.raises(DatasetError, match="applies to push and pull"):

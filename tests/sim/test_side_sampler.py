@@ -131,7 +131,7 @@ def test_random_max_tilt_widens_the_random_source_and_its_default_keeps_the_old_
     assert cfg.identity()["random_max_tilt"] == 60.0 and cfg.sampler_kwargs["random_max_tilt"] == 60.0
     from a3d_bench.data.store import reproduce_command
 
-    assert "--random-weight 0.5 --random-max-tilt 60.0 --seed 0" in reproduce_command(cfg.identity(), "", "1.0.0")
+    assert "--random-weight 0.5 --random-max-tilt 60.0 --seed 0" in reproduce_command(cfg.identity(), "1.0.0")
     with pytest.raises(DatasetError, match=r"random_max_tilt must be in \[0, 90\] deg, got 95"):
         GenerateConfig("push", random_max_tilt=95)
     with pytest.raises(DatasetError, match="applies to the hybrid sampler only"):
