@@ -36,7 +36,7 @@ CHECKOUT_ROOT: Path | None = _checkout_root()
 
 @functools.lru_cache(maxsize=None)
 def assets_root() -> Path:
-    """The shipped files (catalog.json, meshes/, collision/, catalogs/, checkpoints/): the checkout's
+    """The shipped files (catalogs/VERSION/ and, when there are any, checkpoints/): the checkout's
     assets/ when running from a checkout, else the installed package data `a3d_bench_assets`
     (where it would lie beside a3d_bench/ when it is missing, so that errors name that folder)."""
     if CHECKOUT_ROOT is not None:

@@ -3,7 +3,7 @@ task/split, the decision on the observed clouds and on the same clouds (and p_op
 gravity through the base's centroid by +-90 deg; printed with the turned decision's direction
 turned back into the unturned frame (equivariant: it matches the unturned decision).
 
-    .venv/bin/python probes/probe_turn_equivariance.py --task pull --split test --types cabinet,wardrobe,dresser
+    .venv/bin/python probes/probe_turn_equivariance.py --task pull --split validation --types cabinet,wardrobe,dresser
 """
 from __future__ import annotations
 
@@ -29,12 +29,15 @@ def turned(obs: Observation, deg: float) -> tuple[Observation, np.ndarray]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", default="pull")
-    ap.add_argument("--split", default="test")
+    ap.add_argument("--split", default="validation", help="train or validation (the test tier is locked)")
     ap.add_argument("--types", default="", help="comma list of furniture types to keep (default: all)")
     ap.add_argument("--episodes", type=int, default=9)
     ap.add_argument("--checkpoint", default=None, help="default: the shipped checkpoint of the task")
     args = ap.parse_args()
     keep = {t for t in args.types.split(",") if t}
+    from a3d_bench.eval.locked_tier import refuse_test_tier
+
+    refuse_test_tier(args.split, "the turn-equivariance probe")
     env = make_env(args.task, args.split, {"max_attempts": 1})
     method = make_method("a3d", **({"checkpoint": args.checkpoint} if args.checkpoint else {}))
     method.bind(args.task)

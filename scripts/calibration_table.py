@@ -1,7 +1,7 @@
 """Benchmark 1.0's calibration targets (issue 54 item 6) checked on the stored cells of the train and
 validation tiers: each method's success (and first-attempt success) per column with its 95 % interval
-over assemblies, the target and whether the cell meets it. Reads cells only; test-tier cells are
-never read (the calibration does not look at the locked tier).
+over assemblies, the target and whether the cell meets it. Reads cells only, and tabulates none of
+the test tier (the calibration does not look at the locked tier).
 
     .venv/bin/python scripts/calibration_table.py leaderboard/v1.0/cells [--write docs/results.md]
 

@@ -122,10 +122,11 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
             typer.secho(f"warning: {w}", fg="yellow", err=True)
         return _echo_and_write(md, out, md)
     from ..eval.benchmark import stale_folders
+    from ..results.table import STALE_MARK
 
     stale = stale_folders(runs)  # cells made with another revision / config than would run now
     for folder, why in stale.items():
-        warnings.append(f"{folder} is stale ({why}); marked † in the table")
+        warnings.append(f"{folder} is stale ({why}); marked{STALE_MARK} in the table")
     if publish is not None:
         from ..results.formats import publish as write_tables
 

@@ -5,7 +5,7 @@ pickup.py, on the shared scene of tasks/base_env.py); this package adds the asse
 `A3D-PartDrop-v1` (part_drop.py) and `A3DGymWrapper` (gym_wrapper.py: Gymnasium's conventions
 through ManiSkill's CPUGymWrapper). `a3d_bench.tasks` itself stays light (task names, configs,
 actions, observations) and loads the env classes on first use of `ENV_CLASSES`.
-`gym.make("a3d_bench.envs:A3D-Screw-v2")` imports this package first (Gymnasium's module:id form),
+`gym.make("a3d_bench.envs:A3D-Screw-v4")` imports this package first (Gymnasium's module:id form),
 so ManiSkill's own scripts reach the envs by that id.
 """
 from ..tasks import ENV_CLASSES

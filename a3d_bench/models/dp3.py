@@ -243,9 +243,11 @@ class DP3Policy(nn.Module):
         sched = self.scheduler()
         sched.set_timesteps(steps or self.cfg.inference_steps)
         cond = self.condition(xyz, state)
-        if samples > 1:
+        x = torch.randn((len(xyz), ACTION_DIM), generator=generator)  # each input's first sample: a single draw's
+        if samples > 1:  # then the others (one randn of them all: torch draws a batch otherwise than row by row)
             cond = cond.repeat_interleave(samples, dim=0)
-        x = torch.randn((len(cond), ACTION_DIM), generator=generator)
+            rest = torch.randn((len(xyz), samples - 1, ACTION_DIM), generator=generator)
+            x = torch.cat([x[:, None], rest], dim=1).reshape(-1, ACTION_DIM)
         for t in sched.timesteps:
             pred = self.denoise(x, t.expand(len(x)), cond)
             x = sched.step(pred, t, x, generator=generator).prev_sample

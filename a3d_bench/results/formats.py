@@ -194,7 +194,9 @@ def success_figure(values: PaperValues, path: Path) -> Path:
         ax.grid(axis="y", alpha=0.3)
     axes[0].set_ylabel("success (%)")
     axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
-    fig.suptitle(f"a3d-bench v0.3: success per method and task ({_episodes_note(values)}; n/r = not run)",
+    from .. import BENCHMARK_VERSION
+
+    fig.suptitle(f"a3d-bench benchmark {BENCHMARK_VERSION}: success per method and task ({_episodes_note(values)}; n/r = not run)",
                  fontsize=10)
     fig.tight_layout()
     path = Path(path)

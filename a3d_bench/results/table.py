@@ -78,7 +78,7 @@ def _shipped_checkpoint_as_default(method_config, task):
     if not isinstance(method_config, dict) or not method_config.get("checkpoint"):
         return method_config
     path = Path(str(method_config["checkpoint"]))
-    # assets/checkpoints/NAME-TASK.pt, or a shipped set's own folder (assets/checkpoints/world-frame/)
+    # assets/checkpoints/NAME-TASK.pt, or a shipped set's own folder (assets/checkpoints/SET/: 0.3's world-frame/)
     shelf = path.parent if path.parent.name == "checkpoints" else path.parent.parent
     if shelf.name == "checkpoints" and shelf.parent.name == "assets" and path.stem.endswith(f"-{task}"):
         mc = {k: v for k, v in method_config.items() if k not in ("checkpoint", "checkpoint_sha256", "dataset",
@@ -210,7 +210,7 @@ def _label_rows(df: pd.DataFrame, warnings: list[str], stale: dict | None = None
 
 COLUMNS = [t for t in TASK_ORDER] + [f"{t}*" for t in TASK_ORDER]  # the paper's columns; * = test split
 VALIDATION_COLUMNS = [f"{t}†" for t in TASK_ORDER]  # benchmark 1.0's validation tier (not in the paper's table)
-STALE_MARK = " †"  # a cell made with another revision or config of its method than would run now
+STALE_MARK = " ‡"  # a cell made with another revision or config of its method than would run now († is the validation tier)
 
 
 SPLIT_ORDER = ("train", "validation", "test")  # the plain table's column groups (the paper's layout: train, test)

@@ -1,10 +1,11 @@
 """The support's hand: what its fingers can do when they close on a part (pick-up's rim grasp).
 
 Two hands, each a frozen `HandSpec` with its numbers and their sources:
-  SPRING_HAND  benchmark 0.4's: ManiSkill's floating Panda gripper as shipped (finger PD 1e3 N/m to a
+  SPRING_HAND  benchmark 0.3/0.4's on every task, and 1.0's blocking support on screw, push and pull
+               (its pads; its fingers never close there): ManiSkill's floating Panda gripper as shipped (finger PD 1e3 N/m to a
                target 1 cm past closed, force limit 100 N that the spring never reaches, pad
                friction 2.0, a 10 cm torsional patch), the hand fixed where it was placed;
-  FRANKA_HAND  benchmark 1.0's Franka Hand: each finger force-limited to the hand's continuous
+  FRANKA_HAND  benchmark 1.0's pick-up support, a Franka Hand: each finger force-limited to the hand's continuous
                grasping force, a drive stiff enough that the limit always binds on contact, pads of
                the real fingertip's size and friction, and a compliant close: while the fingers
                close the hand floats along its finger axis (as an arm under impedance control

@@ -1,4 +1,4 @@
-"""`A3D-Pull-v2`: the tool pulls a drawer box (or sliding door) out along its rails by its travel."""
+"""`A3D-Pull-v4`: the tool pulls a drawer box (or sliding door) out along its rails by its travel."""
 from __future__ import annotations
 
 from .defaults import TASK_DEFAULTS

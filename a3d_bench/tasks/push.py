@@ -1,4 +1,4 @@
-"""`A3D-Push-v2`: the tool pushes a drawer box (or sliding door) along its rails until closed."""
+"""`A3D-Push-v4`: the tool pushes a drawer box (or sliding door) along its rails until closed."""
 from __future__ import annotations
 
 from .defaults import TASK_DEFAULTS

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 # benchmark 1.0 (one suffix for the four); the ids of earlier versions, refused by name (tag benchmark-0.4)
 RETIRED_IDS: dict[str, str] = {
+    "A3D-Screw-v1": "0.1-0.2.1", "A3D-Push-v1": "0.1-0.2.1", "A3D-Pull-v1": "0.1-0.2.1", "A3D-PickUp-v1": "0.1-0.2.1",
     "A3D-Screw-v2": "0.3", "A3D-Push-v2": "0.3", "A3D-Pull-v2": "0.3", "A3D-PickUp-v2": "0.3", "A3D-PickUp-v3": "0.4",
 }
 

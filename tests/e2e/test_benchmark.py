@@ -159,7 +159,7 @@ def test_a_cell_of_an_older_method_revision_is_stale(bench, tmp_path, monkeypatc
     values = paper_values(out, stale=stale)
     assert ("random", "screw") in values.stale
     md = success_markdown(values)
-    assert "random | " in md and " †" in md.split("random | ")[1].split("\n")[0], "the stale cell is marked"
+    assert "random | " in md and " ‡" in md.split("random | ")[1].split("\n")[0], "the stale cell is marked"
     assert "stale:" in md and "revision: stored 1, now 2" in md
     assert paper_values(out).stale == {}, "without the check nothing is marked"
     monkeypatch.setattr(RandomSupport, "revisions", {"pickup": 2})  # another task's fix: not this cell

@@ -161,3 +161,18 @@ def test_shipped_dp3_checkpoints_match_their_cards(pt):
     assert ck["benchmark_version"] == card["benchmark_version"] == benchmark_version(card["task"])
     assert ck["model_config"] == card["model_config"] and pt.name == f"dp3-{card['task']}.pt"
     assert model.cfg == DP3Config.from_dict(card["model_config"])
+
+
+def test_a_batch_of_samples_starts_with_the_single_draw():
+    """The start-pose rule asks DP3 for 32 samples; the first of each input's is the sample a single
+    draw gives (the same generator state), so with the check off, or a clear first sample, the
+    support is the one DP3 makes alone."""
+    torch.manual_seed(0)
+    policy = DP3Policy(DP3Config("push", n_points=64)).eval()
+    xyz, state = torch.randn(2, 64, 3), torch.randn(2, policy.cfg.state_inputs)
+    with torch.no_grad():
+        one = policy.sample(xyz, state, torch.Generator().manual_seed(5))
+        many = policy.sample(xyz, state, torch.Generator().manual_seed(5), samples=4)
+    assert many.shape == (8, 6)
+    torch.testing.assert_close(many[[0, 4]], one)
+    assert not torch.allclose(many[1], many[0])
