@@ -1,10 +1,11 @@
 """File stored cells under another method that makes the same episodes (a3d_bench/eval/reproduce.py,
-`adopt_cell`): e.g. the `a3d-world-frame` row from the A3D cells made with the same world-frame
-checkpoint. A cell is filed only when the method's settings equal the cell's (but for the
-checkpoint's path) and its re-run of the first K episodes matches every attempt exactly.
+`adopt_cell`): e.g. benchmark 0.3's `a3d-world-frame` row was filed from the A3D cells made with
+the same world-frame checkpoint. A cell is filed only when the method's settings equal the cell's
+(but for the checkpoint's path), it is of this benchmark version, and its re-run of the first K
+episodes matches every attempt exactly.
 
-    .venv/bin/python scripts/adopt_cells.py CELL [CELL ...] --method a3d-world-frame
-        [--out leaderboard/v0.3/cells] [--episodes 10] [--overwrite]
+    .venv/bin/python scripts/adopt_cells.py CELL [CELL ...] --method METHOD
+        [--out leaderboard/v1.0/cells] [--episodes 10] [--overwrite]
 
 Prints one JSON line per cell; exits 1 if any cell was not adopted.
 """
@@ -22,7 +23,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("cells", nargs="+", type=Path)
     ap.add_argument("--method", required=True)
-    ap.add_argument("--out", type=Path, default=Path("leaderboard/v0.3/cells"))
+    ap.add_argument("--out", type=Path, default=Path("leaderboard/v1.0/cells"))
     ap.add_argument("--episodes", type=int, default=10)
     ap.add_argument("--overwrite", action="store_true")
     args = ap.parse_args()
