@@ -42,18 +42,24 @@ def table(root: Path) -> str:
     lines = ["| method | tier | task | episodes | success % [95 % over assemblies] | first attempt % | target | met |",
              "|---|---|---|---:|---:|---:|---|---|"]
     methods = ["none", "random", "heuristic", "heuristic-adaptive", "oracle", "oracle-blind"]
+    def row_of(method: str, col: str):
+        """The table row holding `method`'s cell in `col` (a method whose config differs between tasks,
+        the oracle's per-task n_rim, has one row per config: `oracle @id`)."""
+        return next((r for r in values.success.index if r.split(" @")[0] == method and (r, col) in values.folders),
+                    None)
+
     for method in methods:
         for tier, mark in TIERS.items():
             for task in TASK_ORDER:
                 col = task + mark
-                folder = values.folders.get((method, col))
-                if folder is None:
+                row = row_of(method, col)
+                if row is None:
                     continue
-                e = episodes_of(folder)
+                e = episodes_of(values.folders[(row, col)])
                 k = cell_interval(e)
-                s, f = 100 * k.success, float(values.first_attempt.loc[method, col])
-                o = values.first_attempt.loc["oracle", col] if "oracle" in values.first_attempt.index else None
-                o = None if o is None or o != o else float(o)
+                s, f = 100 * k.success, float(values.first_attempt.loc[row, col])
+                oracle = row_of("oracle", col)
+                o = None if oracle is None else float(values.first_attempt.loc[oracle, col])
                 t = target(method, tier)
                 met = "" if t is None else ("yes" if t[1](s, f, o, len(e)) else "**no**")
                 lines.append(f"| {method} | {tier} | {task} | {len(e)} | {s:.1f} [{100 * k.low:.1f}, {100 * k.high:.1f}] "
