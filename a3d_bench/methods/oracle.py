@@ -7,6 +7,11 @@ senses), which random draws reach only by luck; and, on pick-up, `n_rim` grasps 
 around the rim (the top 10 % of the cloud in its farthest-point order): where the hidden load sits
 decides which rim point lifts level, and the other candidates cluster on the far side. Each is simulated from a snapshot of the env and scored by its reward (ties:
 smaller base motion). The headroom ceiling of the benchmark, and later a data source.
+
+The search is wider on pull (`SEARCH_SCALE`: the random, heuristic and spread counts times 4): a
+drawer's carcass is held by few of its points, and the 40-candidate search missed them in a quarter
+of the train episodes (probes/probe_oracle_headroom.py; docs/results.md "Benchmark 1.0's
+calibration"). A count given explicitly is used as given on every task.
 """
 from __future__ import annotations
 
@@ -16,6 +21,9 @@ from .base import Decision, SupportMethod, protocol_action
 from .heuristic import UP, heuristic_scores, tilt_up, top_of_cloud
 from .random import perturb_direction
 from .registry import register_method
+
+DEFAULT_COUNTS = {"n_random": 16, "n_heuristic": 8, "n_spread": 16}
+SEARCH_SCALE = {"pull": 4}  # a task's default counts are DEFAULT_COUNTS times this (1 elsewhere)
 
 
 def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.ndarray:
@@ -37,29 +45,38 @@ class OracleSupport(SupportMethod):
     arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None), "n_rim": (0, None)}
     needs_env = True
     # pick-up 2: the fingers open across the wall (protocol_action); 3: the rim candidates
-    revisions = {"pickup": 3}
+    # pull 2: the search times SEARCH_SCALE
+    revisions = {"pickup": 3, "pull": 2}
 
-    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16,
-                 n_rim: int = 24):
+    def __init__(self, seed: int = 0, n_random: int | None = None, n_heuristic: int | None = None,
+                 n_spread: int | None = None, n_rim: int = 24):
+        """n_random, n_heuristic, n_spread: None takes the task's default (DEFAULT_COUNTS x SEARCH_SCALE)."""
         self.seed, self.n_random, self.n_heuristic, self.n_spread = seed, n_random, n_heuristic, n_spread
         self.n_rim = n_rim
         self.rng = np.random.default_rng(seed)
+
+    def counts(self, task: str) -> dict:
+        """The candidate counts this oracle searches on `task` (explicit ones as given)."""
+        scale = SEARCH_SCALE.get(task, 1)
+        return {k: getattr(self, k) if getattr(self, k) is not None else v * scale for k, v in DEFAULT_COUNTS.items()}
 
     def reset(self, episode_seed: int) -> None:
         self.rng = np.random.default_rng([self.seed, episode_seed, 7])
 
     def candidates(self, obs) -> list:
         pts = obs.base_points.astype(np.float64)
+        n = self.counts(obs.task)
         out = []
-        for i in self.rng.integers(len(pts), size=self.n_random):
+        for i in self.rng.integers(len(pts), size=n["n_random"]):
             out.append(protocol_action(obs, pts[i, :3], perturb_direction(pts[i, 3:6], 30.0, self.rng)))
         score, dirs = heuristic_scores(obs)
         order = np.argsort(-score)
-        top = [i for i in order[: max(1, 4 * self.n_heuristic)] if np.isfinite(score[i])]
-        for k, i in enumerate(top[:: max(1, len(top) // max(1, self.n_heuristic))][: self.n_heuristic]):
+        n_heuristic = n["n_heuristic"]
+        top = [i for i in order[: max(1, 4 * n_heuristic)] if np.isfinite(score[i])]
+        for k, i in enumerate(top[:: max(1, len(top) // max(1, n_heuristic))][: n_heuristic]):
             d = dirs[i] if k == 0 else perturb_direction(dirs[i], 20.0, self.rng)
             out.append(protocol_action(obs, pts[i, :3], d))
-        spread = pts[: self.n_spread]  # the cloud is in farthest-point order: a prefix is spread out
+        spread = pts[: n["n_spread"]]  # the cloud is in farthest-point order: a prefix is spread out
         for p, d in zip(spread[:, :3], tilt_up(spread[:, 3:6], 45.0)):
             out.append(protocol_action(obs, p, d))
         if obs.task == "pickup" and self.n_rim:
@@ -95,7 +112,7 @@ class OracleSupport(SupportMethod):
                 "n_spread": self.n_spread, "n_rim": self.n_rim}
 
     def identity(self, task: str) -> dict:
-        ident = super().identity(task)
+        ident = {**super().identity(task), **self.counts(task)}  # the counts searched on this task
         if task != "pickup":  # n_rim acts on pick-up only: the other tasks' stored cells stay current
             ident.pop("n_rim")
         return ident

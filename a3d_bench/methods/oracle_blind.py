@@ -19,8 +19,8 @@ class BlindOracleSupport(OracleSupport):
     arg_ranges = {**OracleSupport.arg_ranges, "n_draws": (1, None)}
     needs_env = True
 
-    def __init__(self, seed: int = 0, n_random: int = 16, n_heuristic: int = 8, n_spread: int = 16,
-                 n_rim: int = 24, n_draws: int = 4):
+    def __init__(self, seed: int = 0, n_random: int | None = None, n_heuristic: int | None = None,
+                 n_spread: int | None = None, n_rim: int = 24, n_draws: int = 4):
         super().__init__(seed, n_random, n_heuristic, n_spread, n_rim)
         self.n_draws = n_draws
 

@@ -1,0 +1,25 @@
+"""The oracle's search size per task: pull's default is wider (SEARCH_SCALE), explicit counts are
+used as given, and the identity a cell stores names the counts searched on its task, so a change of
+the search makes exactly the cells of the tasks it touches stale."""
+from a3d_bench.methods import make_method
+from a3d_bench.methods.oracle import DEFAULT_COUNTS, SEARCH_SCALE
+
+
+def test_pull_searches_wider_and_the_other_tasks_keep_their_counts():
+    oracle = make_method("oracle")
+    assert SEARCH_SCALE["pull"] > 1
+    assert oracle.counts("pull") == {k: v * SEARCH_SCALE["pull"] for k, v in DEFAULT_COUNTS.items()}
+    for task in ("screw", "push", "pickup"):
+        assert oracle.counts(task) == DEFAULT_COUNTS
+    # the identity stored before the wider search (revision 1) is still the screw identity
+    assert oracle.identity("screw") == {"seed": 0, "n_random": 16, "n_heuristic": 8, "n_spread": 16, "revision": 1}
+    assert oracle.identity("pull")["n_random"] == 16 * SEARCH_SCALE["pull"]
+    assert oracle.identity("pull")["revision"] == 2
+
+
+def test_explicit_counts_are_used_on_every_task_and_the_blind_oracle_shares_the_search():
+    small = make_method("oracle", n_random=3, n_heuristic=2, n_spread=1)
+    assert small.counts("pull") == small.counts("screw") == {"n_random": 3, "n_heuristic": 2, "n_spread": 1}
+    blind = make_method("oracle-blind")
+    assert blind.counts("pull") == make_method("oracle").counts("pull")
+    assert blind.identity("pull")["n_draws"] == 4
