@@ -8,10 +8,11 @@ around the rim (the top 10 % of the cloud in its farthest-point order): where th
 decides which rim point lifts level, and the other candidates cluster on the far side. Each is simulated from a snapshot of the env and scored by its reward (ties:
 smaller base motion). The headroom ceiling of the benchmark, and later a data source.
 
-The search is wider on pull (`SEARCH_SCALE`: the random, heuristic and spread counts times 4): a
-drawer's carcass is held by few of its points, and the 40-candidate search missed them in a quarter
-of the train episodes (probes/probe_oracle_headroom.py; docs/results.md "Benchmark 1.0's
-calibration"). A count given explicitly is used as given on every task.
+The search is wider on pull and screw (`SEARCH_SCALE`: the random, heuristic and spread counts
+times 4), the tasks where the 40-candidate ceiling missed 90 % on train or validation and re-running
+its lost episodes with 4x the candidates won many of them (probes/probe_oracle_headroom.py;
+docs/results.md "Benchmark 1.0's calibration"): few of a drawer's points hold its carcass, few of a
+table top's hold it against the thread. A count given explicitly is used as given on every task.
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ from .random import perturb_direction
 from .registry import register_method
 
 DEFAULT_COUNTS = {"n_random": 16, "n_heuristic": 8, "n_spread": 16}
-SEARCH_SCALE = {"pull": 4}  # a task's default counts are DEFAULT_COUNTS times this (1 elsewhere)
+SEARCH_SCALE = {"pull": 4, "screw": 4}  # a task's default counts are DEFAULT_COUNTS times this (1 elsewhere)
 
 
 def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.ndarray:
@@ -46,7 +47,7 @@ class OracleSupport(SupportMethod):
     needs_env = True
     # pick-up 2: the fingers open across the wall (protocol_action); 3: the rim candidates
     # pull 2: the search times SEARCH_SCALE
-    revisions = {"pickup": 3, "pull": 2}
+    revisions = {"pickup": 3, "pull": 2, "screw": 2}
 
     def __init__(self, seed: int = 0, n_random: int | None = None, n_heuristic: int | None = None,
                  n_spread: int | None = None, n_rim: int = 24):
