@@ -43,8 +43,8 @@ def table(root: Path) -> str:
              "|---|---|---|---:|---:|---:|---|---|"]
     methods = ["none", "random", "heuristic", "heuristic-adaptive", "oracle", "oracle-blind"]
     def row_of(method: str, col: str):
-        """The table row holding `method`'s cell in `col` (a method whose config differs between tasks,
-        the oracle's per-task n_rim, has one row per config: `oracle @id`)."""
+        """The table row holding `method`'s cell in `col` (a method run with other settings than its
+        defaults in some cells has one row per config, `method @id`: each is read)."""
         return next((r for r in values.success.index if r.split(" @")[0] == method and (r, col) in values.folders),
                     None)
 

@@ -26,8 +26,12 @@ def methods() -> None:
     from ..methods import list_methods
     from ..methods.registry import ENTRY_POINT_GROUP, entry_point_methods
 
-    for m in list_methods():
-        typer.echo(m)
+    from ..methods.registry import resolve
+
+    names = list_methods()
+    width = max(map(len, names))
+    for m in names:
+        typer.echo(f"{m:<{width}}  {getattr(resolve(m), 'role', 'method')}")
     for m in entry_point_methods():
         if m not in list_methods():
             typer.echo(f"{m}  (entry point, group {ENTRY_POINT_GROUP})")

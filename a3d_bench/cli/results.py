@@ -31,7 +31,7 @@ def compare(runs: Path = typer.Option(..., "--runs", help="folder holding your e
     except (CompareError, PairingError, CellIntegrityError) as e:
         fail(str(e))
     md = compare_markdown(table)
-    _echo_and_write(md, out, md + "\n")
+    _echo_and_write(md, md + "\n", out)
 
 
 def _paper_values_or_fail(runs: Path, warnings: list[str], stale: dict | None = None):
@@ -74,90 +74,117 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                            "also a figure beside it (.png)"),
            ) -> None:
     """Fill the paper-style results table (method x task x split success) from stored results."""
-    from ..results.cell import CellIntegrityError
-    from ..results.table import ReportError, results_table, to_markdown
-
     if by_hidden:
-        from ..results.by_hidden import BreakdownError, breakdown_report
-        from ..results import ResultsFolderError
+        return _echo_and_write(*_by_hidden_view(runs, bins), out)
+    if by_type or thresholds or significance:
+        warnings: list[str] = []
+        values = _values_with_results(runs, warnings)
+        md = (_per_type_view(values) if by_type else _thresholds_view(values, out) if thresholds
+              else _significance_view(values))
+        _warn(warnings)
+        return _echo_and_write(md, md, out)
+    _table_view(runs, out, metric, paper, publish, ledger)
 
-        try:
-            md = breakdown_report(runs, bins)
-        except (ResultsFolderError, BreakdownError, CellIntegrityError) as e:
-            fail(str(e))
-        return _echo_and_write(md, out, md + "\n")
+
+def _warn(warnings: list[str]) -> None:
+    for w in warnings:
+        typer.secho(f"warning: {w}", fg="yellow", err=True)
+
+
+def _values_with_results(runs: Path, warnings: list[str], stale: dict | None = None):
+    """The cells below `runs` as PaperValues; a clear failure when there are none."""
+    values = _paper_values_or_fail(runs, warnings, stale)
+    if values.success.isna().all().all():
+        fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
+    return values
+
+
+def _by_hidden_view(runs: Path, bins: int) -> tuple[str, str]:
+    """--by-hidden: (what is printed, what --out gets)."""
+    from ..results import ResultsFolderError
+    from ..results.by_hidden import BreakdownError, breakdown_report
+    from ..results.cell import CellIntegrityError
+
+    try:
+        md = breakdown_report(runs, bins)
+    except (ResultsFolderError, BreakdownError, CellIntegrityError) as e:
+        fail(str(e))
+    return md, md + "\n"
+
+
+def _per_type_view(values) -> str:
+    from ..results.formats import per_type_markdown
+
+    return per_type_markdown(values)
+
+
+def _thresholds_view(values, out: Optional[Path]) -> str:
+    """--thresholds: the curves' Markdown; with --out also their figure beside it."""
+    from ..results.cell import CellIntegrityError
+    from ..results.threshold_report import curves, thresholds_figure, thresholds_markdown
+    from ..results.thresholds import ThresholdError
+
+    try:
+        found = curves(values)
+    except (ThresholdError, CellIntegrityError) as e:
+        fail(str(e))
+    figure = None
+    if out is not None:
+        figure = thresholds_figure(found, out.with_suffix(".png"))
+        typer.echo(f"wrote {figure}")
+    return thresholds_markdown(found, figure.name if figure else None)
+
+
+def _significance_view(values) -> str:
+    from ..results.formats import significance_markdown
+
+    return significance_markdown(values)
+
+
+def _table_view(runs: Path, out: Optional[Path], metric: str, paper: bool, publish: Optional[Path],
+                ledger: Optional[Path]) -> None:
+    """The table (stale cells marked); with --publish also the published files."""
+    from ..eval.staleness import stale_folders
+    from ..results.cell import CellIntegrityError
+    from ..results.table import STALE_MARK, ReportError, results_table, to_markdown
+
     warnings: list[str] = []
-    if by_type or thresholds:
-        values = _paper_values_or_fail(runs, warnings)
-        if values.success.isna().all().all():
-            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
-        if by_type:
-            from ..results.formats import per_type_markdown
-
-            md = per_type_markdown(values)
-        else:
-            from ..results.threshold_report import curves, thresholds_figure, thresholds_markdown
-            from ..results.thresholds import ThresholdError
-
-            try:
-                found = curves(values)
-            except (ThresholdError, CellIntegrityError) as e:
-                fail(str(e))
-            figure = None
-            if out is not None:
-                figure = thresholds_figure(found, out.with_suffix(".png"))
-                typer.echo(f"wrote {figure}")
-            md = thresholds_markdown(found, figure.name if figure else None)
-        for w in warnings:
-            typer.secho(f"warning: {w}", fg="yellow", err=True)
-        return _echo_and_write(md, out, md)
-    if significance:
-        from ..results.formats import significance_markdown
-
-        values = _paper_values_or_fail(runs, warnings)
-        if values.success.isna().all().all():
-            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
-        md = significance_markdown(values)
-        for w in warnings:
-            typer.secho(f"warning: {w}", fg="yellow", err=True)
-        return _echo_and_write(md, out, md)
-    from ..eval.benchmark import stale_folders
-    from ..results.table import STALE_MARK
-
     stale = stale_folders(runs)  # cells made with another revision / config than would run now
     for folder, why in stale.items():
         warnings.append(f"{folder} is stale ({why}); marked{STALE_MARK} in the table")
     if publish is not None:
-        from ..results.formats import publish as write_tables
-
-        values = _paper_values_or_fail(runs, warnings, stale)
-        if values.success.isna().all().all():
-            fail(f"no summary.json found under {runs}; run `a3d-bench benchmark` or `a3d-bench evaluate` first")
-        final_runs = None
-        if ledger is not None:
-            from ..eval.locked_tier import TestTierLocked, final_runs as count_final_runs
-
-            if not ledger.exists():
-                fail(f"--ledger {ledger} does not exist")
-            try:
-                final_runs = count_final_runs(ledger)
-            except TestTierLocked as e:
-                fail(str(e))
-        for p in write_tables(values, publish, final_runs):
-            typer.echo(f"wrote {p}")
+        _publish(runs, publish, ledger, warnings, stale)
     try:
         table = results_table(runs, metric, warnings, paper=paper, stale=stale)
     except (ReportError, CellIntegrityError) as e:
         fail(str(e))
-    for w in warnings:
-        typer.secho(f"warning: {w}", fg="yellow", err=True)
+    _warn(warnings)
     if table.empty:
         fail(f"no summary.json found under {runs}; run `a3d-bench evaluate` first")
     md = to_markdown(table, metric)
-    _echo_and_write(md, out, md + "\n")
+    _echo_and_write(md, md + "\n", out)
 
 
-def _echo_and_write(md: str, out: Optional[Path], text: str) -> None:
+def _publish(runs: Path, publish: Path, ledger: Optional[Path], warnings: list[str], stale: dict) -> None:
+    """--publish: the paper's table and its companions into `publish`, each row's final runs from `ledger`."""
+    from ..results.formats import publish as write_tables
+
+    values = _values_with_results(runs, warnings, stale)
+    final_runs = None
+    if ledger is not None:
+        from ..eval.locked_tier import TestTierLocked, final_runs as count_final_runs
+
+        if not ledger.exists():
+            fail(f"--ledger {ledger} does not exist")
+        try:
+            final_runs = count_final_runs(ledger)
+        except TestTierLocked as e:
+            fail(str(e))
+    for p in write_tables(values, publish, final_runs):
+        typer.echo(f"wrote {p}")
+
+
+def _echo_and_write(md: str, text: str, out: Optional[Path]) -> None:
     """Print `md`; with --out also write `text` there (its folder made) and say so."""
     typer.echo(md)
     if out is not None:

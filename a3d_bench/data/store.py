@@ -17,7 +17,8 @@ import numpy as np
 from ..atomic import atomic_path, write_text
 from .. import __version__, benchmark_of, benchmark_version
 from ..digest import sha256_file
-from ..environment import package_versions
+from ..provenance import DATASET
+from ..package_versions import package_versions
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
 from .samples import STR_DTYPE, read_chunk
@@ -103,14 +104,11 @@ def reproduce_command(config: dict, version: str) -> str:
              f"--samples {config['samples']}", f"--sampler {config['sampler']}"]
     if config["sampler"] == "hybrid":
         parts.append(f"--random-weight {config['random_weight']}")
-        if config.get("side_weight"):
-            parts.append(f"--side-weight {config['side_weight']}")
-        if config.get("random_max_tilt") is not None:
-            parts.append(f"--random-max-tilt {config['random_max_tilt']}")
-        if config.get("face_weight"):
-            parts.append(f"--face-weight {config['face_weight']}")
-        if config.get("face_top_band"):
-            parts.append(f"--face-top-band {config['face_top_band']}")
+        settings = DATASET.read(config)  # a setting the set predates is at its default: not passed
+        for added in DATASET.added:
+            (name,) = added.path
+            if settings[name] != added.default:
+                parts.append(f"--{name.replace('_', '-')} {settings[name]}")
     parts.append(f"--seed {config['seed']}")
     if config.get("name"):  # the name is recorded in the file: passing a default name changes its bytes
         parts.append(f"--name {config['name']}")

@@ -5,7 +5,7 @@ processes (one cell per process at a time, one torch thread each) so that both c
 Resumable at two levels: a cell with its summary.json is done and skipped; a cell that was killed
 halfway resumes from its stored episodes (the evaluation's own crash-safe store). A done cell made
 with another method config (a replaced checkpoint: its sha256 or training dataset), task config or
-benchmark version than the one that would run now is "stale": reported with what changed and left
+benchmark version than the one that would run now is "stale" (eval/staleness.py): reported with what changed and left
 as it is, or replaced with `rerun_stale` (`--rerun-stale`), which moves the stale results to
 OUT/.replaced/CELL-<UTC time>/ (never deleted; `report` and `results` skip hidden folders) and runs
 the cell again. A cell whose
@@ -22,7 +22,7 @@ import queue as queue_mod
 import shutil
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from multiprocessing.managers import SyncManager
 from pathlib import Path
 
@@ -30,208 +30,13 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .. import __version__, benchmark_version
-from ..methods import list_methods
-from ..methods.registry import PAPER_ROWS, method_revision
-from ..methods.base import stored_revision
-from ..parts.catalog import SPLIT_NAMES
-from ..results import flatten
-from ..tasks.registration import TASKS
+from ..provenance import revision_of
 from ..scale.parent_watch import die_with_parent
 from ..scale.worker_setup import init_worker
-from ..tasks.config import ConfigError
-from .locked_tier import DEFAULT_LEDGER, LOCKED_SPLIT, TierAccess, open_final_run, refuse_test_tier
-from .results_store import LOCATION_ENTRIES, write_atomic
-
-NOT_RUN_FILE = "not_run.json"
-STALE_KEYS = ("task_config", "method_config", "benchmark_version")  # what makes a stored cell another experiment
-# where a file lives is not what it holds (a clone elsewhere); its content is in checkpoint_sha256 / dataset.sha256
-STALE_IGNORED = {".".join(path) for path in LOCATION_ENTRIES if path[0] in STALE_KEYS}
-METHOD_SETS = {"paper": tuple(PAPER_ROWS)}  # --methods paper (default) | all | a comma list
-
-
-@dataclass(frozen=True)
-class Cell:
-    method: str
-    task: str
-    split: str
-
-    @property
-    def name(self) -> str:
-        return f"{self.task}-{self.split}-{self.method}"
-
-
-@dataclass(frozen=True)
-class BenchmarkConfig:
-    out: str = "runs/benchmark"
-    methods: tuple[str, ...] = tuple(PAPER_ROWS)
-    tasks: tuple[str, ...] = tuple(TASKS)
-    splits: tuple[str, ...] = ("train",)
-    episodes: int = 100
-    rounds: int = 3
-    seed: int = 0
-    workers: int = 2
-    method_kwargs: dict = field(default_factory=dict)  # method -> {arg: value}
-    backend: str = "local"  # local: cells on worker processes; ray: each cell's episodes on Ray actors
-    address: str | None = None  # ray: an existing cluster (None: start one here)
-    final_run: str | None = None  # the final run's id (run_final opens it): the only leave to run the test tier
-    ledger: str = str(DEFAULT_LEDGER or "")  # "": none (an installed a3d-bench has no committed ledger)
-
-    def __post_init__(self):
-        for name in ("methods", "tasks", "splits"):
-            object.__setattr__(self, name, tuple(getattr(self, name)))
-        errs = []
-        from ..methods.registry import UnknownMethod, resolve
-
-        for m in self.methods:  # registered, entry points and module:Class paths (imported here)
-            try:
-                resolve(m)
-            except UnknownMethod as e:
-                errs.append(str(e))
-        known = list_methods()
-        for kind, values, valid in (("task", self.tasks, tuple(TASKS)), ("split", self.splits, SPLIT_NAMES)):
-            bad = [v for v in values if v not in valid]
-            if bad or not values:
-                errs.append(f"unknown {kind}(s) {bad or 'none given'}; valid: {', '.join(valid)}")
-        if not self.methods:
-            errs.append(f"unknown method(s) none given; valid: {', '.join(known)}")
-        bad = sorted(set(self.method_kwargs) - set(self.methods))
-        if bad:
-            errs.append(f"method arguments for methods not in the run: {bad}")
-        from ..methods.registry import MethodArgumentError, check_method_args
-
-        for m, kw in self.method_kwargs.items():
-            if m in known:
-                try:
-                    check_method_args(m, kw)
-                except MethodArgumentError as e:
-                    errs.append(str(e))
-        if self.backend not in ("local", "ray"):
-            errs.append(f"unknown backend {self.backend!r}; valid: local, ray")
-        if self.episodes < 1 or self.rounds < 1 or self.workers < 1:
-            errs.append(f"episodes, rounds and workers must be >= 1, got {self.episodes}, {self.rounds}, "
-                        f"{self.workers}")
-        if errs:
-            raise ConfigError("invalid benchmark config: " + "; ".join(errs))
-        if self.final_run and tuple(self.splits) != (LOCKED_SPLIT,):
-            raise ConfigError(f"a final run runs the {LOCKED_SPLIT} tier only (splits {list(self.splits)}): run the "
-                              f"other tiers without --final")
-        if LOCKED_SPLIT in self.splits and not self.final_run:
-            refuse_test_tier(LOCKED_SPLIT, "a benchmark run")
-
-    def cells(self) -> list[Cell]:
-        """In the table's order: method rows, train columns before test."""
-        return [Cell(m, t, s) for m in self.methods for s in self.splits for t in self.tasks]
-
-
-def parse_methods(text: str) -> tuple[str, ...]:
-    """`paper` (the paper's seven rows), `all` (every registered method) or a comma list."""
-    text = text.strip()
-    if text == "all":
-        return tuple(list_methods())
-    if text in METHOD_SETS:
-        return METHOD_SETS[text]
-    return tuple(m.strip() for m in text.split(",") if m.strip())
-
-
-def cell_state(cfg: BenchmarkConfig, cell: Cell) -> str:
-    """done | not run | partial | todo, from what OUT/CELL holds."""
-    d = Path(cfg.out) / cell.name
-    if (d / "summary.json").exists():
-        return "done"
-    if (d / NOT_RUN_FILE).exists():
-        return "not run"
-    if (d / "episodes").is_dir() and any((d / "episodes").iterdir()):
-        return "partial"
-    return "todo"
-
-
-def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:
-    """The STALE_KEYS of the identity `evaluate` would store for this cell now, as they read back
-    from config.json. Raises what binding the method raises (a missing checkpoint or endpoint)."""
-    from ..methods import make_method
-    from ..tasks.defaults import TASK_DEFAULTS
-
-    method = make_method(cell.method, **cfg.method_kwargs.get(cell.method, {}))
-    method.bind(cell.task)
-    ident = {"task_config": TASK_DEFAULTS[cell.task].config.to_dict(), "method_config": method.identity(cell.task),
-             "benchmark_version": benchmark_version(cell.task)}
-    return json.loads(json.dumps(ident, default=str))
-
-
-def stale_reason(cfg: BenchmarkConfig, cell: Cell, identities: dict | None = None,
-                 keys: tuple[str, ...] = STALE_KEYS) -> str | None:
-    """Why the done cell OUT/CELL is not what would run now (None: it is, or it cannot be told).
-    A key the stored cell lacks (recorded before that key existed) is not a difference, except the
-    method's revision, which such a cell has at methods.base.FIRST_REVISION.
-    `identities` caches current_identity per (method, task): both splits share it."""
-    try:
-        stored = json.loads((Path(cfg.out) / cell.name / "config.json").read_text())["identity"]
-    except (OSError, ValueError, KeyError):
-        return None
-    if "benchmark_version" in keys and stored.get("benchmark_version") not in (None, benchmark_version(cell.task)):
-        # told without building the method: a cell of another version of its task is another
-        # experiment even where its method cannot run now (a checkpoint of the old version)
-        return (f"made with another config: benchmark_version: stored {stored['benchmark_version']}, "
-                f"now {benchmark_version(cell.task)}")
-    identities = {} if identities is None else identities
-    key = (cell.method, cell.task)
-    if key not in identities:
-        try:
-            identities[key] = current_identity(cfg, cell)
-        except _cant_run_errors():
-            identities[key] = None
-    now = identities[key]
-    if now is None:
-        return None  # the method cannot be built here now: nothing to compare the stored cell with
-    old = flatten({k: stored.get(k) for k in keys})
-    old["method_config.revision"] = stored_revision(stored.get("method_config") or {})
-    new = flatten(now)
-    changed = sorted(k for k in old if k not in STALE_IGNORED and old[k] != new.get(k))
-    if not changed:
-        return None
-    shown = "; ".join(f"{k}: stored {str(old[k])[:16]}, now {str(new.get(k))[:16]}" for k in changed[:3])
-    more = f" (+{len(changed) - 3} more)" if len(changed) > 3 else ""
-    return f"made with another config: {shown}{more}"
-
-
-def stale_folders(root: Path) -> dict[str, str]:
-    """{folder: why it is stale} for the benchmark-layout cells directly below `root` (folders
-    named TASK-SPLIT-METHOD whose config.json says so), each checked as `benchmark` checks it with
-    the method arguments it was run with, on the method's config and the benchmark version: a
-    `--set` task override is another experiment (its own row in the report), not a stale one.
-    Other folders are not judged."""
-    out: dict[str, str] = {}
-    caches: dict[str, dict] = {}
-    for config in sorted(Path(root).glob("*/config.json")):
-        try:
-            ev = json.loads(config.read_text())["identity"]["eval"]
-            cell = Cell(ev["method"], ev["task"], ev["split"])
-            kwargs = dict(ev.get("method_kwargs") or {})
-        except (OSError, ValueError, KeyError, TypeError):
-            continue
-        if cell.name != config.parent.name or method_revision(ev["method"], cell.task) is None:
-            continue  # not a benchmark cell, or a method this install cannot load: not judged
-        try:
-            cfg = BenchmarkConfig(str(root), (cell.method,), (cell.task,), (cell.split,),
-                                  method_kwargs={cell.method: kwargs} if kwargs else {})
-        except ConfigError:
-            continue
-        why = stale_reason(cfg, cell, caches.setdefault(json.dumps(kwargs, sort_keys=True, default=str), {}),
-                           keys=("method_config", "benchmark_version"))
-        if why:
-            out[str(config.parent)] = why
-    return out
-
-
-def _cant_run_errors() -> tuple[type, ...]:
-    """Errors that mean the method cannot run on this machine / benchmark version (the row is
-    'not run'), as opposed to a failure."""
-    from ..llm.client import LLMConfigError
-    from ..models.checkpoint import CheckpointError
-    from .runner import EndpointUnreachable
-
-    return LLMConfigError, CheckpointError, EndpointUnreachable
-
+from .benchmark_config import METHOD_SETS, NOT_RUN_FILE, BenchmarkConfig, Cell, cell_state, parse_methods  # noqa: F401
+from .locked_tier import LOCKED_SPLIT, TierAccess, open_final_run
+from .results_store import write_atomic
+from .staleness import cant_run_errors, current_identity, stale_folders, stale_reason  # noqa: F401
 
 def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> dict:
     """Evaluate one cell into OUT/CELL (resuming what is stored): its row; a method that cannot
@@ -246,7 +51,7 @@ def _evaluate_cell(cfg: BenchmarkConfig, cell: Cell, on_episode, **backend) -> d
     try:
         res = evaluate(ev, out=out, progress=False, resume=out.exists(), on_episode=on_episode, tier_access=access,
                        **backend)
-    except _cant_run_errors() as e:
+    except cant_run_errors() as e:
         out.mkdir(parents=True, exist_ok=True)
         write_atomic(out / NOT_RUN_FILE, json.dumps({**asdict(cell), "reason": str(e)}, indent=1))
         return {**asdict(cell), "state": "not run", "reason": str(e), "seconds": time.time() - t0}
@@ -319,10 +124,10 @@ def run_final(cfg: BenchmarkConfig, requested_by: str, reason: str, again_becaus
         for t in cfg.tasks:
             try:
                 mc = current_identity(probe, Cell(m, t, LOCKED_SPLIT))["method_config"]
-            except _cant_run_errors() as e:
+            except cant_run_errors() as e:
                 info.setdefault("not_run", {})[t] = str(e)[:200]
                 continue
-            info["revisions"][t] = stored_revision(mc)
+            info["revisions"][t] = revision_of(mc)
             info["checkpoints"][t] = mc.get("checkpoint_sha256")
             info["benchmark_versions"][t] = benchmark_version(t)
         methods[m] = info

@@ -20,17 +20,17 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
+from ..provenance import CELL, CELL_SAME_METHOD, CELL_SAME_WORLD
 from ..results import load
 from ..results.cell import seal
 from .locked_tier import LOCKED_SPLIT, TierAccess, refuse_test_tier
 from .results_store import write_atomic
 from .runner import EvalConfig, evaluate
 
-ADOPT_SAME = ("task_config", "catalog_version", "catalog_digest", "benchmark_version")  # must equal the cell's
-# the method's settings must equal the cell's but for where its checkpoint file lies (the same model:
-# its sha256 is among the settings): a sample of equal episodes alone cannot tell two methods apart
-# that differ only in their retries (A3D and A3D w/o Adaptation make the same first attempt)
-ADOPT_METHOD_IGNORED = ("checkpoint",)
+# adoption: the method's settings must equal the cell's (CELL_SAME_METHOD; where its checkpoint lies is
+# not among them, its sha256 is): a sample of equal episodes alone cannot tell two methods apart that
+# differ only in their retries (A3D and A3D w/o Adaptation make the same first attempt); the re-run's
+# world must equal the cell's (CELL_SAME_WORLD)
 _SUPPORT = ("p_sp", "direction", "rotation_matrix")  # an attempt's action, compared exactly
 _MOTION = ("max_translation", "max_rotation")  # the base's motion, compared to 1e-9 (m, deg)
 
@@ -86,8 +86,8 @@ def _check_same_model(cfg: EvalConfig, stored: dict) -> None:
 
     method = make_method(cfg.method, **cfg.method_kwargs)
     method.bind(cfg.task)
-    now = json.loads(json.dumps(method.identity(cfg.task), default=str))
-    differs = sorted(k for k in set(now) | set(stored) if k != "checkpoint" and now.get(k) != stored.get(k))
+    differs = CELL.differences({"method_config": stored}, {"method_config": method.identity(cfg.task)},
+                               CELL_SAME_METHOD)
     if differs:
         raise TestTierLocked(f"re-running this test cell would run another model than it stored (differs in "
                              f"{', '.join(differs)}): a new measurement on the locked tier needs a final run")
@@ -134,7 +134,7 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
     """File the stored `cell` as `method`'s cell, out_root/TASK-SPLIT-METHOD, if `method` makes the
     same episodes: its re-run of the cell's first `episodes` episodes of round 0 matches every
     attempt (support and outcome exactly, the base's motion to 1e-9), under the same task config, catalog and benchmark
-    version, and with the cell's method settings but for its checkpoint's path (ADOPT_METHOD_IGNORED).
+    version, and with the cell's method settings but for its checkpoint's path (provenance.CELL_SAME_METHOD).
     Returns {cell, method, episodes, reproduces, adopted, folder, why}; nothing is
     written when it does not reproduce, and an existing folder is kept unless `overwrite`."""
     cell = Path(cell)
@@ -149,16 +149,14 @@ def adopt_cell(cell: Path, method: str, out_root: Path, episodes: int = 10, meth
 
     candidate = make_method(method, **(method_kwargs or {}))
     candidate.bind(ev["task"])
-    old_m = config["identity"].get("method_config") or {}
-    new_m = json.loads(json.dumps(candidate.identity(ev["task"]), default=str))
-    differs = [f"method_config.{k}" for k in sorted(set(old_m) | set(new_m))
-               if k not in ADOPT_METHOD_IGNORED and old_m.get(k) != new_m.get(k)]
+    differs = CELL.differences(config["identity"], {"method_config": candidate.identity(ev["task"])},
+                               CELL_SAME_METHOD)
     if differs:  # told before any episode runs
         result["why"] = f"{method} runs with another {', '.join(differs)} than the cell"
         return result
     first, attempts, config, now, now_attempts, identity = _rerun_first(cell, episodes, method, method_kwargs, loaded)
     result["episodes"] = len(first)
-    differs = [k for k in ADOPT_SAME if identity.get(k) != config["identity"].get(k)]
+    differs = CELL.differences(config["identity"], identity, CELL_SAME_WORLD)
     if differs:
         result["why"] = f"{method} runs with another {', '.join(differs)} than the cell"
         return result

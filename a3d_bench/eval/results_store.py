@@ -22,37 +22,12 @@ from pathlib import Path
 
 import numpy as np
 from ..atomic import write_text
+from ..provenance import CELL
 
 
 # what an evaluation (and the table runner) writes into its folder: all that --overwrite removes
 RESULT_ENTRIES = ("config.json", "episodes", "episodes.csv", "attempts.csv", "episodes.parquet", "attempts.parquet",
                   "summary.json", "recording.json", "not_run.json", "cell-manifest.json")
-
-
-# identity entries that say where a file lies -> the entry with the digest of what it holds: a cell
-# goes on in a clone elsewhere or after its checkpoint moved, never after the file's content changed
-LOCATION_ENTRIES = {("method_config", "checkpoint"): ("method_config", "checkpoint_sha256"),
-                    ("method_config", "dataset", "path"): ("method_config", "dataset", "sha256"),
-                    ("eval", "method_kwargs", "checkpoint"): ("method_config", "checkpoint_sha256")}
-
-
-def _get(d, path):
-    for k in path:
-        if not isinstance(d, dict) or k not in d:
-            return None
-        d = d[k]
-    return d
-
-
-def without_locations(identity: dict) -> dict:
-    """`identity` less its LOCATION_ENTRIES whose file content it names (a location without a digest
-    beside it is all that tells two files apart, so it stays)."""
-    out = json.loads(json.dumps(identity, default=str))
-    for path, digest in LOCATION_ENTRIES.items():
-        parent = _get(out, path[:-1])
-        if isinstance(parent, dict) and path[-1] in parent and _get(identity, digest):
-            del parent[path[-1]]
-    return out
 
 
 class ResultsError(ValueError):
@@ -98,12 +73,10 @@ class ResultsStore:
                 raise ResultsError(f"{self.out} already holds results{self._describe(existing)}: pass --resume to "
                                    f"continue that run, --overwrite to replace it, or choose another --out")
             else:
-                old = without_locations(self._read_identity(existing))
-                now = without_locations(identity)
-                if old != now:
-                    diff = sorted(k for k in set(old) | set(now) if old.get(k) != now.get(k))
+                diff = CELL.differences(self._read_identity(existing), identity)  # provenance.CELL's rules
+                if diff:
                     raise ResultsError(f"cannot resume {self.out}: it holds a run with another config (differs in "
-                                       f"{', '.join(diff)}); use --overwrite to replace it or another --out")
+                                       f"{', '.join(diff[:6])}{' ...' if len(diff) > 6 else ''}); use --overwrite to replace it or another --out")
                 config = self._resumed_config(json.loads(existing.read_text()), config)
         try:
             self.episodes_dir.mkdir(parents=True, exist_ok=True)

@@ -23,7 +23,7 @@ from tqdm.auto import tqdm
 
 from ..tasks.make import make_env  # noqa: F401  (re-exported: callers import it from here too)
 from .. import __version__, benchmark_version
-from ..environment import package_versions
+from ..package_versions import package_versions
 from ..faults import unit_written
 from ..results import write_tables
 from ..results.cell import MANIFEST, cell_summary, seal
@@ -167,82 +167,32 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
         ray_options = ray_options or RayOptions()
         if rerun is not None or video is not None:
             raise ConfigError("--rerun and --video record on the driver's own env: use --backend local to record")
-    env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog,
-                   **({"render_mode": "rgb_array"} if video is not None else {}))
-    if video is not None:
-        from mani_skill.utils.wrappers import RecordEpisode
-
-        env = RecordEpisode(env, str(video), save_video=True, save_trajectory=False, render_substeps=True,
-                            video_fps=env.unwrapped.cfg.control_freq, info_on_video=False)
+    env = _make_env(cfg, catalog, video)
     u = env.unwrapped
     try:
         method = make_method(cfg.method, **cfg.method_kwargs)
         method.bind(cfg.task)
-        seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
-        identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.identity(cfg.task),
-                    "catalog_version": u.catalog.catalog_version,
-                    "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
-                    "benchmark_version": benchmark_version(cfg.task)}
-        source = method_source(cfg.method)
-        if source:  # a method from outside the package: its import path, distribution and version
-            identity["method_source"] = source
-        identity = json.loads(json.dumps(identity, default=str))  # as it reads back from config.json
+        identity = cell_identity(cfg, u, method)
         if rerun is not None:  # before the results folder is made: a refused recording leaves nothing behind
             _check_recording_target(Path(rerun), resume, overwrite)
         store = None
         if out is not None:
-            final = {"final_run": tier_access.run_id} if tier_access is not None and tier_access.kind == "final" else {}
-            # a catalog of drawn variants also names its seed (the digest already pins its content)
-            drawn = {} if u.catalog.variant_seed is None else {"catalog_variant_seed": u.catalog.variant_seed}
-            store = ResultsStore(Path(out), {**identity, "environment": package_versions(), "seeds": seeds, **final,
-                                             **drawn}, identity, resume=resume, overwrite=overwrite)
-        recorder = None
-        if rerun is not None:
-            from ..viz.rerun_log import EpisodeRecorder
-
-            try:
-                recorder = EpisodeRecorder(rerun, append=resume)
-            except Exception as e:  # noqa: BLE001 - any failure to open the recording, before any episode
-                raise ResultsError(f"cannot write the Rerun recording {rerun}: {e}") from e
-            if store is not None:  # `a3d-bench view OUT` finds it here
-                write_atomic(store.out / RECORDING_FILE, json.dumps({"path": str(Path(rerun).resolve())}))
+            store = ResultsStore(Path(out), _stored_config(cfg, u, identity, tier_access), identity, resume=resume,
+                                 overwrite=overwrite)
+        recorder = _open_recorder(rerun, resume, store)
     except BaseException:
         env.close()
         raise
     stored = store.done() if store is not None else {}
-    interrupts = _GracefulInterrupt()
-    ep_rows, at_rows = [], []
     total = cfg.rounds * cfg.episodes
     bar = tqdm(total=total, desc=f"{cfg.method} on {cfg.task}/{cfg.split}", disable=not progress, unit="ep")
-    successes, done, written = 0, 0, 0
-    remote = {}
+    interrupts = _GracefulInterrupt()  # a first Ctrl-C finishes the episode in flight
     try:
-        if backend == "ray":  # run what is missing on the actors first; the loop below then reads it back
+        remote = {}
+        if backend == "ray":  # run what is missing on the actors first; the loop then reads it back
             remote = _run_on_ray(cfg, ray_options, stored, store, bar, on_episode, len(stored), ray_pools)
-        for r in range(cfg.rounds):
-            for i in range(cfg.episodes):
-                if (r, i) in stored or (r, i) in remote:
-                    entry = stored[(r, i)] if (r, i) in stored else remote[(r, i)]
-                else:
-                    entry, rec = episode_entry(env, method, cfg.seed, r, i)
-                    if store is not None:
-                        store.write_episode(r, i, entry["episode"], entry["attempts"])
-                        written += 1
-                        unit_written(len(stored) + written)
-                    if recorder is not None:
-                        for a in rec.attempts:
-                            recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
-                ep_rows.append(entry["episode"])
-                at_rows.extend(entry["attempts"])
-                successes += entry["episode"]["success"]
-                done += 1
-                if backend == "local":
-                    bar.update(1)
-                    if on_episode is not None:
-                        on_episode(done, total, successes, (r, i) in stored)
-                bar.set_postfix(success=f"{successes / done:.2f}")
-                if interrupts.requested:
-                    raise KeyboardInterrupt
+        ep_rows, at_rows = _episode_loop(cfg, env, method, store, {**stored, **remote}, set(stored), recorder, bar,
+                                         on_episode, backend, interrupts)
     except KeyboardInterrupt:
         where = (f"{len(store.done())} of {total} episodes are stored in {out}; resume with the same command "
                  f"and --resume") if store is not None else "nothing was stored (no --out)"
@@ -258,6 +208,96 @@ def evaluate(cfg: EvalConfig, out: Path | None = None, rerun: Path | None = None
                 recorder.close()
             except RecordingError as e:  # the results are stored; the recording's parts are kept and named
                 raise ResultsError(str(e)) from None
+    return _finish(method, cfg, ep_rows, at_rows, identity, store)
+
+
+def _make_env(cfg: EvalConfig, catalog, video: Path | None):
+    """The task's env; with `video`, wrapped in ManiSkill's RecordEpisode at the control rate."""
+    env = make_env(cfg.task, cfg.split, cfg.task_overrides, catalog,
+                   **({"render_mode": "rgb_array"} if video is not None else {}))
+    if video is not None:
+        from mani_skill.utils.wrappers import RecordEpisode
+
+        env = RecordEpisode(env, str(video), save_video=True, save_trajectory=False, render_substeps=True,
+                            video_fps=env.unwrapped.cfg.control_freq, info_on_video=False)
+    return env
+
+
+def cell_identity(cfg: EvalConfig, u, method) -> dict:
+    """The identity a cell stores (config.json `identity`), as it reads back from the file: the one
+    place it is written; provenance.CELL declares how readers compare it."""
+    identity = {"eval": asdict(cfg), "task_config": u.cfg.to_dict(), "method_config": method.identity(cfg.task),
+                "catalog_version": u.catalog.catalog_version,
+                "catalog_digest": u.catalog.task_digest(cfg.task), "a3d_bench_version": __version__,
+                "benchmark_version": benchmark_version(cfg.task)}
+    source = method_source(cfg.method)
+    if source:  # a method from outside the package: its import path, distribution and version
+        identity["method_source"] = source
+    return json.loads(json.dumps(identity, default=str))
+
+
+def _stored_config(cfg: EvalConfig, u, identity: dict, tier_access: TierAccess | None) -> dict:
+    """config.json: the identity, and beside it what is recorded but never compared (the packages,
+    the seeds, a final run's id, a drawn catalog's variant seed)."""
+    seeds = [episode_seed(cfg.seed, r, i) for r in range(cfg.rounds) for i in range(cfg.episodes)]
+    final = {"final_run": tier_access.run_id} if tier_access is not None and tier_access.kind == "final" else {}
+    # a catalog of drawn variants also names its seed (the digest already pins its content)
+    drawn = {} if u.catalog.variant_seed is None else {"catalog_variant_seed": u.catalog.variant_seed}
+    return {**identity, "environment": package_versions(), "seeds": seeds, **final, **drawn}
+
+
+def _open_recorder(rerun: Path | None, resume: bool, store):
+    """The Rerun recorder of `--rerun FILE` (None without it), named in the results folder for `view`."""
+    if rerun is None:
+        return None
+    from ..viz.rerun_log import EpisodeRecorder
+
+    try:
+        recorder = EpisodeRecorder(rerun, append=resume)
+    except Exception as e:  # noqa: BLE001 - any failure to open the recording, before any episode
+        raise ResultsError(f"cannot write the Rerun recording {rerun}: {e}") from e
+    if store is not None:  # `a3d-bench view OUT` finds it here
+        write_atomic(store.out / RECORDING_FILE, json.dumps({"path": str(Path(rerun).resolve())}))
+    return recorder
+
+
+def _episode_loop(cfg: EvalConfig, env, method, store, ready: dict, stored: set, recorder, bar, on_episode,
+                  backend: str, interrupts) -> tuple[list, list]:
+    """Every episode in order: read back where `ready` holds it (stored earlier, or run on Ray), else
+    run now and stored as it ends; stops (KeyboardInterrupt) after the episode in flight when
+    `interrupts` (_GracefulInterrupt) has seen a Ctrl-C."""
+    ep_rows, at_rows = [], []
+    total = cfg.rounds * cfg.episodes
+    successes, done, written = 0, 0, 0
+    for r in range(cfg.rounds):
+        for i in range(cfg.episodes):
+            if (r, i) in ready:
+                entry = ready[(r, i)]
+            else:
+                entry, rec = episode_entry(env, method, cfg.seed, r, i)
+                if store is not None:
+                    store.write_episode(r, i, entry["episode"], entry["attempts"])
+                    written += 1
+                    unit_written(len(stored) + written)
+                if recorder is not None:
+                    for a in rec.attempts:
+                        recorder.attempt(r * cfg.episodes + i, a, rec.assembly)
+            ep_rows.append(entry["episode"])
+            at_rows.extend(entry["attempts"])
+            successes += entry["episode"]["success"]
+            done += 1
+            if backend == "local":
+                bar.update(1)
+                if on_episode is not None:
+                    on_episode(done, total, successes, (r, i) in stored)
+            bar.set_postfix(success=f"{successes / done:.2f}")
+            if interrupts.requested:
+                raise KeyboardInterrupt
+    return ep_rows, at_rows
+
+
+def _finish(method, cfg: EvalConfig, ep_rows: list, at_rows: list, identity: dict, store) -> dict:
+    """The tables and the summary from the rows; stored and sealed when there is a results folder."""
     _check_reached(method, cfg, at_rows, store)
     episodes, attempts = pd.DataFrame(ep_rows), pd.DataFrame(at_rows)
     summary = cell_summary(episodes, attempts, identity)

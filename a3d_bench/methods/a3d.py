@@ -24,6 +24,7 @@ import torch
 
 from ..models.inputs import observation_inputs, to_world_directions, to_world_points
 from ..models.pointnet2 import fuse_batchnorm
+from ..provenance import BehaviourChange
 from .base import Decision, protocol_action
 from .checkpointed import SCALE_TO_RANGE, CheckpointedMethod
 from .registry import register_method
@@ -32,10 +33,10 @@ from .start_pose import startable
 # The height (m) every base is shown at where the task's training bases are of one size class:
 # push and pull train on drawers alone and meet taller furniture on validation and test, which the
 # absolute-radius PointNet++ and the grasp-relative E_rel (in m) read as other geometry. 0.20 m is
-# the median of catalog 1.1's training drawers (benchmark 0.3 chose it while looking at its test
-# furniture: docs/results.md); catalog 2.0's are 0.14-0.29 m, median 0.218 m (within 2 cm: checked
-# by tests/learned/test_operation_frame.py). For 1.0, whether and at what height it is used is
-# decided on validation with the 1.0 checkpoints. Screw and pick-up are shown as observed.
+# the median height of the training drawers (docs/design.md gives the figures; the median of
+# catalog 2.0's stays within 2 cm of it: tests/learned/test_operation_frame.py). For 1.0, whether and
+# at what height it is used is decided on validation with the 1.0 checkpoints. Screw and pick-up
+# are shown as observed.
 TRAINING_BASE_HEIGHT = {"push": 0.2, "pull": 0.2}
 
 
@@ -46,9 +47,10 @@ class A3DSupport(CheckpointedMethod):
     use_topk = True
     use_context = True
     checkpoint_prefix, label, train_command = "a3d", "A3D", "a3d-bench train"
-    # 2: the start-pose check (all tasks) and, on pick-up, the fingers across the wall (R[:, 1]);
-    # 3 (push, pull): every base shown at the training bases' height (TRAINING_BASE_HEIGHT)
-    revisions = {"screw": 2, "push": 3, "pull": 3, "pickup": 2}
+    behaviour_changes = (
+        BehaviourChange("the start-pose check; on pick-up also the fingers across the wall (R[:, 1])"),
+        BehaviourChange("every base shown at the training bases' height (TRAINING_BASE_HEIGHT)", ("push", "pull")),
+    )
     training_base_height = TRAINING_BASE_HEIGHT
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, top_k: int | None = None,

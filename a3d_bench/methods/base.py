@@ -12,12 +12,7 @@ from ..tasks.observation import Observation
 from ..tasks.support import SupportAction
 
 
-FIRST_REVISION = 1  # a method's revision on a task it never changed on, and that of a cell stored before revisions
-
-
-def stored_revision(method_config: dict) -> int:
-    """The revision a stored cell's method config was made at (FIRST_REVISION when it has none)."""
-    return method_config.get("revision", FIRST_REVISION)
+from ..provenance import FIRST_REVISION, BehaviourChange, revision_from  # noqa: F401 (FIRST_REVISION: registry)
 
 
 def _fingers_radial(task: str) -> bool:
@@ -90,9 +85,14 @@ class SupportMethod(ABC):
     # failure reasons that say the method could not reach what it depends on (an endpoint), not that
     # its support failed: a run in which every attempt fails so is no success rate (eval/runner.py)
     transport_reasons: frozenset = frozenset()
-    # per task, how many times the method's behaviour changed in ways its config() does not show
-    # (a fixed bug, a new default); part of a stored cell's identity, so older cells read as stale
-    revisions: dict[str, int] = {}
+    # the changes of the method's behaviour that its config() does not show (a fixed bug, a new
+    # rule), each on the tasks it touched: the revision on a task (part of a stored cell's identity,
+    # so older cells read as stale) is derived from them (provenance.revision_from)
+    behaviour_changes: tuple[BehaviourChange, ...] = ()
+    # what `a3d-bench methods` says it is: "rule" (a baseline from geometry alone), "learned", "LLM-guided",
+    # "privileged reference" (reads the simulator), "reference" (none), "data sampler" (made for datasets)
+    role: str = "rule"
+    revisions: dict[str, int] = {}  # a method from outside may still give its revisions as numbers
 
     def bind(self, task: str) -> None:
         """Called once before the first episode with the task it will run on: load what depends on
@@ -114,8 +114,11 @@ class SupportMethod(ABC):
 
     @classmethod
     def revision_on(cls, task: str) -> int:
-        """The revision this method runs at on `task` now."""
-        return cls.revisions.get(task, FIRST_REVISION)
+        """The revision this method runs at on `task` now (from its declared behaviour changes, or
+        the numbers of an outside method's `revisions`)."""
+        if cls.revisions:
+            return cls.revisions.get(task, FIRST_REVISION)
+        return revision_from(cls.behaviour_changes, task)
 
     def identity(self, task: str) -> dict:
         """What a stored result on `task` was made with: config() plus the task's revision."""

@@ -25,6 +25,7 @@ SCALE_TO_RANGE = (0.0, 2.0)
 class CheckpointedMethod(SupportMethod):
     """A method whose weights are one checkpoint per task; a subclass sets `checkpoint_prefix`,
     `label` and `train_command` and implements `load(path, task) -> (model, meta)`."""
+    role = "learned"
 
     checkpoint_dir = CHECKPOINT_DIR  # where the shipped checkpoint of each task lies
     checkpoint_prefix = ""  # the shipped file of task T is checkpoint_dir / f"{checkpoint_prefix}-{T}.pt"

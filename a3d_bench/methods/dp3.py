@@ -19,6 +19,7 @@ import numpy as np
 
 from ..models.dp3 import action_to_world, policy_inputs
 from ..models.inputs import observation_scale
+from ..provenance import BehaviourChange
 from .base import Decision, protocol_action
 from .checkpointed import SCALE_TO_RANGE, CheckpointedMethod
 from .registry import register_method
@@ -30,7 +31,7 @@ class DP3Support(CheckpointedMethod):
     name = "dp3"
     checkpoint_prefix, label, train_command = "dp3", "DP3", "a3d-bench train --method dp3"
     arg_ranges = {"steps": (1, 1000), "scale_to": SCALE_TO_RANGE}
-    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
+    behaviour_changes = (BehaviourChange("the pick-up fingers open across the wall (protocol_action)", ("pickup",)),)
 
     def __init__(self, checkpoint: str | None = None, seed: int = 0, steps: int | None = None,
                  scale_to: float | None = None, start_check: bool = True):

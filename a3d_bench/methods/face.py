@@ -70,6 +70,7 @@ def loaded_face(task: str, xyz: np.ndarray, nrm: np.ndarray, axis: np.ndarray | 
 
 @register_method("face")
 class FaceSampler(SupportMethod):
+    role = "data sampler"
     name = "face"
     arg_ranges = {"min_facing": (0.0, 1.0), "rim_band": (0.0, 1.0), "max_elevation": (0.0, 90.0),
                   "max_tilt": (0.0, 90.0), "avoid_radius": (0.0, None), "top_band": (0.0, 1.0)}

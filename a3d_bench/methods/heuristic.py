@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..operation_frame import tool_motion_axes
+from ..provenance import BehaviourChange
 from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 from .start_pose import START_CANDIDATES, first_startable
@@ -80,7 +81,8 @@ def heuristic_scores(obs) -> tuple[np.ndarray, np.ndarray]:
 class HeuristicSupport(SupportMethod):
     name = "heuristic"
     arg_ranges = {"avoid_radius": (0.0, None)}  # m
-    revisions = {"pickup": 2}  # 2: the fingers open along the radial (R[:, 1]), across the wall as meant
+    behaviour_changes = (BehaviourChange("the pick-up fingers open along the radial (R[:, 1]), across the wall",
+                                         ("pickup",)),)
 
     def __init__(self, seed: int = 0, avoid_radius: float = 0.05, start_check: bool = True):
         self.avoid_radius = avoid_radius

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..provenance import SAMPLER_SETTINGS
 from .base import Decision, SupportMethod
 from .face import FaceSampler
 from .heuristic import HeuristicSupport
@@ -39,6 +40,7 @@ def check_weights(random_weight: float, side_weight: float, face_weight: float =
 
 @register_method("hybrid")
 class HybridSampler(SupportMethod):
+    role = "data sampler"
     name = "hybrid"
     arg_ranges = {"random_weight": (0.0, 1.0), "side_weight": (0.0, 1.0), "face_weight": (0.0, 1.0),
                   "random_max_tilt": (0.0, 90.0), "face_top_band": (0.0, 1.0)}
@@ -79,14 +81,7 @@ class HybridSampler(SupportMethod):
         return source.act(obs, context)
 
     def config(self) -> dict:
-        out = {"seed": self.seed, "random_weight": self.random_weight}
-        if self.side_weight:
-            out["side_weight"] = self.side_weight
-        if self.face_weight:
-            out["face_weight"] = self.face_weight
-        if self.face_top_band:
-            out["face_top_band"] = self.face_top_band
-        if self.random_max_tilt != DEFAULT_MAX_TILT:
-            out["random_max_tilt"] = self.random_max_tilt
-        out["start_check"] = self.start_check
-        return out
+        out = SAMPLER_SETTINGS.written({"seed": self.seed, "random_weight": self.random_weight,
+                                        "side_weight": self.side_weight, "face_weight": self.face_weight,
+                                        "face_top_band": self.face_top_band, "random_max_tilt": self.random_max_tilt})
+        return {**out, "start_check": self.start_check}

@@ -27,6 +27,7 @@ from ..llm.parse import AnswerError, parse_answer
 from ..llm.prompt import VIEW_ORDER, build_prompt
 from ..llm.views import ViewCameras, pixel_to_point
 from ..tasks.support import InvalidAction
+from ..provenance import BehaviourChange
 from .base import Decision, SupportMethod, protocol_action
 from .registry import register_method
 
@@ -41,12 +42,13 @@ def _png_data_url(rgb: np.ndarray) -> str:
 
 @register_method("llm")
 class LLMGuidedSupport(SupportMethod):
+    role = "LLM-guided"
     name = "llm"
     needs_env = True  # renders its own views; never reads the env's privileged state
     transport_reasons = frozenset({"timeout", "http_error"})
     arg_ranges = {"width": (64, 1920), "height": (64, 1080), "timeout": (0.1, None), "retries": (0, 10),
                   "budget": (1, None), "snap_tolerance": (0.0, None)}
-    revisions = {"pickup": 2}  # 2: the pick-up fingers open across the wall (protocol_action)
+    behaviour_changes = (BehaviourChange("the pick-up fingers open across the wall (protocol_action)", ("pickup",)),)
 
     def __init__(self, seed: int = 0, width: int = 640, height: int = 360, timeout: float = 60.0, retries: int = 3,
                  budget: int = 1000, snap_tolerance: float = 0.02, cache: str | None = None):

@@ -7,6 +7,7 @@ from .registry import register_method
 
 @register_method("none")
 class NoSupport(SupportMethod):
+    role = "reference"
     name = "none"
 
     def __init__(self, seed: int = 0):

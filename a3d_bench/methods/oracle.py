@@ -8,22 +8,24 @@ around the rim (the top 10 % of the cloud in its farthest-point order): where th
 decides which rim point lifts level, and the other candidates cluster on the far side. Each is simulated from a snapshot of the env and scored by its reward (ties:
 smaller base motion). The headroom ceiling of the benchmark, and later a data source.
 
-The search is wider on pull (`SEARCH_SCALE`: the random, heuristic and spread counts times 4): a
-drawer's carcass is held by few of its points, and the 40-candidate search missed them in a quarter
-of the train episodes (probes/probe_oracle_headroom.py; docs/results.md "Benchmark 1.0's
-calibration"). A count given explicitly is used as given on every task.
+The search is wider on pull and screw (`SEARCH_SCALE`: the random, heuristic and spread counts
+times 4), the tasks where the 40-candidate ceiling missed 90 % on train or validation and re-running
+its lost episodes with 4x the candidates won many of them (probes/probe_oracle_headroom.py;
+docs/results.md "Benchmark 1.0's calibration"): few of a drawer's points hold its carcass, few of a
+table top's hold it against the thread. A count given explicitly is used as given on every task.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from ..provenance import BehaviourChange
 from .base import Decision, SupportMethod, protocol_action
 from .heuristic import UP, heuristic_scores, tilt_up, top_of_cloud
 from .random import perturb_direction
 from .registry import register_method
 
 DEFAULT_COUNTS = {"n_random": 16, "n_heuristic": 8, "n_spread": 16}
-SEARCH_SCALE = {"pull": 4}  # a task's default counts are DEFAULT_COUNTS times this (1 elsewhere)
+SEARCH_SCALE = {"pull": 4, "screw": 4}  # a task's default counts are DEFAULT_COUNTS times this (1 elsewhere)
 
 
 def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.ndarray:
@@ -41,12 +43,13 @@ def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.nda
 
 @register_method("oracle", privileged=True)
 class OracleSupport(SupportMethod):
+    role = "privileged reference"
     name = "oracle"
     arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None), "n_rim": (0, None)}
     needs_env = True
-    # pick-up 2: the fingers open across the wall (protocol_action); 3: the rim candidates
-    # pull 2: the search times SEARCH_SCALE
-    revisions = {"pickup": 3, "pull": 2}
+    behaviour_changes = (BehaviourChange("the pick-up fingers open across the wall (protocol_action)", ("pickup",)),
+                         BehaviourChange("the grasps from above around the rim (n_rim)", ("pickup",)),
+                         BehaviourChange("the search times SEARCH_SCALE", ("pull", "screw")))
 
     def __init__(self, seed: int = 0, n_random: int | None = None, n_heuristic: int | None = None,
                  n_spread: int | None = None, n_rim: int = 24):

@@ -230,7 +230,7 @@ def method_source(name: str) -> dict | None:
 
 
 def method_revision(name: str, task: str) -> int | None:
-    """The revision `name` runs at on `task` now (SupportMethod.revisions), None for an unknown method."""
+    """The revision `name` runs at on `task` now (SupportMethod.revision_on), None for an unknown method."""
     try:
         factory = resolve(name)
     except UnknownMethod:

@@ -26,6 +26,7 @@ from .start_pose import START_CANDIDATES, first_startable
 
 @register_method("side")
 class SideSampler(SupportMethod):
+    role = "data sampler"
     name = "side"
     arg_ranges = {"elevation": (0.0, 90.0), "max_tilt": (0.0, 90.0), "max_normal_z": (0.0, 1.0),
                   "avoid_radius": (0.0, None)}

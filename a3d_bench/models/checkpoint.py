@@ -13,7 +13,8 @@ import torch
 from ..atomic import atomic_path
 from ..data.schema import SCHEMA_VERSION
 from .config import A3DConfig
-from .dp3 import PRE_OPERATION_FRAME as DP3_PRE_OPERATION_FRAME, DP3Config, DP3Policy
+from ..provenance import A3D_MODEL, DP3_MODEL
+from .dp3 import DP3Config, DP3Policy
 from .networks import A3DModel
 from ..repo_paths import shown_path
 
@@ -54,16 +55,10 @@ def read_checkpoint(path: Path) -> dict:
     return ck
 
 
-# model-config keys added after checkpoints were shipped, with the value that reproduces how those were built
-PRE_SCHEMA_1_2 = {"displacement": "raw_m", "kl_free_bits": 0.0}
-PRE_MOTION_FIELD = {"motion_field_dim": 0}
-PRE_OPERATION_FRAME = {"frame": "world", "op_relative": False}  # the v0.3 checkpoints before issue 37
-
-
 def upgraded_model_config(d: dict) -> dict:
-    """A stored model config with the keys it predates set to what its network was trained with."""
-    d = {**PRE_SCHEMA_1_2, **d} if "displacement" not in d else dict(d)
-    return {**PRE_MOTION_FIELD, **PRE_OPERATION_FRAME, **d}
+    """A stored A3D model config with the keys added after it set to what its network was trained
+    with (provenance.A3D_MODEL declares them)."""
+    return A3D_MODEL.read(d)
 
 
 def checkpoint_benchmark(ck: dict) -> str | None:
@@ -131,7 +126,7 @@ def load_dp3(path, task: str | None = None) -> tuple[DP3Policy, dict]:
     ck = read_checkpoint(path)
     if ck.get("kind") != DP3_KIND:
         raise CheckpointError(f"{path} is not a DP3 checkpoint (kind {ck.get('kind', 'a3d')!r})")
-    mcfg = DP3Config.from_dict({**DP3_PRE_OPERATION_FRAME, **ck["model_config"]})
+    mcfg = DP3Config.from_dict(DP3_MODEL.read(ck["model_config"]))
     if task is not None and mcfg.task != task:
         raise CheckpointError(f"{path} was trained for task {mcfg.task!r}, not {task!r}")
     check_benchmark(path, checkpoint_benchmark(ck), mcfg.task)

@@ -86,10 +86,6 @@ class DP3Config:
         return 3 + (9 if self.grasp_state else 0)
 
 
-# the DP3 checkpoints trained before the operation frame: world axes, p_op as the whole state
-PRE_OPERATION_FRAME = {"frame": "world", "grasp_state": False}
-
-
 def policy_inputs(cfg: DP3Config, base_xyz: np.ndarray, p_op: np.ndarray, tool_grasp: np.ndarray | None,
                   scale: np.ndarray | None = None):
     """The policy's inputs for a batch: base_xyz (B, n, 3) world, p_op (B, 3), tool_grasp (B, 7) ->

@@ -80,20 +80,7 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
     `observation_scale` (out["scale"]; to_world_points divides it out)."""
     pts = torch.as_tensor(np.asarray(points), dtype=torch.float32)
     b = pts.shape[0]
-    n_parts_t = torch.as_tensor(np.asarray(n_parts)).long().reshape(b)
-    n, nb = cfg.n_points, cfg.n_base
-    cloud = torch.zeros(b, n, 7)
-    is_base = torch.zeros(b, n, dtype=torch.bool)
-    two = n_parts_t >= 2
-    if two.any():
-        base = _subsample(pts[two, 0], nb, fps_ordered)
-        op = _subsample(pts[two, 1], n - nb, fps_ordered)
-        cloud[two, :, :6] = torch.cat([base, op], 1)
-        is_base[two, :nb] = True
-    if (~two).any():
-        cloud[~two, :, :6] = _subsample(pts[~two, 0], n, fps_ordered)
-        is_base[~two] = True
-    cloud[..., 6] = is_base.float()
+    cloud, is_base, two = _joint_cloud(pts, np.asarray(n_parts), cfg, fps_ordered)
     # centre on the base centroid: a translation of the whole scene changes nothing
     center = (cloud[..., :3] * is_base.unsqueeze(-1)).sum(1) / is_base.sum(1, keepdim=True)
     cloud[..., :3] -= center.unsqueeze(1)
@@ -105,17 +92,17 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         v = torch.as_tensor(np.asarray(v), dtype=torch.float32)
         return torch.einsum("bji,bnj->bni", frame, v.reshape(b, -1, 3)).reshape(v.shape) if cfg.frame != "world" else v
 
-    k = torch.ones(b) if scale is None else torch.as_tensor(np.asarray(scale), dtype=torch.float32).reshape(b)
+    shown = torch.ones(b) if scale is None else torch.as_tensor(np.asarray(scale), dtype=torch.float32).reshape(b)
 
     def position(v, n: int) -> torch.Tensor:  # world points (B, n, 3) -> the model's: centred, scaled, turned
         v = torch.as_tensor(np.asarray(v), dtype=torch.float32).reshape(b, n, 3)
-        return in_frame(k[:, None, None] * (v - center.unsqueeze(1)))
+        return in_frame(shown[:, None, None] * (v - center.unsqueeze(1)))
 
-    cloud[..., :3] *= k[:, None, None]
+    cloud[..., :3] *= shown[:, None, None]
     cloud[..., :3], cloud[..., 3:6] = in_frame(cloud[..., :3]), in_frame(cloud[..., 3:6])
     out = {"points": cloud, "center": center, "is_base": is_base, "frame_yaw": torch.as_tensor(yaw, dtype=torch.float32)}
     if scale is not None:
-        out["scale"] = k
+        out["scale"] = shown
     p_op_c = position(p_op, 1)
     out["p_op"] = p_op_c[:, 0]
     out["op_idx"] = _nearest(cloud[..., :3], p_op_c)[:, 0]
@@ -123,38 +110,70 @@ def build_inputs(points: np.ndarray, n_parts: np.ndarray, p_op: np.ndarray, cfg:
         sp = position(support_point, 1)
         out["sp_idx"] = _nearest(cloud[..., :3], sp, is_base)[:, 0]
         out["direction"] = in_frame(np.asarray(support_direction, dtype=np.float32).reshape(b, 3))
-    h = cfg.horizon - 1
+    out.update(_context_inputs(cfg, cloud, is_base, position, in_frame, shown, ctx_point, ctx_direction, ctx_m,
+                               ctx_mask, ctx_motion))
+    out.update(_backbone_geometry(cloud[..., :3].contiguous(), two, cfg, fps_ordered))
+    return out
+
+
+def _joint_cloud(pts: torch.Tensor, n_parts: np.ndarray, cfg: A3DConfig, fps_ordered: bool):
+    """(cloud (B, N, 7): xyz, normal, is-base flag; is_base (B, N); two (B,): two-part samples): the
+    base's n_base points then the operated part's, or the base alone where there is one part."""
+    b = pts.shape[0]
+    two = torch.as_tensor(n_parts).long().reshape(b) >= 2
+    n, nb = cfg.n_points, cfg.n_base
+    cloud = torch.zeros(b, n, 7)
+    is_base = torch.zeros(b, n, dtype=torch.bool)
+    if two.any():
+        base = _subsample(pts[two, 0], nb, fps_ordered)
+        op = _subsample(pts[two, 1], n - nb, fps_ordered)
+        cloud[two, :, :6] = torch.cat([base, op], 1)
+        is_base[two, :nb] = True
+    if (~two).any():
+        cloud[~two, :, :6] = _subsample(pts[~two, 0], n, fps_ordered)
+        is_base[~two] = True
+    cloud[..., 6] = is_base.float()
+    return cloud, is_base, two
+
+
+def _context_inputs(cfg: A3DConfig, cloud, is_base, position, in_frame, shown, ctx_point, ctx_direction, ctx_m,
+                    ctx_mask, ctx_motion) -> dict:
+    """The interaction context (horizon - 1 earlier attempts) in the model's frame: the nearest base
+    point of each support, its direction, its displacement features and the mask; zeros without one."""
+    b, h = cloud.shape[0], cfg.horizon - 1
     if ctx_point is None or h == 0:
-        out["ctx_idx"] = torch.zeros(b, h, dtype=torch.long)
-        out["ctx_direction"] = torch.zeros(b, h, 3)
-        out["ctx_m"] = torch.zeros(b, h, DISPLACEMENTS[cfg.displacement])
-        out["ctx_mask"] = torch.zeros(b, h, dtype=torch.bool)
-    else:
-        cp = position(ctx_point, h)
-        out["ctx_idx"] = _nearest(cloud[..., :3], cp, is_base)
-        out["ctx_direction"] = in_frame(np.asarray(ctx_direction, dtype=np.float32).reshape(b, h, 3))
-        if cfg.displacement == "motion" and ctx_motion is None:
-            raise ValueError("the model's context input is the world-frame motion (displacement='motion') but no "
-                             "ctx_motion was given")
-        motion = None
-        if ctx_motion is not None:  # translation and rotation vector: both turn as vectors
-            motion = np.asarray(ctx_motion, dtype=np.float32).reshape(b, h, 2, 3).copy()
-            motion[:, :, 0] *= k.numpy()[:, None, None]  # a translation scales, a rotation does not
-            motion = in_frame(motion).reshape(b, h, 6).numpy()
-        out["ctx_m"] = displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12), motion)
-        out["ctx_mask"] = torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)
-    xyz = cloud[..., :3].contiguous()
+        return {"ctx_idx": torch.zeros(b, h, dtype=torch.long), "ctx_direction": torch.zeros(b, h, 3),
+                "ctx_m": torch.zeros(b, h, DISPLACEMENTS[cfg.displacement]),
+                "ctx_mask": torch.zeros(b, h, dtype=torch.bool)}
+    if cfg.displacement == "motion" and ctx_motion is None:
+        raise ValueError("the model's context input is the world-frame motion (displacement='motion') but no "
+                         "ctx_motion was given")
+    motion = None
+    if ctx_motion is not None:  # translation and rotation vector: both turn as vectors
+        motion = np.asarray(ctx_motion, dtype=np.float32).reshape(b, h, 2, 3).copy()
+        motion[:, :, 0] *= shown.numpy()[:, None, None]  # a translation scales, a rotation does not
+        motion = in_frame(motion).reshape(b, h, 6).numpy()
+    return {"ctx_idx": _nearest(cloud[..., :3], position(ctx_point, h), is_base),
+            "ctx_direction": in_frame(np.asarray(ctx_direction, dtype=np.float32).reshape(b, h, 3)),
+            "ctx_m": displacement_features(cfg, np.asarray(ctx_m).reshape(b, h, 12), motion),
+            "ctx_mask": torch.as_tensor(np.asarray(ctx_mask)).bool().reshape(b, h)}
+
+
+def _backbone_geometry(xyz: torch.Tensor, two: torch.Tensor, cfg: A3DConfig, fps_ordered: bool) -> dict:
+    """PointNet++'s centroids, neighbours and interpolation (compute_geometry) of the whole batch, or
+    per group where one- and two-part samples are mixed (their prefixes differ)."""
+    b, n, nb = xyz.shape[0], cfg.n_points, cfg.n_base
     if bool(two.all()) or bool((~two).all()):
         sizes = (nb, n - nb) if bool(two.all()) else (n,)
-        out.update(compute_geometry(xyz, cfg.sa, sizes if fps_ordered else None))
-    else:  # a batch mixing one- and two-part samples: per group
-        geos = [(mask, compute_geometry(xyz[mask], cfg.sa, sizes if fps_ordered else None))
-                for mask, sizes in ((two, (nb, n - nb)), (~two, (n,)))]
-        for k, v in geos[0][1].items():
-            full = torch.zeros((b,) + v.shape[1:], dtype=v.dtype)
-            for mask, g in geos:
-                full[mask] = g[k]
-            out[k] = full
+        return compute_geometry(xyz, cfg.sa, sizes if fps_ordered else None)
+    geos = [(mask, compute_geometry(xyz[mask], cfg.sa, sizes if fps_ordered else None))
+            for mask, sizes in ((two, (nb, n - nb)), (~two, (n,)))]
+    out = {}
+    for name, v in geos[0][1].items():
+        full = torch.zeros((b,) + v.shape[1:], dtype=v.dtype)
+        for mask, g in geos:
+            full[mask] = g[name]
+        out[name] = full
     return out
 
 

@@ -76,8 +76,8 @@ class MotionField(nn.Module):
     normalised features) + entry weights (B, H, 0 where masked) -> (B, Q, motion_field_dim): the
     weighted mean over entries of E_field([v_i(p), n . v_i(p)]), v_i(p) = point_motion (the
     displacement of p under entry i's rigid motion taken about the centroid, not the base's origin
-    that the stored motion refers to: the sign of d . v agrees with the exact one on 95-100 % of
-    attempt-1 rows of the screw, push and pull data; probes/probe_motion_frame.py). n . v, whether
+    that the stored motion refers to: the sign of d . v agrees with the exact one on nearly every
+    row, measured by probes/probe_motion_frame.py). n . v, whether
     the point moved out of its surface (toward where a gripper can come from), is given, not left
     to be learned as a product. Zeros where no entry is real. Also returns the weighted mean displacement itself (B, Q, 3), which the critic uses."""
 

@@ -25,6 +25,7 @@ import pandas as pd
 
 from ..atomic import write_text
 from ..digest import sha256_file
+from ..provenance import CELL
 from . import ResultsFolderError
 
 MANIFEST = "cell-manifest.json"
@@ -143,6 +144,15 @@ class Cell:
     summary: dict
 
 
+def _evals_differ(top_eval, ident: dict) -> bool:
+    """Whether config.json's eval settings and its identity's differ, by provenance.CELL's rules: a
+    run resumed after its checkpoint moved keeps the first run's eval (the old path) beside an
+    identity naming the new one, and the checkpoint's sha256 says they are the same model."""
+    mc = ident.get("method_config")
+    return bool(CELL.differences({"eval": top_eval, "method_config": mc}, {"eval": ident["eval"], "method_config": mc},
+                                 ("eval",)))
+
+
 def read_cell(folder: str | Path) -> Cell:
     """The cell in `folder`, its files checked against its manifest and its summary.json against its
     rows; CellIntegrityError (naming the file) otherwise."""
@@ -152,7 +162,7 @@ def read_cell(folder: str | Path) -> Cell:
     verify_files(d)
     episodes, attempts, config = load(d, verify=False)
     ident = config.get("identity")
-    if isinstance(ident, dict) and "eval" in ident and config.get("eval") != ident["eval"]:
+    if isinstance(ident, dict) and "eval" in ident and _evals_differ(config.get("eval"), ident):
         raise CellIntegrityError(f"{d / 'config.json'}: its eval settings and its identity's differ (task, method or "
                                  f"split would read one way in the table and another in a re-run)")
     check_locked_tier(d, config)

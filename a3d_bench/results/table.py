@@ -30,13 +30,37 @@ def config_key(config: dict) -> dict:
     if task in TASK_DEFAULTS:
         cfg = departures_from_defaults(task, cfg)
     method = (ident.get("eval") or {}).get("method")
-    method_config = _task_default_scale_as_default(
+    method_config = _current_defaults_as_default(_task_default_scale_as_default(
         _current_revision_as_default(_shipped_checkpoint_as_default(ident.get("method_config"), task), method, task),
-        method, task)
+        method, task), method, task)
     ev = ident.get("eval") or {}
     return {"task_overrides": cfg, "method_config": method_config,
             "a3d_bench_version": ident.get("a3d_bench_version"), "catalog_version": ident.get("catalog_version"),
             "protocol": {k: ev.get(k) for k in ("episodes", "rounds", "seed")}}
+
+
+CURRENT_DEFAULTS = {"settings": "the method's defaults on its task", "revision": "current"}
+
+
+def _current_defaults_as_default(method_config, method, task):
+    """A rule method at the settings it runs with by default on its task now reads CURRENT_DEFAULTS:
+    its per-task defaults (the oracle searches 4x the candidates on pull and grasps rims on pick-up
+    only) must not split it into rows. Another setting stays, another experiment. Methods that need
+    a checkpoint or an endpoint are left to the normalisers above (their identity names the model)."""
+    from ..methods import registry
+    from ..methods.checkpointed import CheckpointedMethod
+    from ..methods.llm import LLMGuidedSupport
+
+    if not isinstance(method_config, dict):
+        return method_config
+    try:
+        factory = registry.resolve(str(method))
+        if not isinstance(factory, type) or issubclass(factory, (CheckpointedMethod, LLMGuidedSupport)):
+            return method_config
+        now = json.loads(json.dumps(registry.make_method(str(method)).identity(str(task)), default=str))
+    except Exception:  # noqa: BLE001 - a method that cannot be built here keeps its stored settings
+        return method_config
+    return CURRENT_DEFAULTS if _current_revision_as_default(now, method, task) == method_config else method_config
 
 
 def _task_default_scale_as_default(method_config, method, task):
@@ -60,13 +84,13 @@ def _current_revision_as_default(method_config, method, task):
     """A method's revisions count per task (the heuristic is at 2 on pick-up, 1 elsewhere): a cell at
     its task's current revision reads "current", so that the count does not split the method into
     rows; an older one keeps its number, another experiment. A cell stored before revisions existed
-    has none: methods.base.stored_revision reads it, as the stale check does."""
+    has none: provenance.revision_of reads it, as the stale check does."""
     from ..methods import registry
-    from ..methods.base import stored_revision
+    from ..provenance import revision_of
 
     if not isinstance(method_config, dict):
         return method_config
-    revision = stored_revision(method_config)
+    revision = revision_of(method_config)
     current = registry.method_revision(str(method), str(task))
     return {**method_config, "revision": "current" if revision == current else revision}
 

@@ -222,13 +222,11 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         self.tool = self.agent.agents[0]
         self.support = self.agent.agents[1]
         self.tool.robot.set_qpos(self.tool.keyframes["rest"].qpos)
-        self.tool_arm = None  # "parked": the arm stays at rest off the table (benchmark v0.1)
         self.tool_mounted = False
-        if self.cfg.tool_arm == "posed":
-            self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions, self._visual_cache.get("pinocchio"))
-            self._visual_cache["pinocchio"] = self.tool_arm._pin
-            if self.cfg.tool_arm_collisions:  # the support collides with the world and the arm
-                set_collision_bits(self.support.robot.get_links(), WORLD_BIT | ARM_BIT, WORLD_BIT | ARM_BIT)
+        self.tool_arm = ToolArm(self.tool, self.cfg.tool_arm_collisions, self._visual_cache.get("pinocchio"))
+        self._visual_cache["pinocchio"] = self.tool_arm._pin
+        if self.cfg.tool_arm_collisions:  # the support collides with the world and the arm
+            set_collision_bits(self.support.robot.get_links(), WORLD_BIT | ARM_BIT, WORLD_BIT | ARM_BIT)
         if self.cfg.robot_mesh_detail < 1.0:
             for agent in (self.tool, self.support):
                 simplify_visuals(agent.robot.get_links(), self.cfg.robot_mesh_detail, self._visual_cache)
@@ -423,7 +421,7 @@ class A3DSupportEnv(HiddenDynamics, SupportGripperExecution, ToolArmMount, Opera
         return {"assembly": self.active.spec.id, "furniture_type": self.active.spec.furniture_type,
                 "attempt": self.attempt_index, "seed": self._a3d_seed, "result": result,
                 "base_pose": self.base_pose(), "tool_mounted": self.tool_mounted,
-                "tool_ik_failures": self.tool_arm.ik_failures if self.tool_arm is not None else 0}
+                "tool_ik_failures": self.tool_arm.ik_failures}
 
     def run_attempt(self, action) -> AttemptResult:
         """One attempt. `action`: a SupportAction or 12-vector; None = no support (the sanity floor);

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ConfigError, reject_unknown_keys  # noqa: F401  (ConfigError: imported from here by callers)
 
-TOOL_ARM_MODES = ("posed", "parked")
+TOOL_ARM_MODES = ("posed",)  # benchmark 0.1's "parked" arm re-runs at the git tag benchmark-0.4
 
 
 @dataclass(frozen=True)
@@ -32,8 +32,8 @@ class TaskConfig:
     support_speed: float = 0.15         # m/s approach speed
     support_max_overshoot: float = 0.03  # m past p_sp before the approach gives up (no contact)
     point_tolerance: float = 0.015      # m: p_sp must be this close to the base part's cloud
-    # the tool arm: "posed" = mounted facing the operation, its hand kept on the grasp by IK
-    # (benchmark v0.2); "parked" = at its rest pose off the table (v0.1, the earlier results)
+    # the tool arm: "posed" = mounted facing the operation, its hand kept on the grasp by IK (the only
+    # mode since benchmark 1.0; kept as a setting so that every stored task config names it)
     tool_arm: str = "posed"
     tool_arm_collisions: bool = False   # posed arm collides with the support gripper (harder variant)
     # fraction of the robots' visual-mesh triangles kept (quadric decimation, sim/visual_lod.py);
@@ -81,9 +81,9 @@ class TaskConfig:
         if not 0 <= self.goal_tolerance < 1:
             raise ConfigError(f"TaskConfig.goal_tolerance must be in [0, 1), got {self.goal_tolerance!r}")
         if self.tool_arm not in TOOL_ARM_MODES:
-            raise ConfigError(f"TaskConfig.tool_arm must be one of {', '.join(TOOL_ARM_MODES)}, got {self.tool_arm!r}")
-        if self.tool_arm_collisions and self.tool_arm != "posed":
-            raise ConfigError("TaskConfig.tool_arm_collisions needs tool_arm='posed'")
+            raise ConfigError(f"TaskConfig.tool_arm must be one of {', '.join(TOOL_ARM_MODES)}, got {self.tool_arm!r}"
+                              + (" (benchmark 0.1's parked arm re-runs at the git tag benchmark-0.4)"
+                                 if self.tool_arm == "parked" else ""))
         if not 0.0 < self.robot_mesh_detail <= 1.0:
             raise ConfigError(f"TaskConfig.robot_mesh_detail must be in (0, 1], got {self.robot_mesh_detail!r}")
         if not 0 <= self.yaw_range <= 180:

@@ -61,7 +61,7 @@ class SupportGripperExecution:
         if self.active.operated is not None:
             bodies.add(rigid_component(self.active.operated))
         bodies.add(static_component(self.scene.actors["table"]))
-        if self.tool_arm is not None and self.cfg.tool_arm_collisions:
+        if self.cfg.tool_arm_collisions:
             bodies |= self.tool_arm.bodies
         return bodies
 

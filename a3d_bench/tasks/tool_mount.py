@@ -1,8 +1,7 @@
 """Where the tool arm stands and what its hand holds: the mount, the grasp and the following.
 
-A mixin of `A3DSupportEnv`: the scene owns a `ToolArm` (sim/tool_arm.py) in `self.tool_arm`
-(None when the arm is parked, benchmark v0.1). Tasks say where the tool grasps (`tool_grasp`),
-how the grasp moves (`tool_path`) and, if not the operated part, what it holds (`_held_pose`);
+A mixin of `A3DSupportEnv`: the scene owns a `ToolArm` (sim/tool_arm.py) in `self.tool_arm`.
+Tasks say where the tool grasps (`tool_grasp`), how the grasp moves (`tool_path`) and, if not the operated part, what it holds (`_held_pose`);
 this mixin mounts the arm where the whole path is reachable, regrasps at every attempt's start
 and keeps the hand on the held body.
 
@@ -34,8 +33,6 @@ class ToolArmMount:
 
     def _mount_tool_arm(self):
         """Stand the tool arm where it reaches this episode's whole operation; grasp."""
-        if self.tool_arm is None:
-            return
         path = self.tool_path()
         h = self.tool_standoff(path[0])
         d0 = self._tool_mount_distance(path[0], h)
@@ -49,8 +46,6 @@ class ToolArmMount:
 
     def _grasp_with_tool(self):
         """(Re)grasp at the operation's start: remember the TCP in the held body's frame, reach it."""
-        if self.tool_arm is None:
-            return
         grasp = self.tool_grasp()
         self._grasp_in_held = self._held_pose().inv() * grasp
         self._tool_arm_stale = False
@@ -60,8 +55,6 @@ class ToolArmMount:
         """Keep the hand on the held body (called every control step). A colliding arm is solved
         now and may not jump to another IK branch (it would sweep through the support gripper in
         one step); a non-colliding one only when next seen (`_sync_tool_arm`)."""
-        if self.tool_arm is None:
-            return
         if not self.cfg.tool_arm_collisions:
             self._tool_arm_stale = True
             return
@@ -69,14 +62,14 @@ class ToolArmMount:
 
     def _sync_tool_arm(self):
         """Pose a non-colliding arm on the held body before anything renders or reads it."""
-        if self.tool_arm is not None and getattr(self, "_tool_arm_stale", False):
+        if getattr(self, "_tool_arm_stale", False):
             self._tool_arm_stale = False
             self.tool_arm.reach(self._held_pose() * self._grasp_in_held)
 
     def _tool_touches_support(self) -> bool:
         """With `tool_arm_collisions`: whether the last physics step had the support gripper in
         contact with the tool arm (the attempt then stops, reason "arm_collision")."""
-        if self.tool_arm is None or not self.cfg.tool_arm_collisions or self._hold_s is None:
+        if not self.cfg.tool_arm_collisions or self._hold_s is None:
             return False
         return self._contact(self.tool_arm.bodies)[0] > 0.0
 

@@ -4,9 +4,9 @@ base's centroid, a fresh angle per row and training step.
 Why (docs/design.md, "Yaw augmentation"): a turn about gravity changes no physics, but the
 model's state is the cloud and p_op only (the paper's S_t), not the tool's axis. The push and pull
 training furniture (drawers, yaw within +-30 deg) always slide along the world's x, the unseen
-cabinets and wardrobes along y; a model trained without turns ties the support side to x and
-scored 0 % on those two types while the rule-based heuristic, which reads the tool's axis, scored
-76-87 %. With turns the side must be read from the geometry (where the moving part sits).
+cabinets and wardrobes along y; a model trained without turns ties the support side to x and fails
+on those types where the rule-based heuristic, which reads the tool's axis, holds (the figures are
+in docs/design.md). With turns the side must be read from the geometry (where the moving part sits).
 
 What turns: the cloud's xyz and normals, the support direction, the context directions and the
 context's world-frame motion features (translation and rotation vector, re-clipped). What does not

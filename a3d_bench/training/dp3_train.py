@@ -22,6 +22,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from ..provenance import DP3_MODEL
 from ..seeds import dp3_batch_seed
 from .. import benchmark_version
 from ..data.schema import DatasetError
@@ -121,8 +122,9 @@ def train_dp3(mcfg: DP3Config, cfg: DP3TrainConfig, progress: bool = True) -> Pa
     step, history = 0, []
     if last.exists():
         ck = read_checkpoint(last)
-        if ck.get("kind") != KIND or ck.get("model_config") != mcfg.to_dict() or ck.get("dataset", {}).get(
-                "sha256") != ident["sha256"] or ck.get("train_config", {}).get("steps") != cfg.steps:
+        same_model = not DP3_MODEL.differences(ck.get("model_config") or {}, mcfg.to_dict())
+        if (ck.get("kind") != KIND or not same_model or ck.get("dataset", {}).get("sha256") != ident["sha256"]
+                or ck.get("train_config", {}).get("steps") != cfg.steps):
             raise CheckpointError(f"{last} belongs to another DP3 run (model config, dataset or steps differ); "
                                   f"use another --out")
         model.load_state_dict(ck["model"])

@@ -18,6 +18,7 @@ from pathlib import Path
 import torch
 from tqdm.auto import tqdm
 
+from ..provenance import A3D_MODEL
 from ..seeds import a3d_batch_seed
 from ..faults import unit_written
 from ..models.config import A3DConfig, ConfigError
@@ -212,9 +213,8 @@ def _save(path, model, model_cfg, cfg, data, stage, step, state, opt, sched, his
 
 
 def _check_resume(ck: dict, model_cfg: A3DConfig, cfg: TrainConfig, dataset: dict, path: Path) -> None:
-    old_m = ck["model_config"]
-    new_m = model_cfg.to_dict()
-    diff = sorted(k for k in new_m if old_m.get(k) != new_m[k])
+    # a run started before a model-config key existed was made at its declared default (provenance.A3D_MODEL)
+    diff = A3D_MODEL.differences(ck["model_config"], model_cfg.to_dict())
     if diff:
         raise CheckpointError(f"{path} was started with a different model config (differs in {diff}); "
                               f"use another --out or the same config")

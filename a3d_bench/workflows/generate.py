@@ -23,6 +23,7 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from ..provenance import DATASET
 from ..seeds import DATASET_OFFSET, dataset_seed
 from ..methods import list_methods, make_method
 from ..methods.hybrid import check_weights
@@ -137,14 +138,7 @@ class GenerateConfig:
         d = asdict(self)
         d.pop("workers")
         d.pop("out")
-        if not d["side_weight"]:  # datasets <= 3.0.0 predate it: their identity (and bytes) stay as they were
-            d.pop("side_weight")
-        if d["random_max_tilt"] == DEFAULT_MAX_TILT:  # datasets <= 3.1.0 predate it: the same
-            d.pop("random_max_tilt")
-        if not d["face_weight"]:  # datasets <= 3.2.0 predate it: the same
-            d.pop("face_weight")
-        if not d["face_top_band"]:  # datasets <= 4.0.0 predate it: the same
-            d.pop("face_top_band")
+        d = DATASET.written(d)  # the settings added after published sets, left out at their defaults
         d["task_config"] = TASK_DEFAULTS[self.task].config.with_(**self.task_overrides).to_dict()
         d["catalog_digest"] = Catalog.load().task_digest(self.task)  # other furniture: another dataset
         return d

@@ -24,7 +24,12 @@ def run(*args):
 def test_methods_lists_every_registered_method():
     code, out = run("methods")
     assert code == 0
-    assert sorted(out.split()) == sorted(list_methods())
+    rows = dict(ln.split(None, 1) for ln in out.splitlines())
+    assert sorted(rows) == sorted(list_methods())
+    # what each is: the data samplers and the privileged references say so
+    assert {m for m, role in rows.items() if role == "data sampler"} == {"side", "face", "hybrid"}
+    assert rows["oracle"] == rows["oracle-blind"] == "privileged reference"
+    assert rows["heuristic"] == rows["random"] == "rule" and rows["a3d"] == rows["dp3"] == "learned"
 
 
 def test_tasks_lists_ids_and_the_catalogs_splits():

@@ -89,10 +89,10 @@ def test_reproduce_command_carries_every_override():
     from a3d_bench.data.store import reproduce_command
 
     cfg = {"task": "push", "split": "test", "samples": 10, "sampler": "random", "random_weight": 0.5, "seed": 2,
-           "name": "", "task_overrides": {"support_preload": 5.0, "tool_arm": "parked"}}
+           "name": "", "task_overrides": {"support_preload": 5.0, "tool_arm_collisions": True}}
     assert reproduce_command(cfg, "2.0.0") == (
         "a3d-bench generate --task push --split test --samples 10 --sampler random --seed 2 "
-        "--version 2.0.0 --set support_preload=5.0 --set tool_arm=parked")
+        "--version 2.0.0 --set support_preload=5.0 --set tool_arm_collisions=true")
     # an explicit --name is recorded in the file, so it is part of the command; the default is not
     assert "--name mine " in reproduce_command({**cfg, "name": "mine"}, "2.0.0")
 
@@ -193,7 +193,7 @@ def test_resume_with_another_config_is_refused(reference_dataset):
     # another scene (a task default or override) is another dataset, never a mixed resume
     with pytest.raises(DatasetError, match="different config.*task_config"):
         generate(GenerateConfig("screw", "train", samples=6, seed=4, out=str(reference_dataset.parent.parent),
-                                task_overrides={"tool_arm": "parked"}), progress=False)
+                                task_overrides={"tool_arm_collisions": True}), progress=False)
 
 
 @pytest.mark.parametrize("kwargs, match", [
@@ -201,7 +201,7 @@ def test_resume_with_another_config_is_refused(reference_dataset):
     ({"task": "screw", "sampler": "clever"}, "unknown sampler 'clever'.*hybrid"),
     ({"task": "screw", "version": "v2"}, "X.Y.Z"),
     ({"task": "screw", "task_overrides": {"tool_arms": "parked"}}, "unknown TaskConfig field.*tool_arm"),
-    ({"task": "screw", "task_overrides": {"tool_arm": "floating"}}, "one of posed, parked"),
+    ({"task": "screw", "task_overrides": {"tool_arm": "floating"}}, "one of posed, got 'floating'"),
 ])
 def test_bad_generate_arguments(kwargs, match):
     with pytest.raises(DatasetError, match=match):

@@ -121,7 +121,7 @@ def test_unwritable_outputs_fail_before_the_first_episode(tmp_path):
 def test_a_resume_on_other_packages_keeps_the_first_runs_environment_and_records_its_own(tmp_path):
     import json
 
-    from a3d_bench.environment import package_versions
+    from a3d_bench.package_versions import package_versions
 
     out = tmp_path / "run"
     cfg = EvalConfig("push", "none", "train", episodes=2, rounds=1, seed=5)

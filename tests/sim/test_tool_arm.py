@@ -1,5 +1,5 @@
 """The Panda tool arm on real ManiSkill scenes: mounted at the operation, its hand on the grasp
-whenever it is looked at during the operation (solved on demand), parked mode, optional collisions with the
+whenever it is looked at during the operation (solved on demand), the parked mode refused, optional collisions with the
 support gripper, and bad configuration."""
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ from a3d_bench.eval.runner import make_env
 from a3d_bench.geometry import quat_to_mat
 from a3d_bench.methods import make_method
 from a3d_bench.tasks import ConfigError, TaskConfig
-from a3d_bench.tasks.base_env import TOOL_BASE
 from a3d_bench.tasks.support import make_action
 
 from helpers import nominal_overrides
@@ -84,17 +83,9 @@ def test_hand_stays_on_the_grasp_through_the_operation(task):
         env.close()
 
 
-def test_parked_arm_stays_at_rest_off_the_table():
-    env = make_env("screw", "train", {"tool_arm": "parked"})
-    try:
-        obs, info = env.reset(seed=1)
-        u = env.unwrapped
-        assert u.tool_arm is None and not info["tool_mounted"]
-        assert np.allclose(u.tool.robot.pose.raw_pose[0, :3].numpy(), TOOL_BASE.p, atol=1e-4)
-        env.step(make_action(obs.base_points[0, :3], [0, 0, 1]))
-        assert np.allclose(u.tool.robot.pose.raw_pose[0, :3].numpy(), TOOL_BASE.p, atol=1e-4)
-    finally:
-        env.close()
+def test_the_parked_arm_of_benchmark_0_1_is_refused_naming_the_tag():
+    with pytest.raises(ConfigError, match=r"must be one of posed, got 'parked' .*git tag benchmark-0.4"):
+        make_env("screw", "train", {"tool_arm": "parked"})
 
 
 def support_inside_the_tool_hand(obs, u):
@@ -213,7 +204,5 @@ def test_unreachable_target_is_counted_not_raised():
 
 
 def test_bad_tool_arm_config_names_the_choices():
-    with pytest.raises(ConfigError, match="posed, parked"):
+    with pytest.raises(ConfigError, match="must be one of posed, got 'floating'$"):
         TaskConfig(tool_arm="floating")
-    with pytest.raises(ConfigError, match="tool_arm='posed'"):
-        TaskConfig(tool_arm="parked", tool_arm_collisions=True)

@@ -15,8 +15,8 @@ ROOT = Path(__file__).resolve().parents[2] / "a3d_bench"
 
 # bottom to top; "__init__" is the package root (its version constants)
 LAYERS = [
-    {"__init__", "atomic", "digest", "environment", "errors", "faults", "geometry", "point_sampling", "repo_paths",
-     "seeds"},
+    {"__init__", "atomic", "digest", "errors", "faults", "geometry", "package_versions", "point_sampling", "provenance",
+     "repo_paths", "seeds"},
     {"torch_device", "parts", "operation_frame", "viz"},
     {"sim"},
     {"tasks"},

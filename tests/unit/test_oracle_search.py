@@ -5,16 +5,17 @@ from a3d_bench.methods import make_method
 from a3d_bench.methods.oracle import DEFAULT_COUNTS, SEARCH_SCALE
 
 
-def test_pull_searches_wider_and_the_other_tasks_keep_their_counts():
+def test_pull_and_screw_search_wider_and_the_other_tasks_keep_their_counts():
     oracle = make_method("oracle")
-    assert SEARCH_SCALE["pull"] > 1
-    assert oracle.counts("pull") == {k: v * SEARCH_SCALE["pull"] for k, v in DEFAULT_COUNTS.items()}
-    for task in ("screw", "push", "pickup"):
+    for task in ("pull", "screw"):
+        assert SEARCH_SCALE[task] > 1
+        assert oracle.counts(task) == {k: v * SEARCH_SCALE[task] for k, v in DEFAULT_COUNTS.items()}
+        assert oracle.identity(task)["n_random"] == 16 * SEARCH_SCALE[task]
+        assert oracle.identity(task)["revision"] == 2
+    for task in ("push", "pickup"):
         assert oracle.counts(task) == DEFAULT_COUNTS
-    # the identity stored before the wider search (revision 1) is still the screw identity
-    assert oracle.identity("screw") == {"seed": 0, "n_random": 16, "n_heuristic": 8, "n_spread": 16, "revision": 1}
-    assert oracle.identity("pull")["n_random"] == 16 * SEARCH_SCALE["pull"]
-    assert oracle.identity("pull")["revision"] == 2
+    # the identity stored before the wider search (revision 1) is still the push identity
+    assert oracle.identity("push") == {"seed": 0, "n_random": 16, "n_heuristic": 8, "n_spread": 16, "revision": 1}
 
 
 def test_explicit_counts_are_used_on_every_task_and_the_blind_oracle_shares_the_search():

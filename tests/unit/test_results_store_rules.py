@@ -124,10 +124,10 @@ def test_resume_names_every_differing_identity_key_and_keeps_the_folder(tmp_path
     other = {"eval": {**IDENT["eval"], "seed": 1}, "task_config": {"max_rotation": 6.0}, "extra": 1}
     with pytest.raises(ResultsError) as e:
         ResultsStore(out, _config(), other, resume=True)
-    assert "differs in eval, extra, task_config)" in str(e.value)
+    assert "differs in eval.seed, extra, task_config.max_rotation)" in str(e.value)
     with pytest.raises(ResultsError) as e:  # only the key that differs is named
         ResultsStore(out, _config(), {**IDENT, "task_config": {"max_rotation": 6.0}}, resume=True)
-    assert str(e.value) == (f"cannot resume {out}: it holds a run with another config (differs in task_config); "
+    assert str(e.value) == (f"cannot resume {out}: it holds a run with another config (differs in task_config.max_rotation); "
                             f"use --overwrite to replace it or another --out")
     assert (out / "config.json").read_text() == before and len(list((out / "episodes").iterdir())) == 1
 
@@ -147,7 +147,7 @@ def test_a_run_resumes_where_its_checkpoint_moved_but_not_where_it_changed(tmp_p
     store = ResultsStore(out, _config(), moved, resume=True)
     assert list(store.done()) == [(0, 0)] and _stored(out)["identity"] == moved  # the new place is recorded
     before = (out / "config.json").read_text()
-    with pytest.raises(ResultsError, match=r"differs in method_config\)"):
+    with pytest.raises(ResultsError, match=r"differs in method_config.checkpoint_sha256\)"):
         ResultsStore(out, _config(), _learned("/new/clone/a3d-push.pt", sha="b" * 64), resume=True)
     assert (out / "config.json").read_text() == before
     # a location with no digest beside it is all that names the file: it stays part of the identity
