@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..provenance import BehaviourChange
 from .base import Decision, SupportMethod, protocol_action
 from .heuristic import UP, heuristic_scores, tilt_up, top_of_cloud
 from .random import perturb_direction
@@ -42,12 +43,13 @@ def rim_outline(xyz: np.ndarray, sectors: int = 36, keep: float = 0.9) -> np.nda
 
 @register_method("oracle", privileged=True)
 class OracleSupport(SupportMethod):
+    role = "privileged reference"
     name = "oracle"
     arg_ranges = {"n_random": (0, None), "n_heuristic": (0, None), "n_spread": (0, None), "n_rim": (0, None)}
     needs_env = True
-    # pick-up 2: the fingers open across the wall (protocol_action); 3: the rim candidates
-    # pull 2: the search times SEARCH_SCALE
-    revisions = {"pickup": 3, "pull": 2, "screw": 2}
+    behaviour_changes = (BehaviourChange("the pick-up fingers open across the wall (protocol_action)", ("pickup",)),
+                         BehaviourChange("the grasps from above around the rim (n_rim)", ("pickup",)),
+                         BehaviourChange("the search times SEARCH_SCALE", ("pull", "screw")))
 
     def __init__(self, seed: int = 0, n_random: int | None = None, n_heuristic: int | None = None,
                  n_spread: int | None = None, n_rim: int = 24):
