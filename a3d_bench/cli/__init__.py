@@ -65,7 +65,8 @@ for name, command in (("build", assets.assets_build), ("verify", assets.assets_v
     assets_app.command(name)(command)
 for name, command in (("verify", results.cells_verify), ("seal", results.cells_seal)):
     cells_app.command(name)(command)
-for name, command in (("list", data.dataset_list), ("info", data.dataset_info), ("validate", data.dataset_validate)):
+for name, command in (("list", data.dataset_list), ("info", data.dataset_info), ("validate", data.dataset_validate),
+                      ("check-rebuild", data.dataset_check_rebuild)):
     dataset_app.command(name)(command)
 
 

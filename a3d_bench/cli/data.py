@@ -91,6 +91,23 @@ def dataset_info(path: Path) -> None:
         raise typer.Exit(1)
 
 
+def dataset_check_rebuild(path: Path = typer.Argument(..., help="a dataset's folder (its manifest.json suffices)"),
+                          episodes: int = typer.Option(5, help="how many of its first episodes to rebuild"),
+                          workers: int = typer.Option(1, help="worker processes")) -> None:
+    """Rebuild a dataset's first episodes on this install and compare them, episode by episode, with
+    the digests its manifest lists (exit 1 on a difference, naming the first episodes that differ)."""
+    from ..data.schema import DatasetError
+    from ..workflows.rebuild_check import check_rebuild, format_check
+
+    try:
+        result = check_rebuild(path, episodes, workers)
+    except DatasetError as e:
+        fail(str(e))
+    typer.echo(format_check(result))
+    if not result["matches"]:
+        raise typer.Exit(1)
+
+
 def dataset_validate(path: Path) -> None:
     """Check schema, shapes, dtypes, NaNs, the file hash and the context references."""
     from ..data.schema import DatasetError

@@ -21,6 +21,7 @@ from ..provenance import DATASET
 from ..package_versions import package_versions
 from ..parts.catalog import Catalog
 from .chunks import finished_chunks
+from .episode_digests import episode_digests
 from .samples import STR_DTYPE, read_chunk
 from .schema import FIELDS, HIDDEN_PREFIX, SCHEMA_VERSION, STR, DatasetError, check_compatible, hidden_field, row_fields
 
@@ -79,7 +80,8 @@ def _counts(f: h5py.File) -> dict:
 
 
 def write_manifest(d: Path) -> dict:
-    """manifest.json from data.h5, with the packages of the process that wrote it (`environment`:
+    """manifest.json from data.h5 (with each episode's row count and digest, `episode_digests`), with
+    the packages of the process that wrote it (`environment`:
     outside data.h5 and its sha256, so that the same data made on another install keeps its hash,
     and a rebuild that does not match can be traced to the packages that differ)."""
     path = d / "data.h5"
@@ -91,6 +93,9 @@ def write_manifest(d: Path) -> dict:
         man["benchmark_version"] = str(f.attrs.get("benchmark_version", benchmark_of(man["code_version"])))
         if "catalog_digest" in f.attrs:  # datasets before catalog 1.1.0 name only the version
             man["catalog_digest"] = str(f.attrs["catalog_digest"])
+        # each episode's rows and digest: a rebuild of the first episodes is checked against them
+        # without the data file (workflows/rebuild_check.py)
+        man["episode_digests"] = episode_digests(f)
     man.update(bytes=path.stat().st_size, bytes_per_sample=path.stat().st_size / max(1, man["samples"]),
                sha256=sha256_file(path), file="data.h5", environment=package_versions())
     write_text(d / "manifest.json", json.dumps(man, indent=1, sort_keys=True))

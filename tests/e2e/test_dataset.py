@@ -235,3 +235,29 @@ def test_an_encoded_chunk_reads_back_as_the_rows_written(tmp_path):
     for fld in FIELDS:
         want = np.stack([np.asarray(r[fld.name]) for r in rows]) if fld.dtype != STR else np.array(["s0", "s1"])
         np.testing.assert_array_equal(back[fld.name], want.astype(back[fld.name].dtype))
+
+
+def test_a_rebuild_of_the_first_episodes_is_checked_against_the_manifest(reference_dataset, tmp_path):
+    """The manifest lists each episode's rows and digest; rebuilding the first episodes from the
+    manifest's own config (one worker here, two made the reference) gives the same digests, and a
+    card whose digest was changed, or that lists none, is named."""
+    import shutil
+
+    from a3d_bench.workflows.rebuild_check import check_rebuild
+
+    man = json.loads((reference_dataset / "manifest.json").read_text())
+    assert len(man["episode_digests"]) == man["episodes"]
+    assert sum(int(e.split(":")[0]) for e in man["episode_digests"]) == man["samples"]
+    card = tmp_path / "card"  # what is committed of a published set: its manifest and card, no data.h5
+    card.mkdir()
+    for name in ("manifest.json", "README.md"):
+        shutil.copy(reference_dataset / name, card / name)
+    result = check_rebuild(card, episodes=2)
+    assert result["matches"] and result["problems"] == [] and result["episodes"] == 2, result
+    changed = dict(man, episode_digests=[man["episode_digests"][0], "1:" + "0" * 16, *man["episode_digests"][2:]])
+    (card / "manifest.json").write_text(json.dumps(changed))
+    result = check_rebuild(card, episodes=2)
+    assert not result["matches"] and len(result["problems"]) == 1 and result["problems"][0].startswith("episode 1:")
+    (card / "manifest.json").write_text(json.dumps({k: v for k, v in man.items() if k != "episode_digests"}))
+    with pytest.raises(DatasetError, match="no episode digests"):
+        check_rebuild(card, episodes=1)
