@@ -53,7 +53,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                       "(any other method's cells below them as reference rows)"),
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
-                                                  "mean_attempts.md, significance.md, per_type.md (e.g. "
+                                                  "mean_attempts.md, significance.md, per_type.md, validation.md (e.g. "
                                                   "leaderboard/v1.0)"),
            by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
                                           "first-attempt success per bin of each hidden parameter, per method "

@@ -10,19 +10,21 @@ from pathlib import Path
 
 import pandas as pd
 
-from .table import COLUMNS, NOT_RUN, STALE_MARK, PaperValues
+from .table import COLUMNS, NOT_RUN, STALE_MARK, TASK_ORDER, VALIDATION_COLUMNS, PaperValues
 
 TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md",
-               "significance.md", "per_type.md")
+               "significance.md", "per_type.md", "validation.md")
+SELECTION_COLUMNS = list(TASK_ORDER) + VALIDATION_COLUMNS  # validation.md: train beside the validation tier
 NOT_SIGNIFICANT = " ⁿˢ"  # a rival's cell whose difference from A3D's is not significant at 5 % (paired)
 
 
-def _best(values: PaperValues, frame: pd.DataFrame, higher: bool = True) -> dict[str, set[str]]:
+def _best(values: PaperValues, frame: pd.DataFrame, higher: bool = True,
+          columns: list[str] = COLUMNS) -> dict[str, set[str]]:
     """Per column, the paper rows holding its best value (ties all bold)."""
     rows = values.paper_rows()
     out = {}
-    for col in COLUMNS:
-        v = frame.loc[rows, col].dropna() if rows else pd.Series(dtype=float)
+    for col in columns:
+        v = frame.loc[rows, col].dropna() if rows and col in frame.columns else pd.Series(dtype=float)
         if len(v):
             target = v.max() if higher else v.min()
             out[col] = set(v.index[(v - target).abs() < 1e-9])
@@ -38,12 +40,15 @@ def _fmt(mean: float, std: float | None, rounds: float | None, digits: int = 1) 
 
 
 def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, bold: str, digits: int = 1,
-           higher: bool = True, mark: str = STALE_MARK) -> pd.DataFrame:
-    best = _best(values, frame, higher)
-    mixed = values.episodes.stack().dropna().nunique() > 1
-    out = pd.DataFrame(index=frame.index, columns=COLUMNS, dtype=object)
+           higher: bool = True, mark: str = STALE_MARK, columns: list[str] = COLUMNS) -> pd.DataFrame:
+    best = _best(values, frame, higher, columns)
+    mixed = values.episodes.reindex(columns=columns).stack().dropna().nunique() > 1
+    out = pd.DataFrame(index=frame.index, columns=columns, dtype=object)
     for r in frame.index:
-        for c in COLUMNS:
+        for c in columns:
+            if c not in frame.columns:
+                out.loc[r, c] = NOT_RUN
+                continue
             text = _fmt(frame.loc[r, c], None if std is None else std.loc[r, c], values.rounds.loc[r, c], digits)
             if text != NOT_RUN and r in best.get(c, ()):
                 text = bold.format(text)
@@ -56,16 +61,17 @@ def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, b
 
 
 def _md(cells: pd.DataFrame, values: PaperValues, legend: str, final_runs: dict | None = None) -> str:
-    """The table; with `final_runs` ({method: final runs in the test-tier ledger}) a last column
-    says each row's number of final runs."""
+    """The table (the columns of `cells`); with `final_runs` ({method: final runs in the test-tier
+    ledger}) a last column says each row's number of final runs."""
     extra = final_runs is not None
-    lines = ["| method | " + " | ".join(COLUMNS) + (" | final runs |" if extra else " |"),
-             "|---|" + "---:|" * (len(COLUMNS) + extra)]
+    columns = list(cells.columns)
+    lines = ["| method | " + " | ".join(columns) + (" | final runs |" if extra else " |"),
+             "|---|" + "---:|" * (len(columns) + extra)]
     paper = set(values.paper_rows())
     separated = False
     for r in cells.index:
         if r not in paper and not separated:  # reference rows (none, oracle, ...) below the paper's
-            lines.append("| *reference rows (not in the paper)* |" + " |" * (len(COLUMNS) + extra))
+            lines.append("| *reference rows (not in the paper)* |" + " |" * (len(columns) + extra))
             separated = True
         runs = f" | {final_runs.get(r.split(' @')[0], 0)}" if extra else ""
         lines.append(f"| {r} | " + " | ".join(cells.loc[r]) + runs + " |")
@@ -261,6 +267,16 @@ def significance_markdown(values: PaperValues) -> str:
     return "\n".join(lines) + "\n"
 
 
+def validation_markdown(values: PaperValues) -> str:
+    """Success on the train tier beside the validation tier (task†): the tier every selection,
+    recipe and threshold decision is made on (docs/protocol.md), in the paper table's rows."""
+    legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); † = validation tier (furniture "
+              f"types unseen in training, used for every selection; the test tier is in table1.md); bold = best "
+              f"of the paper's methods per column.")
+    return "# Train and validation tiers\n\n" + _md(
+        _cells(values, values.success, values.success_std, "**{}**", columns=SELECTION_COLUMNS), values, legend)
+
+
 def per_type_markdown(values: PaperValues) -> str:
     """Success % per furniture type, one table per column, every method; with the mean over types
     (each type weighted alike) beside the table's pooled number (each episode alike)."""
@@ -284,7 +300,7 @@ def publish(values: PaperValues, out_dir: Path, final_runs: dict | None = None) 
     texts = {"table1.md": success_markdown(values, final_runs), "table1.csv": success_csv(values),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
              "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values),
-             "per_type.md": per_type_markdown(values)}
+             "per_type.md": per_type_markdown(values), "validation.md": validation_markdown(values)}
     paths = []
     for name, text in texts.items():
         (out_dir / name).write_text(text)
