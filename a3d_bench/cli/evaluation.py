@@ -42,7 +42,7 @@ def evaluate(
     from ..methods.registry import MethodArgumentError, UnknownMethod
     from ..scale.ray_backend import BackendError
     from ..models.checkpoint import CheckpointError
-    from ..tasks.config import ConfigError
+    from ..errors import ConfigError
 
     opts = ray_options(backend, address, workers, cpus_per_worker, torch_threads)
     try:
@@ -136,7 +136,7 @@ def benchmark(
     test tier runs only with --final, once per method and checkpoint, recorded in the ledger."""
     from ..eval.benchmark import BenchmarkConfig, format_cells, parse_methods, run_benchmark, run_final
     from ..eval.locked_tier import DEFAULT_LEDGER, NO_LEDGER, TestTierLocked
-    from ..tasks.config import ConfigError
+    from ..errors import ConfigError
 
     ledger = ledger or DEFAULT_LEDGER
     if final and ledger is None:  # an installed a3d-bench: no committed ledger to append to
@@ -197,7 +197,7 @@ def select(
     success is chosen, ties by first-attempt success, else the incumbent stays."""
     from ..eval.selection import Contender, SelectionConfig, run_selection, selection_markdown
     from ..parts.spec import CatalogError as CatError
-    from ..tasks.config import ConfigError
+    from ..errors import ConfigError
 
     try:
         cfg = SelectionConfig(str(out), tuple(t.strip() for t in tasks.split(",") if t.strip()),

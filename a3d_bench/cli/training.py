@@ -34,7 +34,8 @@ def train(
 ) -> None:
     """Train A3D in the paper's order (scoring, proposal, affordance); resumes from OUT/last.pt."""
     from ..data.schema import DatasetError
-    from ..models.config import A3DConfig, ConfigError, parse_overrides
+    from ..errors import ConfigError
+    from ..models.config import A3DConfig, parse_overrides
     from ..models.checkpoint import CheckpointError
     from ..data.store import dataset_identity
     from ..torch_device import check_device_name
@@ -118,7 +119,7 @@ def adapt(
     """Online adaptation: collect attempts with the model on the training split, fine-tune on
     mixed fresh + offline batches, repeat."""
     from ..data.schema import DatasetError
-    from ..models.config import ConfigError
+    from ..errors import ConfigError
     from ..workflows.adapt import AdaptConfig, adapt as run_adapt
     from ..models.checkpoint import CheckpointError
 

@@ -18,7 +18,7 @@ import pandas as pd
 from ..methods.base import SupportMethod
 from ..methods.registry import name_of_class
 from ..parts.catalog import Catalog
-from ..tasks.config import ConfigError
+from ..errors import ConfigError
 from .runner import EvalConfig, evaluate as run_evaluation
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from ..methods import list_methods
 from ..methods.registry import PAPER_ROWS
 from ..parts.catalog import SPLIT_NAMES
-from ..tasks.config import ConfigError
+from ..errors import ConfigError
 from ..tasks.registration import TASKS
 from .locked_tier import DEFAULT_LEDGER, LOCKED_SPLIT, refuse_test_tier
 

@@ -31,7 +31,7 @@ from ..methods import make_method
 from ..methods.registry import UnknownMethod, check_method_args, method_source, resolve
 from ..parts.catalog import SPLIT_NAMES, Catalog
 from ..tasks import TASKS
-from ..tasks.config import ConfigError
+from ..errors import ConfigError
 from .locked_tier import TierAccess, check_access
 from .protocol import episode_seed, run_episode
 from .results_store import ResultsError, ResultsStore, to_plain, write_atomic

@@ -10,7 +10,7 @@ from pathlib import Path
 from .. import benchmark_version
 from ..methods.registry import method_revision
 from ..provenance import CELL, CELL_STALE, CELL_STALE_REPORTED, flatten
-from ..tasks.config import ConfigError
+from ..errors import ConfigError
 from .benchmark_config import BenchmarkConfig, Cell
 
 def current_identity(cfg: BenchmarkConfig, cell: Cell) -> dict:

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..atomic import write_text
-from ..tasks.config import ConfigError
+from ..errors import ConfigError
 
 ENV_VARS = ("A3D_LLM_BASE_URL", "A3D_LLM_MODEL", "A3D_LLM_API_KEY")
 DEFAULT_CONFIG = Path.home() / ".config" / "a3d-bench" / "llm.json"

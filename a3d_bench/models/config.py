@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, fields, replace
 
-from ..errors import ConfigError, reject_unknown_keys  # noqa: F401  (ConfigError: imported from here by callers)
+from ..errors import ConfigError, reject_unknown_keys
 from ..tasks.registration import TASKS as TASK_ENV_IDS
 from .pointnet2 import PAPER_FP, PAPER_SA, SALevel
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import importlib
 
-from .config import ConfigError, TaskConfig  # noqa: F401  (re-exported)
+from .config import TaskConfig  # noqa: F401  (re-exported)
 from .registration import TASKS  # noqa: F401
 
 # task -> the class its module a3d_bench/tasks/<task>.py defines

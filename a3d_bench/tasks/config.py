@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
 
-from ..errors import ConfigError, reject_unknown_keys  # noqa: F401  (ConfigError: imported from here by callers)
+from ..errors import ConfigError, reject_unknown_keys
 
 TOOL_ARM_MODES = ("posed",)  # benchmark 0.1's "parked" arm re-runs at the git tag benchmark-0.4
 

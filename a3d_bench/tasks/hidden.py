@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import ConfigError
+from ..errors import ConfigError
 
 HIDDEN_STREAM = 0x48494444  # the hidden draw's own stream: np.random.default_rng([seed, HIDDEN_STREAM])
 

@@ -4,7 +4,7 @@ episodes depend on the tasks, never on each other. Importing this module is ligh
 ManiSkill and registers the envs."""
 from __future__ import annotations
 
-from .config import ConfigError
+from ..errors import ConfigError
 from .registration import TASKS
 
 

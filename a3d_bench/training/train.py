@@ -21,7 +21,8 @@ from tqdm.auto import tqdm
 from ..provenance import A3D_MODEL
 from ..seeds import a3d_batch_seed
 from ..faults import unit_written
-from ..models.config import A3DConfig, ConfigError
+from ..errors import ConfigError
+from ..models.config import A3DConfig
 from ..models.networks import A3DModel
 from ..torch_device import check_device_name, cpu_state, resolve_device, to_device
 from .augment import augment_batch

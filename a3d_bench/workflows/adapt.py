@@ -32,7 +32,7 @@ from tqdm.auto import tqdm
 from ..seeds import ADAPT_OFFSET, adapt_batch_seed, adaptation_seed
 from ..data.samples import attempt_row, read_chunk, write_chunk
 from ..digest import sha256_file
-from ..models.config import ConfigError
+from ..errors import ConfigError
 from ..training.augment import augment_batch
 from ..models.checkpoint import CheckpointError, load_model, save_checkpoint
 from ..training.losses import LOSSES, STAGES, network_of, stage_rows

@@ -95,7 +95,7 @@ class GenerateConfig:
         if self.random_max_tilt != DEFAULT_MAX_TILT and self.method_name != "hybrid":
             raise DatasetError(f"random_max_tilt {self.random_max_tilt} applies to the hybrid sampler only, not "
                                f"{self.sampler!r} (the random method takes --method-arg max_tilt=...)")
-        from ..tasks import ConfigError
+        from ..errors import ConfigError
         from ..tasks.defaults import TASK_DEFAULTS
 
         try:

@@ -20,7 +20,7 @@ from a3d_bench.eval.benchmark import BenchmarkConfig, cell_state, parse_methods,
 from a3d_bench.faults import KILL_AFTER_ENV
 from a3d_bench.results.table import COLUMNS, paper_values
 from a3d_bench.results.formats import TABLE_FILES, publish, success_markdown
-from a3d_bench.tasks.config import ConfigError
+from a3d_bench.errors import ConfigError
 from a3d_bench.results.cell import seal
 
 from helpers import alive

@@ -18,7 +18,7 @@ from a3d_bench.eval.runner import EvalConfig, evaluate as run_evaluation
 from a3d_bench.methods import Decision, SupportMethod
 from a3d_bench.methods.heuristic import HeuristicSupport
 from a3d_bench.methods.registry import MethodArgumentError, method_source, resolve
-from a3d_bench.tasks.config import ConfigError
+from a3d_bench.errors import ConfigError
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "docs" / "examples" / "my-support-method"
 

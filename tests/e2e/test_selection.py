@@ -8,7 +8,7 @@ import pytest
 
 from a3d_bench.eval.locked_tier import TestTierLocked
 from a3d_bench.eval.selection import SELECTION_SEED, Contender, SelectionConfig, decide, run_selection
-from a3d_bench.tasks.config import ConfigError
+from a3d_bench.errors import ConfigError
 
 
 def test_the_rule_and_its_ties():

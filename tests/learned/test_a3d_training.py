@@ -371,7 +371,7 @@ def test_a_task_without_a_shipped_checkpoint_is_named(tmp_path, monkeypatch):
 def test_damaged_or_missing_data_and_empty_runs_are_refused(tiny_screw_dataset, tmp_path):
     import shutil
 
-    from a3d_bench.models.config import ConfigError
+    from a3d_bench.errors import ConfigError
 
     flipped = tmp_path / "flipped" / "a3d-screw-train" / "1.0.0"
     shutil.copytree(tiny_screw_dataset, flipped)

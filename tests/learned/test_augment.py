@@ -10,7 +10,8 @@ import pytest
 import torch
 
 from a3d_bench.workflows.generate import GenerateConfig, generate
-from a3d_bench.models.config import A3DConfig, ConfigError
+from a3d_bench.errors import ConfigError
+from a3d_bench.models.config import A3DConfig
 from a3d_bench.models.networks import point_motion
 from a3d_bench.models.pointnet2 import compute_geometry
 from a3d_bench.training.augment import random_yaw, turn_inputs, yaw_matrices

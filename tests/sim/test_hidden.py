@@ -10,7 +10,8 @@ from gymnasium.utils.env_checker import check_env
 from a3d_bench.eval.protocol import run_episode
 from a3d_bench.eval.runner import make_env
 from a3d_bench.methods import make_method
-from a3d_bench.tasks import ENV_CLASSES, TASKS, ConfigError
+from a3d_bench.errors import ConfigError
+from a3d_bench.tasks import ENV_CLASSES, TASKS
 from a3d_bench.tasks.hidden import draw_hidden
 
 

@@ -11,7 +11,8 @@ from a3d_bench.eval.runner import EvalConfig, make_env
 from a3d_bench.tasks.support import SupportAction
 from a3d_bench.methods import Decision, SupportMethod, make_method
 from a3d_bench.parts.spec import CatalogError
-from a3d_bench.tasks import TASKS, ConfigError
+from a3d_bench.errors import ConfigError
+from a3d_bench.tasks import TASKS
 from a3d_bench.tasks.support import make_action
 
 from helpers import nominal_overrides

@@ -10,7 +10,8 @@ import sapien
 from a3d_bench.eval.runner import make_env
 from a3d_bench.geometry import quat_to_mat
 from a3d_bench.methods import make_method
-from a3d_bench.tasks import ConfigError, TaskConfig
+from a3d_bench.errors import ConfigError
+from a3d_bench.tasks import TaskConfig
 from a3d_bench.tasks.support import make_action
 
 from helpers import nominal_overrides

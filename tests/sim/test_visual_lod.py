@@ -7,7 +7,8 @@ import pytest
 import sapien
 
 from a3d_bench.eval.runner import make_env
-from a3d_bench.tasks import ConfigError, TaskConfig
+from a3d_bench.errors import ConfigError
+from a3d_bench.tasks import TaskConfig
 
 
 def link_meshes(robot) -> dict[str, tuple[int, np.ndarray]]:

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from a3d_bench.models.config import A3DConfig, ConfigError
+from a3d_bench.errors import ConfigError
+from a3d_bench.models.config import A3DConfig
 from a3d_bench.models.inputs import build_inputs
 from a3d_bench.point_sampling import farthest_point_sample
 from a3d_bench.models.networks import A3DModel

@@ -10,7 +10,8 @@ from typer.testing import CliRunner
 
 from a3d_bench import torch_device as draws
 from a3d_bench.cli import app
-from a3d_bench.models.config import A3DConfig, ConfigError
+from a3d_bench.errors import ConfigError
+from a3d_bench.models.config import A3DConfig
 from a3d_bench.models.dp3 import DP3Config
 from a3d_bench.training.dp3_train import DP3TrainConfig, train_dp3
 from a3d_bench.training.train import TrainConfig, train
