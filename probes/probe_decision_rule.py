@@ -28,7 +28,7 @@ import torch
 from a3d_bench.eval.protocol import episode_seed, run_episode
 from a3d_bench.eval.runner import make_env
 from a3d_bench.methods.a3d import A3DSupport
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 
 class RuleA3D(A3DSupport):
@@ -70,7 +70,7 @@ def main() -> None:
     ap.add_argument("--neighbours", type=int, default=8)
     a = ap.parse_args()
     for split in a.splits.split(","):
-        refuse_test_tier(split, "a probe")
+        exit_if_test_tier(split, "a probe")
     for task in a.tasks.split(","):
         for split in a.splits.split(","):
             env = make_env(task, split, {"max_attempts": 1})

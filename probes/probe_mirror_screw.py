@@ -18,7 +18,7 @@ import json
 import numpy as np
 import sapien
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 M_WORLD = np.diag([1.0, -1.0, 1.0])   # the world's reflection (y -> -y)
 M_HAND = np.diag([1.0, -1.0, 1.0])    # the hand's own reflection across its finger axis (y)
@@ -103,7 +103,7 @@ def main() -> None:
     ap.add_argument("--split", default="train")
     ap.add_argument("--seeds", default="0:60", help="start:stop")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "the mirror probe")
+    exit_if_test_tier(args.split, "the mirror probe")
     from a3d_bench.methods import make_method
     from a3d_bench.tasks.make import make_env
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 from a3d_bench.eval.protocol import run_episode
 from a3d_bench.methods.registry import make_method
 from a3d_bench.tasks.make import make_env
@@ -36,7 +36,7 @@ def main() -> None:
     args = ap.parse_args()
     config, lost = lost_episodes(Path(args.cell))
     task, split, method_name = config["eval"]["task"], config["eval"]["split"], config["eval"]["method"]
-    refuse_test_tier(split, "a probe")
+    exit_if_test_tier(split, "a probe")
     if method_name != "oracle":
         raise SystemExit(f"--cell {args.cell} holds {method_name!r}, not the oracle")
     kwargs = {k: v * args.scale if k.startswith("n_") else v for k, v in config["method_config"].items()

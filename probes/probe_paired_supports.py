@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from a3d_bench.results import stored_files
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 
 def first_attempts(cells: str, task: str, split: str, method: str) -> pd.DataFrame:
@@ -40,7 +40,7 @@ def main() -> None:
     ap.add_argument("--b", default="heuristic")
     ap.add_argument("--bins", default="0,0.02,0.05,0.1,0.2,1", help="edges of the distance bins, metres")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "a probe")
+    exit_if_test_tier(args.split, "a probe")
     a = first_attempts(args.cells, args.task, args.split, args.a)
     b = first_attempts(args.cells, args.task, args.split, args.b)
     j = a.join(b, rsuffix="_b", how="inner")

@@ -11,7 +11,7 @@ import sys
 
 import numpy as np
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 from a3d_bench.methods import make_method
 from a3d_bench.methods.base import protocol_action
 from a3d_bench.methods.oracle import rim_outline
@@ -19,7 +19,7 @@ from a3d_bench.parts.catalog import Catalog, PUBLISHED_ROOTS
 from a3d_bench.sim.hands import HANDS
 from a3d_bench.tasks.make import make_env
 split, hand, lo, hi, mmin, mmax = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6])
-refuse_test_tier(split, "the rim sweep")
+exit_if_test_tier(split, "the rim sweep")
 cat = Catalog.load(PUBLISHED_ROOTS["2.0.0"])
 env = make_env("pickup", split, {"max_attempts": 1}, catalog=cat, support_hand=HANDS[hand])
 u = env.unwrapped

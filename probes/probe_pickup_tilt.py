@@ -30,7 +30,7 @@ from a3d_bench.geometry import quat_to_mat, tilt_direction
 from a3d_bench.methods import make_method
 from a3d_bench.sim.builders import rigid_component
 from a3d_bench.tasks.make import make_env
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
@@ -120,7 +120,7 @@ def main() -> None:
     ap.add_argument("--world", default="0.4", choices=("0.4", "1.0"))
     ap.add_argument("--load", default="1.5:3.5", help="with --world 1.0: the load mass range, kg")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "a probe")
+    exit_if_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
     df = probe(args.split, range(lo, hi), args.method, args.world, args.load)
     out = Path(args.out)

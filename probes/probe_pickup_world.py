@@ -13,7 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 
 def world_env(split: str, load: str = "1.5:3.5", hand: str = "franka", overrides: dict | None = None):
@@ -40,7 +40,7 @@ def main() -> None:
     ap.add_argument("--methods", default="none,random,heuristic,oracle,oracle-blind")
     ap.add_argument("--hand", default="franka", choices=("spring", "franka"))
     args = ap.parse_args()
-    refuse_test_tier(args.split, "the pick-up world probe")
+    exit_if_test_tier(args.split, "the pick-up world probe")
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.methods import make_method
 

@@ -16,7 +16,7 @@ import json
 
 import numpy as np
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 FINGERS = ("panda_leftfinger", "panda_rightfinger")
 
@@ -84,7 +84,7 @@ def main() -> None:
     ap.add_argument("--hand", default="task", choices=("task", "spring", "franka"),
                     help="the support's hand: the task's own (default) or one of sim/hands.py")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "a probe")
+    exit_if_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
     rows = [r for r in probe(args.split, range(lo, hi), args.hand) if r["closed"]]
     walls = sorted({r["wall_m"] for r in rows})

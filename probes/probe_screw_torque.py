@@ -14,7 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 
 def main() -> None:
@@ -26,7 +26,7 @@ def main() -> None:
     ap.add_argument("--hand", default="spring", choices=("spring", "franka"),
                     help="the support's hand (sim/hands.py): its pads are what a press holds with")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "the screw torque probe")
+    exit_if_test_tier(args.split, "the screw torque probe")
     from a3d_bench.eval.protocol import run_episode
     from a3d_bench.methods import make_method
     from a3d_bench.tasks.make import make_env

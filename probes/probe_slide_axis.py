@@ -37,7 +37,7 @@ import json
 import numpy as np
 import pandas as pd
 
-from a3d_bench.eval.locked_tier import refuse_test_tier
+from a3d_bench.eval.locked_tier import exit_if_test_tier
 
 from probe_paired_supports import first_attempts  # the probes' folder is on the path when run as a script
 
@@ -146,7 +146,7 @@ def main() -> None:
     ap.add_argument("--lateral-bins", default="0,0.03,0.06,0.1,0.2,1",
                     help="edges of the bins of the distance across the axis from p_op, metres")
     args = ap.parse_args()
-    refuse_test_tier(args.split, "a probe")
+    exit_if_test_tier(args.split, "a probe")
     bins = np.array([float(x) for x in args.lateral_bins.split(",")])
     if len(bins) < 2 or (np.diff(bins) <= 0).any():
         raise SystemExit(f"--lateral-bins must be >= 2 increasing edges, got {args.lateral_bins!r}")

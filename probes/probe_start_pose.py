@@ -43,9 +43,9 @@ def probe_task(task: str, episodes: int, candidates: int, margin: float = 0.0, s
                split: str = "train") -> dict:
     """Counts over every candidate: `refused` by the scene, `refused_caught` (refused and blocked by
     the check), `accepted_blocked` (the scene accepts, the check blocks) and `agreement`."""
-    from a3d_bench.eval.locked_tier import refuse_test_tier
+    from a3d_bench.eval.locked_tier import exit_if_test_tier
 
-    refuse_test_tier(split, "the start-pose probe")
+    exit_if_test_tier(split, "the start-pose probe")
     env = make_env(task, split)
     u = env.unwrapped
     rng = np.random.default_rng(seed)

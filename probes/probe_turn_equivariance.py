@@ -35,9 +35,9 @@ def main() -> None:
     ap.add_argument("--checkpoint", default=None, help="default: the shipped checkpoint of the task")
     args = ap.parse_args()
     keep = {t for t in args.types.split(",") if t}
-    from a3d_bench.eval.locked_tier import refuse_test_tier
+    from a3d_bench.eval.locked_tier import exit_if_test_tier
 
-    refuse_test_tier(args.split, "the turn-equivariance probe")
+    exit_if_test_tier(args.split, "the turn-equivariance probe")
     env = make_env(args.task, args.split, {"max_attempts": 1})
     method = make_method("a3d", **({"checkpoint": args.checkpoint} if args.checkpoint else {}))
     method.bind(args.task)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 import time
 import uuid
 from dataclasses import dataclass
@@ -65,6 +66,16 @@ def refuse_test_tier(split: str, what: str) -> None:
                              f"(docs/protocol.md, 'Tiers and the locked test tier'); decide on train and validation. "
                              f"The test tier is run once per shipped method, by a final run that the ledger records: "
                              f"{FINAL_COMMAND}")
+
+
+def exit_if_test_tier(split: str, what: str) -> None:
+    """A script's refusal of the test tier (probes/): refuse_test_tier's message on stderr and exit
+    status 2, as the command line's refusals, without a traceback."""
+    try:
+        refuse_test_tier(split, what)
+    except TestTierLocked as e:
+        print(f"error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 def check_access(split: str, method: str, access: TierAccess | None) -> None:

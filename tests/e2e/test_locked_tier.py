@@ -43,7 +43,8 @@ def test_the_library_and_the_other_users_refuse_it_too(tmp_path):
         AdaptConfig("ck.pt", "data", str(tmp_path / "a"), split="test")
     r = subprocess.run([sys.executable, str(ROOT / "probes" / "probe_paired_supports.py"), "--split", "test"],
                        capture_output=True, text=True)
-    assert r.returncode != 0 and "a probe on the test tier is refused" in r.stderr
+    assert r.returncode == 2 and "a probe on the test tier is refused" in r.stderr
+    assert "Traceback" not in r.stderr, "a refusal, not a crash"
     # adopting a stored test cell for another method is a new measurement on the locked tier
     from a3d_bench.eval.reproduce import adopt_cell
 
