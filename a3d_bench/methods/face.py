@@ -33,7 +33,7 @@ from .base import Decision, SupportMethod, clear_of_failed, protocol_action
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
-from .start_pose import START_CANDIDATES, first_startable
+from .start_pose import first_clear_draw
 
 
 def horizontal_motion_axis(obs) -> np.ndarray:
@@ -96,17 +96,16 @@ class FaceSampler(SupportMethod):
         allowed = face & clear_of_failed(xyz, context, self.avoid_radius)
         if not allowed.any():  # the whole face tried (or no such face seen): the face, then any point
             allowed = face if face.any() else np.ones(len(pts), bool)
-        actions = []
-        for _ in range(START_CANDIDATES if self.start_check else 1):
+        def draw():
             i = int(self.rng.choice(np.flatnonzero(allowed)))
             if axis is not None:  # push / pull, a block on a side face: from straight on to steeply above
                 toward = axis[None] if band[i] else nrm[i:i + 1]  # the top band: as a block
                 base_dir = tilt_up(toward, float(self.rng.uniform(0.0, self.max_elevation)))[0]
             else:  # a press on the top, a grasp of the rim: from above
                 base_dir = np.array([0.0, 0.0, 1.0])
-            d = perturb_direction(base_dir, self.max_tilt, self.rng)
-            actions.append(protocol_action(obs, xyz[i], d))
-        return Decision(actions[first_startable(obs, actions)], candidates=xyz[allowed][:10])
+            return protocol_action(obs, xyz[i], perturb_direction(base_dir, self.max_tilt, self.rng))
+
+        return Decision(first_clear_draw(obs, draw, self.start_check), candidates=xyz[allowed][:10])
 
     def config(self) -> dict:
         out = {"seed": self.seed, "min_facing": self.min_facing, "rim_band": self.rim_band,

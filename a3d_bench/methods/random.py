@@ -8,7 +8,7 @@ import numpy as np
 from ..tasks.support import make_action
 from .base import Decision, SupportMethod
 from .registry import register_method
-from .start_pose import START_CANDIDATES, first_startable
+from .start_pose import first_clear_draw
 
 
 DEFAULT_MAX_TILT = 30.0  # deg: the random baseline's and the data sampler's default
@@ -50,8 +50,7 @@ class RandomSupport(SupportMethod):
         return make_action(pts[i, :3], d, roll=float(self.rng.uniform(-np.pi, np.pi)))
 
     def act(self, obs, context, env=None) -> Decision:
-        actions = [self.draw(obs) for _ in range(START_CANDIDATES if self.start_check else 1)]
-        return Decision(actions[first_startable(obs, actions)])
+        return Decision(first_clear_draw(obs, lambda: self.draw(obs), self.start_check))
 
     def config(self) -> dict:
         return {"seed": self.seed, "max_tilt": self.max_tilt, "start_check": self.start_check}

@@ -21,7 +21,7 @@ from .base import Decision, SupportMethod, clear_of_failed
 from .heuristic import tilt_up
 from .random import perturb_direction
 from .registry import register_method
-from .start_pose import START_CANDIDATES, first_startable
+from .start_pose import first_clear_draw
 
 
 @register_method("side")
@@ -50,12 +50,12 @@ class SideSampler(SupportMethod):
             allowed = np.abs(nrm[:, 2]) <= self.max_normal_z
             if not allowed.any():
                 allowed = np.ones(len(pts), bool)
-        actions = []
-        for _ in range(START_CANDIDATES if self.start_check else 1):
+        def draw():
             i = int(self.rng.choice(np.flatnonzero(allowed)))
             d = perturb_direction(tilt_up(nrm[i:i + 1], self.elevation)[0], self.max_tilt, self.rng)
-            actions.append(make_action(xyz[i], d, roll=float(self.rng.uniform(-np.pi, np.pi))))
-        return Decision(actions[first_startable(obs, actions)], candidates=xyz[allowed][:10])
+            return make_action(xyz[i], d, roll=float(self.rng.uniform(-np.pi, np.pi)))
+
+        return Decision(first_clear_draw(obs, draw, self.start_check), candidates=xyz[allowed][:10])
 
     def config(self) -> dict:
         return {"seed": self.seed, "elevation": self.elevation, "max_tilt": self.max_tilt,

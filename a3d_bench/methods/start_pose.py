@@ -83,6 +83,14 @@ def first_startable(obs, actions) -> int:
     return int(np.argmax(clear)) if clear.any() else 0
 
 
+def first_clear_draw(obs, draw, start_check: bool = True):
+    """The rule for a method that draws its candidates (random, side, face): START_CANDIDATES calls
+    of `draw()` (one when `start_check` is off), every draw made before any is checked (so the draws
+    a seed gives do not depend on the scene), then the first whose start pose is clear."""
+    actions = [draw() for _ in range(START_CANDIDATES if start_check else 1)]
+    return actions[first_startable(obs, actions)]
+
+
 def startable(obs, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
     """(C,) bool: the candidates (p_sp, approach direction d) whose start pose, with the orientation
     the protocol completes (methods/base.protocol_rotations), is clear (`clear_start`); all of them if
