@@ -1,4 +1,4 @@
-"""Does a failed lift's tilt tell where the hidden load is? (issue 38, benchmark 0.4 pick-up.)
+"""Does a failed lift's tilt tell where the hidden load is? (issue 38 on benchmark 0.4's pick-up; re-measured on 1.0's.)
 
 Runs a method's first attempt on pick-up episodes (the heuristic by default: it grasps the far side
 whatever the load) and, for every lift that fails by tilting ("displaced" past 8 deg), compares the
@@ -13,9 +13,11 @@ privileged labels: never shown to the method). Writes a CSV of every first attem
 figure of both angles over the failed lifts.
 
 Usage: python probes/probe_pickup_tilt.py [--split train] [--seeds 0:120] [--method heuristic]
-       [--out runs/probes/pickup-tilt] [--world 1.0]
-`--world 1.0`: benchmark 1.0's pick-up before the bump (catalog 2.0.0, the Franka Hand, the load
-drawn from `--load` kg, default 1.5:3.5), as probes/probe_pickup_world.py builds it.
+       [--out runs/probes/pickup-tilt] [--world registered|probe] [--load 1.5:3.5]
+`--world registered` (default): the pick-up task as this install registers it (benchmark 1.0: catalog
+2.0.0, the Franka Hand, a 1.5-3.5 kg load). `--world probe`: probes/probe_pickup_world.py's build of
+that world (the Franka Hand, catalog 2.0.0) with the load drawn from `--load` kg instead, as the
+measurement in docs/results.md was made before the bump.
 """
 from __future__ import annotations
 
@@ -50,15 +52,15 @@ def load_world(u) -> tuple[np.ndarray, np.ndarray]:
 
 
 def make_pickup(split: str, world: str, load: str):
-    """The pick-up env of benchmark 0.4 (the task as registered) or 1.0's world before the bump."""
-    if world == "0.4":
+    """The pick-up env as registered (`registered`) or probe_pickup_world's build with `load` (`probe`)."""
+    if world == "registered":
         return make_env("pickup", split, {"max_attempts": 1})
     from probe_pickup_world import world_env  # probes/ is on the path when a probe runs
 
     return world_env(split, load, "franka", {"max_attempts": 1})
 
 
-def probe(split: str, seeds: range, method: str, world: str = "0.4", load: str = "1.5:3.5") -> pd.DataFrame:
+def probe(split: str, seeds: range, method: str, world: str = "registered", load: str = "1.5:3.5") -> pd.DataFrame:
     env = make_pickup(split, world, load)
     u = env.unwrapped
     m = make_method(method)
@@ -117,15 +119,15 @@ def main() -> None:
     ap.add_argument("--seeds", default="0:120", help="first:last (exclusive)")
     ap.add_argument("--method", default="heuristic")
     ap.add_argument("--out", default="runs/probes/pickup-tilt")
-    ap.add_argument("--world", default="0.4", choices=("0.4", "1.0"))
-    ap.add_argument("--load", default="1.5:3.5", help="with --world 1.0: the load mass range, kg")
+    ap.add_argument("--world", default="registered", choices=("registered", "probe"))
+    ap.add_argument("--load", default="1.5:3.5", help="with --world probe: the load mass range, kg")
     args = ap.parse_args()
     exit_if_test_tier(args.split, "a probe")
     lo, hi = (int(v) for v in args.seeds.split(":"))
     df = probe(args.split, range(lo, hi), args.method, args.world, args.load)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = f"{args.method}-{args.split}" + ("" if args.world == "0.4" else f"-world{args.world}")
+    stem = f"{args.method}-{args.split}" + ("" if args.world == "registered" else f"-{args.world}-load{args.load}")
     df.to_csv(out / f"{stem}.csv", index=False)
     failed = df.dropna(subset=["side_angle"])
     title = (f"pick-up {args.world} {args.split}, {args.method}'s first lift, seeds {lo}-{hi - 1}: "
