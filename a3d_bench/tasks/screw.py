@@ -53,10 +53,12 @@ class ScrewEnv(A3DSupportEnv):
     def _apply_task_hidden(self, hidden: dict) -> None:
         """The thread torque: the catalog's x torque_scale, and at least UNSUPPORTED_SPIN x this
         episode's table-friction torque (the catalog's / THREAD_OVER_TABLE, x friction_scale x
-        mass_scale), so that nothing holds an unsupported base."""
+        mass_scale), so that nothing holds an unsupported base. `hidden["torque_scale"]` becomes the
+        scale applied, so every label (result rows, datasets, `privileged`) is what the physics did."""
         c = self.active.spec.coupling
         table = hidden.get("friction_scale", 1.0) * hidden.get("mass_scale", 1.0) / THREAD_OVER_TABLE
         scale = max(hidden["torque_scale"], UNSUPPORTED_SPIN * table)
+        hidden["torque_scale"] = scale
         set_twist_friction(self.active.joint, c.strength * self.cfg.strength_scale * scale, 1.0 / self.cfg.sim_freq)
 
     @property

@@ -252,3 +252,32 @@ def test_oracle_uses_the_true_draw():
         assert u.hidden == snap["hidden"]
     finally:
         env.close()
+
+
+def test_screw_records_the_thread_torque_its_physics_applied():
+    """torque_scale's label (rows, datasets, `privileged`) is the torque the thread was given: the
+    draw, raised to UNSUPPORTED_SPIN x the episode's table-friction torque where it is lower (seed
+    28's draw, 0.58, is below its floor, 0.90), so that by-hidden breakdowns bin what the physics did;
+    an episode above its floor keeps its draw. The unsupported base still spins."""
+    import pytest
+
+    from a3d_bench.tasks.defaults import UNSUPPORTED_SPIN
+    from a3d_bench.tasks.hidden import draw_hidden
+    from a3d_bench.tasks.screw import THREAD_OVER_TABLE
+
+    env = make_env("screw", "train")
+    try:
+        u = env.unwrapped
+        for seed, floored in ((28, True), (4, False)):
+            raw = draw_hidden(u.hidden_prior, seed)
+            floor = UNSUPPORTED_SPIN * raw["friction_scale"] * raw["mass_scale"] / THREAD_OVER_TABLE
+            assert (raw["torque_scale"] < floor) == floored
+            env.reset(seed=seed)
+            label = u.privileged()["hidden"]["torque_scale"]
+            assert label == pytest.approx(max(raw["torque_scale"], floor))
+            assert {k: v for k, v in u.privileged()["hidden"].items() if k != "torque_scale"} == \
+                {k: v for k, v in raw.items() if k != "torque_scale"}
+        env.reset(seed=28)
+        assert u.run_attempt(None).reason == "displaced"
+    finally:
+        env.close()
