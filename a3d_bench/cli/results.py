@@ -53,7 +53,7 @@ def report(runs: Path = typer.Option(Path("runs/eval"), help="folder holding eva
                                       "(any other method's cells below them as reference rows)"),
            publish: Optional[Path] = typer.Option(None, "--publish", help="also write the paper's table into this "
                                                   "folder: table1.md/.csv/.tex/.png, first_attempt.md, "
-                                                  "mean_attempts.md, significance.md, per_type.md, validation.md (e.g. "
+                                                  "mean_attempts.md, significance.md, per_type.md, validation.md, thresholds.md/.png (e.g. "
                                                   "leaderboard/v1.0)"),
            by_hidden: bool = typer.Option(False, "--by-hidden", help="instead of the table: success and "
                                           "first-attempt success per bin of each hidden parameter, per method "
@@ -180,7 +180,14 @@ def _publish(runs: Path, publish: Path, ledger: Optional[Path], warnings: list[s
             final_runs = count_final_runs(ledger)
         except TestTierLocked as e:
             fail(str(e))
-    for p in write_tables(values, publish, final_runs):
+    from ..results.cell import CellIntegrityError
+    from ..results.thresholds import ThresholdError
+
+    try:
+        paths = write_tables(values, publish, final_runs)
+    except (ThresholdError, CellIntegrityError) as e:
+        fail(str(e))
+    for p in paths:
         typer.echo(f"wrote {p}")
 
 

@@ -13,7 +13,10 @@ import pandas as pd
 from .table import COLUMNS, NOT_RUN, STALE_MARK, TASK_ORDER, VALIDATION_COLUMNS, PaperValues
 
 TABLE_FILES = ("table1.md", "table1.csv", "table1.tex", "table1.png", "first_attempt.md", "mean_attempts.md",
-               "significance.md", "per_type.md", "validation.md")
+               "significance.md", "per_type.md", "validation.md", "thresholds.md", "thresholds.png")
+START_POSE_NOTE = ("Every method that proposes supports executes the first of its candidates whose start pose is clear "
+                   "of the observed scene (the start-pose rule, docs/protocol.md); llm answers once and the oracles "
+                   "simulate theirs.")
 SELECTION_COLUMNS = list(TASK_ORDER) + VALIDATION_COLUMNS  # validation.md: train beside the validation tier
 NOT_SIGNIFICANT = " ⁿˢ"  # a rival's cell whose difference from A3D's is not significant at 5 % (paired)
 
@@ -113,9 +116,21 @@ def _episodes_note(values: PaperValues) -> str:
             f"{'/'.join(str(p) for p in per)} episodes per cell")
 
 
-def success_markdown(values: PaperValues, final_runs: dict | None = None) -> str:
+def _threshold_sentence(changes: list[str]) -> str:
+    """The caption's sentence on the rankings that change inside 0.5x-2x the motion thresholds."""
+    if not changes:
+        return " Inside 0.5x-2x the motion thresholds no two rows change order (thresholds.md)."
+    shown = "; ".join(changes[:3]) + ("; ..." if len(changes) > 3 else "")
+    return (f" Inside 0.5x-2x the motion thresholds the order of two rows changes in {len(changes)} place(s) "
+            f"(thresholds.md): {shown}.")
+
+
+def success_markdown(values: PaperValues, final_runs: dict | None = None,
+                     threshold_changes: list[str] | None = None) -> str:
+    """The paper's table; with `threshold_changes` (ranking_changes' sentences, "COLUMN: ...") the
+    caption says where a ranking changes inside 0.5x-2x the motion thresholds."""
     legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); * = test split (furniture "
-              f"types unseen in training); bold = best of the paper's methods per column.")
+              f"types unseen in training); bold = best of the paper's methods per column. {START_POSE_NOTE}")
     cells = _cells(values, values.success, values.success_std, "**{}**")
     ns = _not_significant(values) & set(cells.stack().index)
     for r, c in ns:
@@ -127,6 +142,8 @@ def success_markdown(values: PaperValues, final_runs: dict | None = None) -> str
                    f"significance.md).")
     if final_runs is not None:
         legend += " final runs = the row's runs on the locked test tier in its ledger (test-ledger.jsonl)."
+    if threshold_changes is not None:
+        legend += _threshold_sentence(threshold_changes)
     return _md(cells, values, legend, final_runs)
 
 
@@ -267,12 +284,14 @@ def significance_markdown(values: PaperValues) -> str:
     return "\n".join(lines) + "\n"
 
 
-def validation_markdown(values: PaperValues) -> str:
+def validation_markdown(values: PaperValues, threshold_changes: list[str] | None = None) -> str:
     """Success on the train tier beside the validation tier (task†): the tier every selection,
     recipe and threshold decision is made on (docs/protocol.md), in the paper table's rows."""
     legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); † = validation tier (furniture "
               f"types unseen in training, used for every selection; the test tier is in table1.md); bold = best "
-              f"of the paper's methods per column.")
+              f"of the paper's methods per column. {START_POSE_NOTE}")
+    if threshold_changes is not None:
+        legend += _threshold_sentence(threshold_changes)
     return "# Train and validation tiers\n\n" + _md(
         _cells(values, values.success, values.success_std, "**{}**", columns=SELECTION_COLUMNS), values, legend)
 
@@ -293,17 +312,33 @@ def per_type_markdown(values: PaperValues) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _threshold_changes(all_curves: dict, columns: list[str]) -> list[str]:
+    """"COLUMN: sentence" for every ranking that changes inside the threshold range, in `columns`."""
+    from .thresholds import ranking_changes
+
+    return [f"{col}: {sentence}" for col, per_row in all_curves.items() if col in columns
+            for sentence in ranking_changes(per_row)]
+
+
 def publish(values: PaperValues, out_dir: Path, final_runs: dict | None = None) -> list[Path]:
-    """Write TABLE_FILES into out_dir; returns their paths. `final_runs`: see success_markdown."""
+    """Write TABLE_FILES into out_dir; returns their paths. `final_runs`: see success_markdown. The
+    threshold study (threshold_report.py) of every column's rows is written beside the table, and
+    the table's caption names the rankings that change inside it."""
+    from .threshold_report import curves, thresholds_figure, thresholds_markdown
+
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    texts = {"table1.md": success_markdown(values, final_runs), "table1.csv": success_csv(values),
+    all_curves = curves(values)
+    texts = {"table1.md": success_markdown(values, final_runs, _threshold_changes(all_curves, COLUMNS)),
+             "table1.csv": success_csv(values), "thresholds.md": thresholds_markdown(all_curves, "thresholds.png"),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
              "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values),
-             "per_type.md": per_type_markdown(values), "validation.md": validation_markdown(values)}
+             "per_type.md": per_type_markdown(values),
+             "validation.md": validation_markdown(values, _threshold_changes(all_curves, SELECTION_COLUMNS))}
     paths = []
     for name, text in texts.items():
         (out_dir / name).write_text(text)
         paths.append(out_dir / name)
     paths.append(success_figure(values, out_dir / "table1.png"))
+    paths.append(thresholds_figure(all_curves, out_dir / "thresholds.png"))
     return paths

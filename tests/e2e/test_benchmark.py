@@ -208,6 +208,14 @@ def test_publish_writes_the_papers_table(bench, tmp_path):
     img = np.asarray(Image.open(tmp_path / "lb" / "table1.png").convert("L"), dtype=float)
     assert img.shape[0] > 300 and img.std() > 5, "the figure is not blank"
     assert "(%)" in (tmp_path / "lb" / "first_attempt.md").read_text()
+    # the threshold study beside the table, and the caption's sentences on it and on the start-pose rule
+    from a3d_bench.results.formats import START_POSE_NOTE
+
+    study = (tmp_path / "lb" / "thresholds.md").read_text()
+    assert "## screw" in study and "## Rankings that change inside 0.5x-2x" in study
+    assert "Inside 0.5x-2x the motion thresholds" in md and START_POSE_NOTE in md
+    curve = np.asarray(Image.open(tmp_path / "lb" / "thresholds.png").convert("L"), dtype=float)
+    assert curve.std() > 5, "the threshold figure is not blank"
 
 
 def test_a_killed_benchmark_resumes_where_it_stopped(tmp_path):
