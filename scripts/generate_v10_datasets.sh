@@ -23,13 +23,15 @@ for task in $TASKS; do
     pull) extra=(--random-max-tilt 75.0 --face-top-band 0.3) ;;
     *) echo "no benchmark-1.0 recipe for task $task (valid: screw push pull pickup)" >&2; exit 2 ;;
   esac
-  if [ -f "datasets/a3d-$task-train/$VERSION/data.h5" ] && [ -f "datasets/a3d-$task-train/$VERSION/README.md" ]; then
-    echo "== $(date -u +%FT%TZ) a3d-$task-train $VERSION already made" >> runs/logs/generate-v10.log; continue
+  d=datasets/a3d-$task-train/$VERSION
+  if [ -f "$d/data.h5" ] && [ -f "$d/manifest.json" ] &&
+     [ "$(sha256sum "$d/data.h5" | cut -d' ' -f1)" = "$(.venv/bin/python -c 'import json,sys; print(json.load(open(sys.argv[1]))["sha256"])' "$d/manifest.json")" ]; then
+    echo "== $(date -u +%FT%TZ) a3d-$task-train $VERSION already made (data.h5 matches its manifest)" >> runs/logs/generate-v10.log; continue
   fi
   echo "== $(date -u +%FT%TZ) a3d-$task-train $VERSION" >> runs/logs/generate-v10.log
   start=$(date +%s)
   .venv/bin/a3d-bench generate --task "$task" --split train --samples 10000 --sampler hybrid \
-    --random-weight 0.4 --side-weight 0.2 --face-weight 0.2 "${extra[@]}" --seed 0 --version "$VERSION" \
+    --random-weight 0.4 --side-weight 0.2 --face-weight 0.2 ${extra[@]+"${extra[@]}"} --seed 0 --version "$VERSION" \
     --workers "$WORKERS" --out datasets --quiet >> runs/logs/generate-v10.log 2>&1
   echo "== $(date -u +%FT%TZ) a3d-$task-train $VERSION done in $(( $(date +%s) - start )) s on $WORKERS workers" >> runs/logs/generate-v10.log
 done

@@ -9,6 +9,8 @@ tags=(
   "benchmark-0.4 1ef3390b568e9b898c4f9f154fdd9364f4b8e87b the last commit of benchmark 0.3/0.4 (leaderboard/v0.3, the 0.x checkpoints)"
 )
 status=0
+# an annotated tag needs a tagger: this clone's identity, or the project's where it has none
+git config user.email > /dev/null || export GIT_COMMITTER_NAME="a3d-bench tag_releases.sh" GIT_COMMITTER_EMAIL="a3d-bench@invalid"
 for line in "${tags[@]}"; do
   read -r tag commit why <<< "$line"
   if ! git cat-file -e "$commit^{commit}" 2>/dev/null; then

@@ -45,7 +45,7 @@ def _fmt(mean: float, std: float | None, rounds: float | None, digits: int = 1) 
 def _cells(values: PaperValues, frame: pd.DataFrame, std: pd.DataFrame | None, bold: str, digits: int = 1,
            higher: bool = True, mark: str = STALE_MARK, columns: list[str] = COLUMNS) -> pd.DataFrame:
     best = _best(values, frame, higher, columns)
-    mixed = values.episodes.reindex(columns=columns).stack().dropna().nunique() > 1
+    mixed = values.episodes.stack().dropna().nunique() > 1  # any two cells of the results differ in size
     out = pd.DataFrame(index=frame.index, columns=columns, dtype=object)
     for r in frame.index:
         for c in columns:
@@ -118,8 +118,6 @@ def _episodes_note(values: PaperValues) -> str:
 
 def _threshold_sentence(changes: list[str]) -> str:
     """The caption's sentence on the rankings that change inside 0.5x-2x the motion thresholds."""
-    if not changes:
-        return " Inside 0.5x-2x the motion thresholds no two rows change order (thresholds.md)."
     shown = "; ".join(changes[:3]) + ("; ..." if len(changes) > 3 else "")
     return (f" Inside 0.5x-2x the motion thresholds the order of two rows changes in {len(changes)} place(s) "
             f"(thresholds.md): {shown}.")
@@ -142,8 +140,10 @@ def success_markdown(values: PaperValues, final_runs: dict | None = None,
                    f"significance.md).")
     if final_runs is not None:
         legend += " final runs = the row's runs on the locked test tier in its ledger (test-ledger.jsonl)."
-    if threshold_changes is not None:
+    if threshold_changes:
         legend += _threshold_sentence(threshold_changes)
+    elif threshold_changes is not None:
+        legend += " Inside 0.5x-2x the motion thresholds no two rows change order (thresholds.md)."
     return _md(cells, values, legend, final_runs)
 
 
@@ -290,8 +290,10 @@ def validation_markdown(values: PaperValues, threshold_changes: list[str] | None
     legend = (f"Success rate (%), mean ± std over rounds ({_episodes_note(values)}); † = validation tier (furniture "
               f"types unseen in training, used for every selection; the test tier is in table1.md); bold = best "
               f"of the paper's methods per column. {START_POSE_NOTE}")
-    if threshold_changes is not None:
+    if threshold_changes:
         legend += _threshold_sentence(threshold_changes)
+    elif threshold_changes is not None:
+        legend += " Inside 0.5x-2x the motion thresholds no two rows change order (thresholds.md)."
     return "# Train and validation tiers\n\n" + _md(
         _cells(values, values.success, values.success_std, "**{}**", columns=SELECTION_COLUMNS), values, legend)
 
@@ -329,12 +331,17 @@ def publish(values: PaperValues, out_dir: Path, final_runs: dict | None = None) 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     all_curves = curves(values)
-    texts = {"table1.md": success_markdown(values, final_runs, _threshold_changes(all_curves, COLUMNS)),
+    studied = set(all_curves)
+
+    def changes(columns):  # None: no cell of these columns was studied, so the caption says nothing
+        return _threshold_changes(all_curves, columns) if studied & set(columns) else None
+
+    texts = {"table1.md": success_markdown(values, final_runs, changes(COLUMNS)),
              "table1.csv": success_csv(values), "thresholds.md": thresholds_markdown(all_curves, "thresholds.png"),
              "table1.tex": success_latex(values), "first_attempt.md": first_attempt_markdown(values),
              "mean_attempts.md": mean_attempts_markdown(values), "significance.md": significance_markdown(values),
              "per_type.md": per_type_markdown(values),
-             "validation.md": validation_markdown(values, _threshold_changes(all_curves, SELECTION_COLUMNS))}
+             "validation.md": validation_markdown(values, changes(SELECTION_COLUMNS))}
     paths = []
     for name, text in texts.items():
         (out_dir / name).write_text(text)

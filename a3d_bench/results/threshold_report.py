@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from .table import PaperValues
-from .thresholds import SCALES, ranking_changes, threshold_curve
+from .thresholds import SCALES, ThresholdError, ranking_changes, threshold_curve
 
 
 def curves(values: PaperValues, rows: list[str] | None = None,
@@ -26,6 +26,8 @@ def curves(values: PaperValues, rows: list[str] | None = None,
             if folder is None:
                 continue
             c = read_cell(folder)
+            if "task_config" not in c.config:
+                raise ThresholdError(f"{folder}: its config records no task_config, so its thresholds are unknown")
             out.setdefault(col, {})[row] = threshold_curve(c.episodes, c.attempts, c.config["task_config"], scales)
     return out
 

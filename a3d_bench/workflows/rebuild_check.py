@@ -45,6 +45,14 @@ def check_rebuild(path: Path, episodes: int = 5, workers: int = 1, progress: boo
                            f"whole rebuild can be checked, with `a3d-bench dataset validate` on its data.h5")
     if episodes < 1 or episodes > len(stored):
         raise DatasetError(f"--episodes must be in [1, {len(stored)}] (the episodes {d} holds), got {episodes}")
+    from ..parts.catalog import Catalog
+
+    task = man["config"]["task"]
+    here = Catalog.load().task_digest(task)
+    if man.get("catalog_digest") and man["catalog_digest"] != here:
+        raise DatasetError(f"{d} was made on {task}'s catalog digest {man['catalog_digest']}, this install's is {here} "
+                           f"(catalog {man.get('catalog_version', '?')} then): rebuild it on its catalog "
+                           f"(`a3d-bench --catalog DIR ...`), or at its code version")
     rows = rows_of(stored, episodes)
     with tempfile.TemporaryDirectory() as tmp:
         cfg = dataclasses.replace(config_from_manifest(man, rows, tmp), workers=workers)

@@ -45,14 +45,19 @@ def test_round_trip_fields_context_and_rewards(reference_dataset):
             if fld.dtype != STR:
                 assert f[fld.name].dtype == np.dtype(fld.dtype), fld.name
         assert f["points"].compression == "gzip"
-        # the hidden draw as per-row labels, equal to the episode's draw from its seed
+        # the hidden draw as per-row labels: the episode's draw from its seed, screw's torque_scale
+        # raised to its floor (the torque applied; tasks/screw.py)
         from a3d_bench.tasks import ENV_CLASSES
+        from a3d_bench.tasks.defaults import UNSUPPORTED_SPIN
         from a3d_bench.tasks.hidden import draw_hidden
+        from a3d_bench.tasks.screw import THREAD_OVER_TABLE
 
         prior = ENV_CLASSES["screw"].hidden_prior
         assert {k for k in f if k.startswith("hidden_")} == {f"hidden_{p.name}" for p in prior}
         for i, seed in enumerate(f["episode_seed"][...]):
             want = draw_hidden(prior, int(seed))
+            want["torque_scale"] = max(want["torque_scale"], UNSUPPORTED_SPIN * want["friction_scale"]
+                                       * want["mass_scale"] / THREAD_OVER_TABLE)
             assert all(np.isclose(f[f"hidden_{k}"][i], v) for k, v in want.items())
         # op_direction is the label of the true turning sense: -hand x the leg axis (+z for desks)
         assert np.allclose(f["op_direction"][:, 2], -f["hidden_thread_hand"][...], atol=1e-3)
@@ -261,3 +266,6 @@ def test_a_rebuild_of_the_first_episodes_is_checked_against_the_manifest(referen
     (card / "manifest.json").write_text(json.dumps({k: v for k, v in man.items() if k != "episode_digests"}))
     with pytest.raises(DatasetError, match="no episode digests"):
         check_rebuild(card, episodes=1)
+    (card / "manifest.json").write_text(json.dumps(dict(man, catalog_digest="0" * 16)))
+    with pytest.raises(DatasetError, match="catalog digest 0000000000000000, this install's is"):
+        check_rebuild(card, episodes=1)  # refused before any rebuild: other furniture, other data
