@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from a3d_bench.eval.reproduce import reproduce_cell
+from a3d_bench.eval.staleness import stale_folders
 from a3d_bench.eval.runner import EvalConfig, evaluate
 from a3d_bench.results.cell import seal
 
@@ -41,10 +42,14 @@ def test_a_cell_of_benchmark_0x_is_not_rerun_here_and_says_where():
 
 # the committed benchmark-1.0 cells (leaderboard/v1.0/cells), the first episode of each method row and
 # task: a change that silently moves the published table fails here (issue 40 item 8); a change that
-# moves results on purpose re-runs the cells or bumps the benchmark version (docs/design.md)
+# moves results on purpose re-runs the cells or bumps the benchmark version (docs/design.md). A stale
+# cell (made with another config or revision than runs now: `report` marks it, `benchmark
+# --rerun-stale` replaces it) is not what the code runs, so it is not sampled: it is being re-run.
 V10_CELLS = Path(__file__).resolve().parents[2] / "leaderboard" / "v1.0" / "cells"
+V10_STALE = {Path(f).name for f in stale_folders(V10_CELLS)} if V10_CELLS.exists() else set()
 V10_SAMPLE = sorted({p.name.split("-", 2)[2]: p for p in sorted(V10_CELLS.glob("*-train-*"))
-                     if (p / "cell-manifest.json").exists()}.values()) if V10_CELLS.exists() else []
+                     if (p / "cell-manifest.json").exists() and p.name not in V10_STALE}.values()) \
+    if V10_CELLS.exists() else []
 
 
 @pytest.mark.parametrize("cell", V10_SAMPLE, ids=[p.name for p in V10_SAMPLE])
