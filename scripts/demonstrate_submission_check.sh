@@ -9,8 +9,10 @@ set -uo pipefail
 bench=(.venv/bin/python -m a3d_bench.cli)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+cp -r docs/examples/my-support-method "$tmp/pkg"  # built there: pip leaves build/ beside its sources
+rm -rf "$tmp/pkg/build" "$tmp"/pkg/*.egg-info
 .venv/bin/python -m pip install -q --no-deps --no-build-isolation --no-index --target "$tmp/site" \
-  docs/examples/my-support-method > /dev/null 2>&1 || { echo "could not install the example method" >&2; exit 1; }
+  "$tmp/pkg" > /dev/null 2>&1 || { echo "could not install the example method" >&2; exit 1; }
 export PYTHONPATH="$tmp/site"
 method=my_support_method:FarFaceSupport
 small=(--episodes 2 --rounds 1 --rerun 1)
