@@ -42,6 +42,9 @@ def table(root: Path) -> str:
     lines = ["| method | tier | task | episodes | success % [95 % over assemblies] | first attempt % | target | met |",
              "|---|---|---|---:|---:|---:|---|---|"]
     methods = ["none", "random", "heuristic", "heuristic-adaptive", "oracle", "oracle-blind"]
+    from a3d_bench.eval.staleness import stale_folders
+
+    stale = {str(f) for f in stale_folders(root)}
     def row_of(method: str, col: str):
         """The table row holding `method`'s cell in `col` (a method run with other settings than its
         defaults in some cells has one row per config, `method @id`: each is read)."""
@@ -62,6 +65,8 @@ def table(root: Path) -> str:
                 o = None if oracle is None else float(values.first_attempt.loc[oracle, col])
                 t = target(method, tier)
                 met = "" if t is None else ("yes" if t[1](s, f, o, len(e)) else "**no**")
+                if str(values.folders[(row, col)]) in stale:  # not what runs now: its re-run decides
+                    met = "stale: being re-run"
                 lines.append(f"| {method} | {tier} | {task} | {len(e)} | {s:.1f} [{100 * k.low:.1f}, {100 * k.high:.1f}] "
                              f"| {f:.1f} | {'' if t is None else t[0]} | {met} |")
     return "\n".join(lines) + "\n"
