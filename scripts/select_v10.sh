@@ -6,9 +6,12 @@
 # leaderboard/v1.0/selections/NAME; a finished decision is re-read, an unfinished one resumes.
 # The decisions, per task whose A3D run (runs/v10/a3d-TASK/model.pt, scripts/train_v10_models.sh)
 # has finished:
-#   shown-height-TASK (push, pull): the incumbent is A3D as 0.4 shipped it (bases shown at the
-#     training drawers' height, 0.20 m: methods/a3d.py TRAINING_BASE_HEIGHT); the candidate shows
-#     them as observed (scale_to=0). Screw and pick-up are shown as observed: nothing to decide.
+#   shown-height (push and pull together, once both runs have finished: the shown height is one
+#     setting of the A3D method, so one decision over both tasks' mean): the incumbent is A3D as 0.4
+#     shipped it (bases shown at the training drawers' height, 0.20 m: methods/a3d.py
+#     TRAINING_BASE_HEIGHT); the candidate shows them as observed (scale_to=0). Screw and pick-up
+#     are shown as observed: nothing to decide. Each task binds its own checkpoint
+#     (checkpoint=runs/v10/a3d-{task}/model.pt).
 #   adaptation-TASK: a3d-no-adapt (the same checkpoint without the interaction context) as the
 #     candidate against a3d: whether the context helps on validation, decided before the test
 #     tier's final run says it again (the ablation row ships either way; a win for the candidate
@@ -30,10 +33,16 @@ for task in "$@"; do
   case $task in screw|push|pull|pickup) ;; *) echo "unknown task $task; valid: screw push pull pickup" >&2; exit 2 ;; esac
   ckpt=runs/v10/a3d-$task/model.pt
   [ -f "$ckpt" ] || { echo "no finished A3D run at $ckpt (bash scripts/train_v10_models.sh 2 a3d $task)" >&2; exit 2; }
-  if [ "$task" = push ] || [ "$task" = pull ]; then
-    select_one "shown-height-$task" "$task" a3d a3d --candidate-arg "checkpoint=$ckpt" --candidate-arg scale_to=0 \
-      --incumbent-arg "checkpoint=$ckpt"
-  fi
   select_one "adaptation-$task" "$task" a3d-no-adapt a3d --candidate-arg "checkpoint=$ckpt" \
     --incumbent-arg "checkpoint=$ckpt"
+  case $task in push|pull) drawers=1 ;; esac
 done
+each='runs/v10/a3d-{task}/model.pt'
+if [ "${drawers:-0}" = 1 ]; then
+  if [ -f runs/v10/a3d-push/model.pt ] && [ -f runs/v10/a3d-pull/model.pt ]; then
+    select_one shown-height push,pull a3d a3d --candidate-arg "checkpoint=$each" --candidate-arg scale_to=0 \
+      --incumbent-arg "checkpoint=$each"
+  else
+    echo "shown-height waits for both push and pull A3D runs (runs/v10/a3d-push, runs/v10/a3d-pull)" >&2
+  fi
+fi

@@ -1,5 +1,6 @@
 """What every checkpoint-backed support method (A3D and its ablations, DP3) shares: where its
 checkpoint of a task lies (`checkpoint_dir / PREFIX-TASK.pt`, or `--method-arg checkpoint=PATH`),
+`{task}` in that PATH standing for the task, so one argument names a checkpoint per task),
 loading it once in `bind` with an error naming what is shipped and how to train one, binding on
 first use or on another task, the episode's random generator seeded from (seed, episode seed),
 the provenance its config reports (the file and its sha256), and the height the base is shown to
@@ -52,10 +53,15 @@ class CheckpointedMethod(SupportMethod):
     def default_checkpoint(self, task: str) -> Path:
         return self.checkpoint_dir / f"{self.checkpoint_prefix}-{task}.pt"
 
+    def checkpoint_path(self, task: str) -> Path:
+        """The file `task`'s weights come from: `checkpoint` with `{task}` replaced by the task (one
+        argument for a run over several tasks, e.g. runs/v10/a3d-{task}/model.pt), else the shipped one."""
+        return Path(self.checkpoint.replace("{task}", task)) if self.checkpoint else self.default_checkpoint(task)
+
     def bind(self, task: str) -> None:
         from ..models.checkpoint import CheckpointError
 
-        path = Path(self.checkpoint) if self.checkpoint else self.default_checkpoint(task)
+        path = self.checkpoint_path(task)
         if not path.is_file():
             shipped = sorted(p.name for p in self.checkpoint_dir.glob(f"{self.checkpoint_prefix}-*.pt"))
             raise CheckpointError(f"no {self.label} checkpoint for task {task!r} at {path}; shipped: "

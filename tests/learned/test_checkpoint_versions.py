@@ -54,3 +54,22 @@ def test_a_checkpoint_of_this_benchmark_loads(tmp_path, task):
     assert benchmark_version(task) == "1.0"
     load_model(_a3d_checkpoint(tmp_path / "a3d.pt", task, "1.0"), task)
     load_dp3(_dp3_checkpoint(tmp_path / "dp3.pt", task, "1.0"), task)
+
+
+def test_one_checkpoint_argument_names_a_file_per_task(tmp_path):
+    """`checkpoint=DIR/a3d-{task}/model.pt` binds each task to its own file (a selection or a run over
+    several tasks with one argument); the bound config names the task's file and its content."""
+    from a3d_bench.digest import sha256_file
+    from a3d_bench.methods import make_method
+
+    torch.manual_seed(0)
+    for task in ("push", "pull"):
+        (tmp_path / f"a3d-{task}").mkdir()
+        _a3d_checkpoint(tmp_path / f"a3d-{task}" / "model.pt", task, "1.0")
+    m = make_method("a3d", checkpoint=str(tmp_path / "a3d-{task}" / "model.pt"))
+    for task in ("push", "pull"):
+        m.bind(task)
+        assert m.model.cfg.task == task
+        assert m.config()["checkpoint_sha256"] == sha256_file(tmp_path / f"a3d-{task}" / "model.pt")
+    with pytest.raises(CheckpointError, match=r"no A3D checkpoint for task 'screw' at .*a3d-screw/model\.pt"):
+        m.bind("screw")
