@@ -29,17 +29,17 @@ select_one() {  # NAME TASK CANDIDATE INCUMBENT [extra args]
   .venv/bin/a3d-bench select --tasks "$task" --candidate "$cand" --incumbent "$inc" \
     --out "$out/$name" --workers "$workers" --quiet "$@"
 }
+each='runs/v10/a3d-{task}/model.pt'  # each task's A3D run; `{task}` binds per task in one argument
 for task in "$@"; do
   case $task in screw|push|pull|pickup) ;; *) echo "unknown task $task; valid: screw push pull pickup" >&2; exit 2 ;; esac
-  ckpt=runs/v10/a3d-$task/model.pt
+  ckpt=${each//\{task\}/$task}
   [ -f "$ckpt" ] || { echo "no finished A3D run at $ckpt (bash scripts/train_v10_models.sh 2 a3d $task)" >&2; exit 2; }
   select_one "adaptation-$task" "$task" a3d-no-adapt a3d --candidate-arg "checkpoint=$ckpt" \
     --incumbent-arg "checkpoint=$ckpt"
   case $task in push|pull) drawers=1 ;; esac
 done
-each='runs/v10/a3d-{task}/model.pt'
 if [ "${drawers:-0}" = 1 ]; then
-  if [ -f runs/v10/a3d-push/model.pt ] && [ -f runs/v10/a3d-pull/model.pt ]; then
+  if [ -f "${each//\{task\}/push}" ] && [ -f "${each//\{task\}/pull}" ]; then
     select_one shown-height push,pull a3d a3d --candidate-arg "checkpoint=$each" --candidate-arg scale_to=0 \
       --incumbent-arg "checkpoint=$each"
   else

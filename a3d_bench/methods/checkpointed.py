@@ -1,6 +1,6 @@
 """What every checkpoint-backed support method (A3D and its ablations, DP3) shares: where its
-checkpoint of a task lies (`checkpoint_dir / PREFIX-TASK.pt`, or `--method-arg checkpoint=PATH`),
-`{task}` in that PATH standing for the task, so one argument names a checkpoint per task),
+checkpoint of a task lies (`checkpoint_dir / PREFIX-TASK.pt`, or `--method-arg checkpoint=PATH`
+with `{task}` in PATH standing for the task, so that one argument names a checkpoint per task),
 loading it once in `bind` with an error naming what is shipped and how to train one, binding on
 first use or on another task, the episode's random generator seeded from (seed, episode seed),
 the provenance its config reports (the file and its sha256), and the height the base is shown to
