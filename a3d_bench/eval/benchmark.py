@@ -31,6 +31,7 @@ from tqdm.auto import tqdm
 
 from .. import __version__, benchmark_version
 from ..provenance import revision_of
+from ..repo_paths import shown_path
 from ..scale.parent_watch import die_with_parent
 from ..scale.worker_setup import init_worker
 from .benchmark_config import METHOD_SETS, NOT_RUN_FILE, BenchmarkConfig, Cell, cell_state, parse_methods  # noqa: F401
@@ -78,7 +79,10 @@ def run_benchmark(cfg: BenchmarkConfig, progress: bool = True, retry_not_run: bo
     provided); `rerun_stale` moves each stale cell's results to OUT/.replaced/ and runs it again."""
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
-    write_atomic(out / "benchmark.json", json.dumps(asdict(cfg), indent=1))
+    record = asdict(cfg)
+    if record["ledger"]:  # named as published files name paths (repo-relative), never this machine's
+        record["ledger"] = shown_path(record["ledger"])
+    write_atomic(out / "benchmark.json", json.dumps(record, indent=1))
     cells = cfg.cells()
     rows, todo, identities = [], [], {}
     for c in cells:

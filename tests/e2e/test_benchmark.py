@@ -60,6 +60,15 @@ def test_cells_run_and_a_method_without_its_endpoint_is_not_run(bench):
     assert "screw-train-llm" in stdout and "not run" in stdout
 
 
+def test_the_run_record_names_the_ledger_repo_relative(bench):
+    """benchmark.json sits beside published cells: it names the committed ledger as
+    leaderboard/..., never this machine's absolute path."""
+    out, _, _, _ = bench
+    ledger = json.loads((out / "benchmark.json").read_text())["ledger"]
+    assert ledger and not Path(ledger).is_absolute(), ledger
+    assert ledger.startswith("leaderboard/"), ledger
+
+
 def test_a_second_run_skips_finished_cells(bench):
     out, args, env, _ = bench
     summary = out / "screw-train-random" / "summary.json"
