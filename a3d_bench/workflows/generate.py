@@ -146,12 +146,19 @@ class GenerateConfig:
 
 def episode_rows(env, method, cfg: GenerateConfig, i: int) -> tuple[list[dict], bool]:
     """Run dataset episode i: (its schema rows, whether it succeeded). The one unit of work of a
-    generation, on any backend."""
+    generation, on any backend. An episode whose start scene shows no pixel of a part to any camera
+    (e.g. the tool arm in front of a closed drawer's box) has no observation to learn from: it gives
+    no rows (a chunk of 0 rows, so a resume knows it is done) and the dataset records its index
+    (`skipped_episodes`); the same seed skips it on every install and backend."""
     from ..eval.protocol import run_episode
     from ..data.samples import attempt_row
+    from ..tasks.observation import PartNotVisible
 
     u = env.unwrapped
-    rec = run_episode(env, method, cfg.episode_seed(i))
+    try:
+        rec = run_episode(env, method, cfg.episode_seed(i))
+    except PartNotVisible:
+        return [], False
     return [attempt_row(rec, a, i, a.source, u.cfg.points_per_part, u.cfg) for a in rec.attempts], rec.success
 
 
