@@ -7,7 +7,7 @@
     a3d-no-adapt the same checkpoint with the interaction context removed (always empty).
 
 The checkpoint defaults to the one shipped for the task (assets/checkpoints/a3d-TASK.pt; benchmark
-1.0 ships none until its training lands: docs/versions.md); pass `--method-arg checkpoint=PATH` for
+1.0's are trained on the 5.0.0 sets, docs/results.md); pass `--method-arg checkpoint=PATH` for
 your own (`a3d-bench train`). The orientation is completed from the chosen
 direction as the protocol defines (roll 0; pick-up: fingers across the wall, as the heuristic).
 Candidates whose gripper start pose would hold an observed point or go below the table are

@@ -8,6 +8,7 @@ ledger) into the install. The packaging lists of pyproject.toml are checked agai
 from __future__ import annotations
 
 import fnmatch
+import hashlib
 import json
 import os
 import shutil
@@ -59,11 +60,14 @@ out["default"] = {"root": str(cat.root), "version": cat.catalog_version, "parts"
 cat1 = Catalog.load(PUBLISHED_ROOTS["1.1.0"])
 out["1.1.0"] = {"root": str(cat1.root), "version": cat1.catalog_version, "parts": len(cat1.parts),
                 "problems": cat1.verify()}
-try:
-    A3DSupport().bind("screw")
-    out["checkpoint"] = "bound"
-except Exception as e:  # benchmark 1.0 ships no A3D checkpoint yet: the error names the install's folder
-    out["checkpoint"] = str(e)
+out["checkpoint"] = {}
+for task in ("screw", "push", "pull", "pickup"):
+    m = A3DSupport()
+    try:
+        m.bind(task)
+        out["checkpoint"][task] = {"bound": str(m.path), "sha256": m.checkpoint_sha256}
+    except Exception as e:  # a task without a shipped checkpoint: the error names the install's folder
+        out["checkpoint"][task] = {"error": str(e)}
 try:
     build_catalog()
     out["rebuild"] = "wrote into the install"
@@ -119,7 +123,7 @@ def test_the_wheel_carries_the_package_and_the_assets(installed_wheel):
     shipped = {f"a3d_bench_assets/{f}" for f in ASSET_FILES}
     assert shipped <= names, sorted(shipped - names)[:5]
     assert not {n for n in names if n.startswith("assets/")}, "assets/ must be installed as a3d_bench_assets"
-    # the two catalogs (and, once benchmark 1.0's training lands, its checkpoints: assets/checkpoints/*.pt)
+    # the two catalogs (the shipped checkpoints and their cards are among ASSET_FILES, checked above)
     assert {"a3d_bench_assets/catalogs/2.0.0/catalog.json", "a3d_bench_assets/catalogs/1.1.0/catalog.json"} <= names
 
 
@@ -140,13 +144,21 @@ def test_installed_wheel_runs_from_an_empty_folder_outside_the_checkout(installe
     assert out["1.1.0"]["root"] == str(assets / "catalogs" / "1.1.0") and out["1.1.0"]["version"] == "1.1.0"
     assert out["1.1.0"]["parts"] > 0 and out["1.1.0"]["problems"] == []
 
-    # no checkpoint is shipped for benchmark 1.0 yet: the error names where one would lie and how to make one
-    assert str(assets / "checkpoints" / "a3d-screw.pt") in out["checkpoint"] and "a3d-bench train" in out["checkpoint"]
+    # each task's A3D loads from the install's copy of the checkout's shipped file (the same bytes);
+    # a task with none shipped names where one would lie and how to make one
+    for task, got in out["checkpoint"].items():
+        ours = ROOT / "assets" / "checkpoints" / f"a3d-{task}.pt"
+        if ours.is_file():
+            assert got.get("bound") == str(assets / "checkpoints" / ours.name), got
+            assert got["sha256"] == hashlib.sha256(ours.read_bytes()).hexdigest()
+        else:
+            assert str(assets / "checkpoints" / ours.name) in got["error"] and "a3d-bench train" in got["error"], got
 
     # what is about a checkout asks for a path instead of writing into the install
     assert "--out DIR" in out["rebuild"], out["rebuild"]
     assert out["default_ledger"] is None and "--ledger PATH" in out["ledger"], out["ledger"]
-    assert sorted(p.name for p in assets.iterdir() if p.name != "__pycache__") == ["catalogs"]
+    expected = ["catalogs"] + (["checkpoints"] if any((ROOT / "assets" / "checkpoints").glob("*.pt")) else [])
+    assert sorted(p.name for p in assets.iterdir() if p.name != "__pycache__") == expected
 
 
 @pytest.mark.timeout(300)

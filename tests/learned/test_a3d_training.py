@@ -342,7 +342,7 @@ def test_shipped_checkpoint_matches_its_card(task):
     assert hashlib.sha256(path.read_bytes()).hexdigest() == card["sha256"]
     from a3d_bench import benchmark_version
 
-    # every shipped A3D is of its task's benchmark version (1.0 ships none until its training lands)
+    # every shipped A3D is of its task's benchmark version (1.0's from the 5.0.0 sets)
     assert card["benchmark_version"] == benchmark_version(task)
     model, ck = load_model(path, task=task)
     assert ck["dataset"]["sha256"] == card["dataset"]["sha256"]

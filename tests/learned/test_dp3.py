@@ -148,7 +148,7 @@ SHIPPED_DP3 = sorted((Path(__file__).parents[2] / "assets" / "checkpoints").glob
 
 @pytest.mark.parametrize("pt", SHIPPED_DP3, ids=[p.stem for p in SHIPPED_DP3])
 def test_shipped_dp3_checkpoints_match_their_cards(pt):
-    """Every shipped DP3 matches its card (benchmark 1.0 ships none until its training lands)."""
+    """Every shipped DP3 matches its card (benchmark 1.0's from the 5.0.0 sets)."""
     import hashlib
     import json
 
