@@ -46,8 +46,8 @@ shipped_and_committed() {  # CHECKPOINTS(0|1): each learned row's checkpoint shi
 }
 
 final() {  # METHODS EPISODES ROUNDS CHECKPOINTS(0|1)
-  : "${REQUESTED_BY:?a final run needs REQUESTED_BY (who asks; kept in the ledger)}"
-  : "${REASON:?a final run needs REASON (why now; kept in the ledger)}"
+  [ -n "${REQUESTED_BY:-}" ] && [ -n "${REASON:-}" ] || {
+    echo "a final run needs REQUESTED_BY (who asks) and REASON (why now): the ledger keeps both" >&2; exit 2; }
   shipped_and_committed "$4"
   "${bench[@]}" --final --methods "$1" --episodes "$2" --rounds "$3" \
     --requested-by "$REQUESTED_BY" --reason "$REASON"
